@@ -1,0 +1,58 @@
+//! # beatsim — FMCW MIMO radar simulation core
+//!
+//! From propagation paths to the exact complex baseband samples an FMCW MIMO
+//! radar's ADCs deliver: radar configuration (waveform, arrays, MIMO scheme,
+//! receiver), path records, point targets with RCS models and antenna
+//! patterns, the f64 reference beat-signal synthesizer with switchable
+//! second-order effects, MIMO decoding into the virtual array, thermal noise,
+//! radar parameter design and the link budget.
+//!
+//! The crate is `#![no_std]`; the `alloc` feature adds owning cube types and
+//! `std` (default) adds `std::error::Error` interop through `core::error::Error`.
+//!
+//! # Units
+//! SI everywhere: metres, seconds, hertz, watts, volts, ohms, kelvin,
+//! radians. Names carry a unit suffix where ambiguity is possible
+//! (`range_m`, `range_rate_mps`, `slope_hz_per_s`, `noise_figure_db`).
+//! Decibel quantities say so (`_db` for ratios, `_dbm`, `_dbsm`, `_dbi`).
+//!
+//! # Sign conventions
+//! - Radar frame: x along boresight, y to the left, z up; azimuth grows from
+//!   x towards y, elevation upwards (S2 eqs 3.1–3.3).
+//! - Radial velocity (range rate) is **negative for an approaching target**
+//!   (S1 section IV-B).
+//! - Dechirping multiplies the transmitted by the conjugate received signal,
+//!   so the beat phase is `+2π(f τ + μ t τ − μ τ²/2)` (S1 eq 16): beat
+//!   frequencies are positive, and a receding target (positive range rate)
+//!   has a positive slow-time (Doppler-bin) frequency `2 v / λ`.
+//! - Virtual channel `m·N_rx + n` is the pair Tx `m` → Rx `n`.
+//!
+//! # NaN and bad input
+//! Every constructor validates its input and returns a typed [`Error`];
+//! NaN or infinite inputs are rejected before any computation, and library
+//! code does not panic on user input.
+
+#![no_std]
+#![deny(missing_docs)]
+#![forbid(unsafe_code)]
+
+#[cfg(feature = "alloc")]
+extern crate alloc;
+#[cfg(feature = "std")]
+extern crate std;
+
+pub mod array;
+pub mod constants;
+pub mod error;
+pub mod geometry;
+pub mod path;
+pub mod waveform;
+
+pub use array::{AntennaArray, VirtualElement};
+pub use error::Error;
+pub use geometry::{Orientation, Vec3};
+pub use path::{Path, PathGeometry};
+pub use waveform::{Sweep, VelocityFigures, Waveform, WaveformSpec};
+
+/// Re-export of the complex number type used throughout the API.
+pub use num_complex::Complex;
