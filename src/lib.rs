@@ -42,16 +42,27 @@ extern crate alloc;
 extern crate std;
 
 pub mod array;
+pub mod config;
 pub mod constants;
+pub mod effects;
 pub mod error;
+pub mod frontend;
 pub mod geometry;
+pub mod mimo;
+pub mod noise;
 pub mod path;
+pub mod reference;
 pub mod waveform;
 
 pub use array::{AntennaArray, VirtualElement};
+pub use config::RadarConfig;
+pub use effects::{EffectBounds, Effects, Fidelity};
 pub use error::Error;
+pub use frontend::{FrontEnd, FrontEndSpec};
 pub use geometry::{Orientation, Vec3};
+pub use mimo::{CubeShape, MimoScheme, TdmCompensation};
 pub use path::{Path, PathGeometry};
+pub use reference::{OutOfBand, SynthesisOptions, SynthesisReport};
 pub use waveform::{Sweep, VelocityFigures, Waveform, WaveformSpec};
 
 /// Re-export of the complex number type used throughout the API.

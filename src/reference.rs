@@ -1,0 +1,347 @@
+//! The reference synthesizer: a deliberately direct f64 evaluation of the
+//! dechirped beat signal for every path, sample, chirp, transmitter and
+//! receiver. It is the oracle every fast kernel is tested against.
+//!
+//! # Model (S1 eqs 9–21, S2 eq 2.66, S3 eq 4)
+//! Tx `m` radiates chirp `l` (if its MIMO weight `w[m][l]` is non-zero)
+//! starting at `t_l`; its phase is `2π(f_m t̃ + ½ μ t̃²)` with `t̃` the time
+//! since ramp start and `f_m = f₀ + Δf_m` (FDM offset). A path of range
+//! `R(t) = R₀ + v·t` reaches Rx `n` with delay `τ = 2(R(t) + δ_mn)/c`, `δ_mn`
+//! the pair's half-path offset ([`Path::half_path_offset_m`]). Dechirping
+//! (Tx times conjugate Rx) gives the sample
+//!
+//! `x = √G · Σ_paths Σ_m w[m][l] · a · exp(j2π(f_m τ + μ t̃ τ − ½ μ τ²))`
+//!
+//! evaluated at `t̃ = t_adc + s/fs`. The [effects](crate::effects) switches
+//! select approximations of `τ` in each term.
+
+use num_complex::Complex;
+
+use crate::config::RadarConfig;
+use crate::effects::{Effects, Fidelity};
+use crate::error::{Error, buffer_len};
+use crate::mimo::MimoScheme;
+use crate::path::Path;
+
+/// What to do with a path whose beat frequency leaves the ADC band `[0, fs)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum OutOfBand {
+    /// Return [`Error::BeatFrequencyOutOfBand`] (the default: a scene that
+    /// violates Nyquist is a configuration error).
+    #[default]
+    Reject,
+    /// Leave the path out, as an ideal anti-aliasing filter would.
+    Skip,
+    /// Synthesize it anyway; it aliases as on an unfiltered ADC.
+    Alias,
+}
+
+/// Options of a synthesis call.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SynthesisOptions {
+    /// Which effects to model.
+    pub fidelity: Fidelity,
+    /// Policy for out-of-band paths.
+    pub out_of_band: OutOfBand,
+}
+
+impl Default for SynthesisOptions {
+    fn default() -> Self {
+        SynthesisOptions {
+            fidelity: Fidelity::Exact,
+            out_of_band: OutOfBand::Reject,
+        }
+    }
+}
+
+/// What a synthesis call did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SynthesisReport {
+    /// The effects modelled.
+    pub effects: Effects,
+    /// Bound on the phase error of the switched-off effects, rad (also the
+    /// relative error bound per path).
+    pub error_bound_rad: f64,
+    /// Paths left out by [`OutOfBand::Skip`].
+    pub skipped_paths: usize,
+}
+
+/// The exact or approximated beat phase, in turns, of one path through one
+/// Tx–Rx pair, for a chirp starting at `chirp_start_s` (after the frame's
+/// reference time) and a sample `fast_time_s` after ramp start.
+///
+/// `block_start_s` is the start of the chirp's TDM block, used instead of
+/// `chirp_start_s` when TDM slot timing is off (pass `chirp_start_s` for
+/// other schemes).
+#[allow(clippy::too_many_arguments)]
+pub fn beat_phase_turns(
+    config: &RadarConfig,
+    effects: Effects,
+    path: &Path,
+    tx: usize,
+    half_path_offset_m: f64,
+    chirp_start_s: f64,
+    block_start_s: f64,
+    fast_time_s: f64,
+) -> f64 {
+    let w = config.waveform();
+    let c = w.wave_speed_mps();
+    let mu = w.slope_hz_per_s();
+    let f = w.start_frequency_hz() + config.mimo().carrier_offset_hz(tx);
+    let t_chirp = if effects.tdm_slot_timing {
+        chirp_start_s
+    } else {
+        block_start_s
+    };
+    let v = path.range_rate_mps;
+    let delta = half_path_offset_m;
+    // Delay at the chirp start with the full geometry (carrier term).
+    let tau_carrier = 2.0 * (path.range_at_m(t_chirp) + delta) / c;
+    // Growth of the delay during the chirp.
+    let dtau = if effects.range_doppler_coupling {
+        2.0 * v * fast_time_s / c
+    } else {
+        0.0
+    };
+    // Delay seen by the beat-frequency and residual-video-phase terms.
+    let range_beat = if effects.range_migration {
+        path.range_at_m(t_chirp)
+    } else {
+        path.range_m
+    };
+    let delta_beat = if effects.aperture_delay { delta } else { 0.0 };
+    let tau_beat = 2.0 * (range_beat + delta_beat) / c + dtau;
+    let carrier = frac(f * tau_carrier) + frac(f * dtau);
+    let beat = frac(mu * fast_time_s * tau_beat);
+    let rvp = if effects.residual_video_phase {
+        frac(0.5 * mu * tau_beat * tau_beat)
+    } else {
+        0.0
+    };
+    carrier + beat - rvp
+}
+
+/// Fractional part `x − round(x)`, in `[-0.5, 0.5]`.
+fn frac(x: f64) -> f64 {
+    x - libm::round(x)
+}
+
+/// `exp(j2π·turns)` with exact reduction of the turns first.
+pub(crate) fn phasor(turns: f64) -> Complex<f64> {
+    let (s, c) = libm::sincos(core::f64::consts::TAU * frac(turns));
+    Complex::new(c, s)
+}
+
+/// Time at which Tx `tx`'s contribution to raw chirp `chirp` starts, and
+/// the start of its block, s.
+fn chirp_times(config: &RadarConfig, chirp: usize) -> (f64, f64) {
+    let m = config.array().num_tx();
+    let start = config.chirp_start_s(chirp);
+    let block = match config.mimo() {
+        MimoScheme::Tdm => config.chirp_start_s(chirp - chirp % m),
+        _ => start,
+    };
+    (start, block)
+}
+
+/// Extreme beat frequencies of a path over the frame, Hz, across all pairs.
+fn beat_band_hz(config: &RadarConfig, path: &Path) -> (f64, f64) {
+    let w = config.waveform();
+    let array = config.array();
+    let c = w.wave_speed_mps();
+    let mu = w.slope_hz_per_s();
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for e in array.virtual_elements() {
+        let delta = path.half_path_offset_m(array, e.tx, e.rx);
+        let f = w.start_frequency_hz() + config.mimo().carrier_offset_hz(e.tx);
+        for t_chirp in [0.0, config.last_chirp_start_s()] {
+            for t_fast in [w.adc_start_delay_s(), w.last_sample_time_s()] {
+                let tau = 2.0 * (path.range_at_m(t_chirp + t_fast) + delta) / c;
+                // dψ/dt̃ of the exact phase.
+                let gamma = 2.0 * path.range_rate_mps / c;
+                let fb = f * gamma + mu * (tau + t_fast * gamma) - mu * tau * gamma;
+                lo = lo.min(fb);
+                hi = hi.max(fb);
+            }
+        }
+    }
+    (lo, hi)
+}
+
+/// Checks every path against the out-of-band policy before any work is
+/// done, then calls `synth` for each path to synthesize. Returns the number
+/// of paths skipped.
+pub(crate) fn for_each_kept_path(
+    config: &RadarConfig,
+    paths: &[Path],
+    policy: OutOfBand,
+    mut synth: impl FnMut(&Path),
+) -> Result<usize, Error> {
+    let fs = config.waveform().sample_rate_hz();
+    let in_band = |p: &Path| {
+        let (lo, hi) = beat_band_hz(config, p);
+        (lo >= 0.0 && hi < fs, if lo < 0.0 { lo } else { hi })
+    };
+    for (i, p) in paths.iter().enumerate() {
+        p.validate()?;
+        let (inside, extreme) = in_band(p);
+        if !inside && policy == OutOfBand::Reject {
+            return Err(Error::BeatFrequencyOutOfBand {
+                path: i,
+                beat_frequency_hz: extreme,
+                sample_rate_hz: fs,
+            });
+        }
+    }
+    let mut skipped = 0;
+    for p in paths {
+        if policy == OutOfBand::Alias || in_band(p).0 {
+            synth(p);
+        } else {
+            skipped += 1;
+        }
+    }
+    Ok(skipped)
+}
+
+/// Synthesizes the raw cube `[chirp][raw channel][sample]` (see
+/// [`RadarConfig::raw_shape`]) of one frame, overwriting `out`. No noise.
+///
+/// # Errors
+/// [`Error::BufferSize`] when `out` does not match the raw shape; as
+/// [`Path::validate`] for an invalid path; [`Error::BeatFrequencyOutOfBand`]
+/// under [`OutOfBand::Reject`]; as [`Fidelity::resolve`].
+///
+/// # Examples
+/// ```
+/// use beatsim::{AntennaArray, Path, RadarConfig, Vec3, Waveform, WaveformSpec, Complex};
+/// use beatsim::frontend::{FrontEnd, FrontEndSpec};
+/// use beatsim::mimo::MimoScheme;
+/// use beatsim::reference::{synthesize_raw, SynthesisOptions};
+/// let w = Waveform::new(WaveformSpec::s2_table_2_1()).unwrap();
+/// let cfg = RadarConfig::new(w, AntennaArray::siso(), MimoScheme::Tdm,
+///     FrontEnd::new(FrontEndSpec::default()).unwrap()).unwrap();
+/// let path = Path::far_field(3.0, 0.0, Complex::new(1.0, 0.0), Vec3::X).unwrap();
+/// let mut cube = vec![Complex::new(0.0, 0.0); cfg.raw_shape().len()];
+/// synthesize_raw(&cfg, &[path], SynthesisOptions::default(), &mut cube).unwrap();
+/// assert!((cube[0].norm() - 1.0).abs() < 1e-12);
+/// ```
+pub fn synthesize_raw(
+    config: &RadarConfig,
+    paths: &[Path],
+    options: SynthesisOptions,
+    out: &mut [Complex<f64>],
+) -> Result<SynthesisReport, Error> {
+    let shape = config.raw_shape();
+    buffer_len("raw cube", shape.len(), out.len())?;
+    let (effects, error_bound_rad) = options.fidelity.resolve(config, paths)?;
+    out.fill(Complex::new(0.0, 0.0));
+    let skipped = for_each_kept_path(config, paths, options.out_of_band, |p| {
+        accumulate_path(config, effects, p, out);
+    })?;
+    Ok(SynthesisReport {
+        effects,
+        error_bound_rad,
+        skipped_paths: skipped,
+    })
+}
+
+/// Adds one path's contribution to the raw cube.
+fn accumulate_path(config: &RadarConfig, effects: Effects, path: &Path, out: &mut [Complex<f64>]) {
+    let shape = config.raw_shape();
+    let w = config.waveform();
+    let array = config.array();
+    let (num_tx, num_rx) = (array.num_tx(), array.num_rx());
+    let gain = config.front_end().rx_voltage_gain();
+    let amplitude = path.amplitude_v * gain;
+    let scheme = config.mimo();
+    for chirp in 0..shape.chirps {
+        let (start, block) = chirp_times(config, chirp);
+        for m in 0..num_tx {
+            let code = scheme.code(m, chirp, num_tx);
+            if code.re == 0.0 && code.im == 0.0 {
+                continue;
+            }
+            for n in 0..num_rx {
+                let channel = match scheme {
+                    MimoScheme::Fdm { .. } => m * num_rx + n,
+                    _ => n,
+                };
+                let delta = path.half_path_offset_m(array, m, n);
+                let base = shape.index(chirp, channel, 0);
+                for s in 0..shape.samples {
+                    let psi = beat_phase_turns(
+                        config,
+                        effects,
+                        path,
+                        m,
+                        delta,
+                        start,
+                        block,
+                        w.sample_time_s(s),
+                    );
+                    out[base + s] += amplitude * code * phasor(psi);
+                }
+            }
+        }
+    }
+}
+
+/// Synthesizes every Tx→Rx channel as if that transmitter radiated alone,
+/// at the times the decoded virtual chirps stand for, into the virtual
+/// cube layout `[virtual chirp][tx·N_rx + rx][sample]`: TDM slot times
+/// (block starts when slot timing is off), the block start for CDM, every
+/// chirp for FDM. Decoding the raw cube reproduces this exactly for TDM and
+/// FDM and to [`MimoScheme::cdm_crosstalk_bound`] for CDM.
+///
+/// # Errors
+/// As [`synthesize_raw`], with the virtual shape.
+pub fn synthesize_ideal_virtual(
+    config: &RadarConfig,
+    paths: &[Path],
+    options: SynthesisOptions,
+    out: &mut [Complex<f64>],
+) -> Result<SynthesisReport, Error> {
+    let shape = config.virtual_shape();
+    buffer_len("virtual cube", shape.len(), out.len())?;
+    let (effects, error_bound_rad) = options.fidelity.resolve(config, paths)?;
+    out.fill(Complex::new(0.0, 0.0));
+    let w = config.waveform();
+    let array = config.array();
+    let (num_tx, num_rx) = (array.num_tx(), array.num_rx());
+    let gain = config.front_end().rx_voltage_gain();
+    let step = config.mimo().virtual_interval_chirps(num_tx);
+    let skipped = for_each_kept_path(config, paths, options.out_of_band, |path| {
+        for lv in 0..shape.chirps {
+            for m in 0..num_tx {
+                let raw_chirp = match config.mimo() {
+                    MimoScheme::Tdm => lv * step + m,
+                    _ => lv * step,
+                };
+                let (start, block) = chirp_times(config, raw_chirp);
+                for n in 0..num_rx {
+                    let delta = path.half_path_offset_m(array, m, n);
+                    let base = shape.index(lv, m * num_rx + n, 0);
+                    for s in 0..shape.samples {
+                        let psi = beat_phase_turns(
+                            config,
+                            effects,
+                            path,
+                            m,
+                            delta,
+                            start,
+                            block,
+                            w.sample_time_s(s),
+                        );
+                        out[base + s] += path.amplitude_v * gain * phasor(psi);
+                    }
+                }
+            }
+        }
+    })?;
+    Ok(SynthesisReport {
+        effects,
+        error_bound_rad,
+        skipped_paths: skipped,
+    })
+}
