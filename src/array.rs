@@ -147,6 +147,21 @@ impl AntennaArray {
         Some(self.virtual_position_m(channel)? - (self.tx[0] + self.rx[0]))
     }
 
+    /// Far-field steering phase of virtual channel `channel` for a path
+    /// arriving from unit direction `direction`, turns: `−u·offset/λ`, with
+    /// `offset` the [virtual offset](Self::virtual_offset_m). The beat
+    /// signal of channel `c` carries `exp(j2π·phase)` relative to the
+    /// reference pair (dechirping keeps `+2π f τ`, and the path through the
+    /// element is shorter by `u·offset`).
+    pub fn steering_phase_turns(
+        &self,
+        direction: Vec3,
+        channel: usize,
+        wavelength_m: f64,
+    ) -> Option<f64> {
+        Some(-direction.dot(self.virtual_offset_m(channel)?) / wavelength_m)
+    }
+
     /// Iterator over every virtual element.
     pub fn virtual_elements(&self) -> impl Iterator<Item = VirtualElement> + '_ {
         (0..self.virtual_channels()).map(move |channel| {
