@@ -42,13 +42,17 @@ extern crate alloc;
 extern crate std;
 
 pub mod array;
+pub mod budget;
 pub mod constants;
+pub mod design;
 pub mod error;
 pub mod geometry;
 pub mod path;
 pub mod waveform;
 
 pub use array::{AntennaArray, VirtualElement};
+pub use budget::{BudgetTarget, LinkBudget, LinkBudgetRow, LinkBudgetTable};
+pub use design::{Choice, Design, DesignBounds, Requirements};
 pub use error::Error;
 pub use geometry::{Orientation, Vec3};
 pub use path::{Path, PathGeometry};
