@@ -42,8 +42,10 @@ extern crate alloc;
 extern crate std;
 
 pub mod array;
+pub mod budget;
 pub mod config;
 pub mod constants;
+pub mod design;
 pub mod effects;
 pub mod error;
 pub mod frontend;
@@ -55,7 +57,9 @@ pub mod reference;
 pub mod waveform;
 
 pub use array::{AntennaArray, VirtualElement};
+pub use budget::{BudgetTarget, LinkBudget, LinkBudgetRow, LinkBudgetTable};
 pub use config::RadarConfig;
+pub use design::{Choice, Design, DesignBounds, Requirements};
 pub use effects::{EffectBounds, Effects, Fidelity};
 pub use error::Error;
 pub use frontend::{FrontEnd, FrontEndSpec};
