@@ -268,3 +268,97 @@ fn synthesis_rejects_bad_buffers_and_paths() {
     synthesize_raw(&cfg, &[], SynthesisOptions::default(), &mut out).unwrap();
     assert!(out.iter().all(|x| *x == Complex::new(0.0, 0.0)));
 }
+
+/// Without compensation, TDM's slot timing leaves the Doppler phase
+/// 2π·(2v/λ)·m·Tp between Tx slots in the decoded data, as on a real radar.
+#[test]
+fn tdm_slot_doppler_phase_is_in_the_data_until_compensated() {
+    let cfg = small_radar(16, 8, 2, 1, MimoScheme::Tdm);
+    let w = cfg.waveform();
+    let v = 7.5;
+    let path = Path::far_field(12.0, v, Complex::new(1.0, 0.0), Vec3::X).unwrap();
+    // Boresight: no steering phase; migration and aperture delay off so that
+    // the slot phase is the only difference between the two channels.
+    let fid = Fidelity::Custom(Effects {
+        range_migration: false,
+        aperture_delay: false,
+        ..Effects::ALL
+    });
+    let cube = raw(&cfg, &[path], fid);
+    let vs = cfg.virtual_shape();
+    let mut virt = vec![Complex::new(0.0, 0.0); vs.len()];
+    let decode_with = |comp, out: &mut Vec<Complex<f64>>| {
+        decode(
+            cfg.mimo(),
+            2,
+            1,
+            w.chirps_per_frame(),
+            w.samples_per_chirp(),
+            &cube,
+            out,
+            comp,
+            w.wavelength_m(),
+            w.chirp_interval_s(),
+        )
+        .unwrap();
+    };
+    decode_with(TdmCompensation::None, &mut virt);
+    let slot_phase = std::f64::consts::TAU * 2.0 * v / w.wavelength_m() * w.chirp_interval_s();
+    let measured = (virt[vs.index(3, 1, 5)] / virt[vs.index(3, 0, 5)]).arg();
+    assert!(
+        (measured - (slot_phase + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+            + std::f64::consts::PI)
+            .abs()
+            < 1e-9
+    );
+    decode_with(TdmCompensation::RangeRate { range_rate_mps: v }, &mut virt);
+    let residual = (virt[vs.index(3, 1, 5)] / virt[vs.index(3, 0, 5)]).arg();
+    assert!(residual.abs() < 1e-9, "{residual}");
+}
+
+/// FDM: each transmitter's Doppler follows its own carrier (S1 eq 38), so
+/// the per-chirp phase advance of Tx m is (f₀ + mΔf)/f₀ times Tx 0's.
+#[test]
+fn fdm_doppler_scales_with_each_transmitters_carrier() {
+    let step = 4e9;
+    let cfg = small_radar(
+        16,
+        8,
+        2,
+        1,
+        MimoScheme::Fdm {
+            carrier_step_hz: step,
+        },
+    );
+    let w = cfg.waveform();
+    let path = Path::far_field(12.0, 3.0, Complex::new(1.0, 0.0), Vec3::X).unwrap();
+    let fid = Fidelity::Custom(Effects {
+        range_migration: false,
+        ..Effects::ALL
+    });
+    let cube = raw(&cfg, &[path], fid);
+    let rs = cfg.raw_shape();
+    let advance = |tx: usize| (cube[rs.index(1, tx, 0)] / cube[rs.index(0, tx, 0)]).arg();
+    let f0 = w.start_frequency_hz();
+    // Per-chirp advance 2π(2v/c)·Tp·f_m (range migration, which would add
+    // the beat term's μ·t̃ to both carriers, is off).
+    let f_at = |tx: usize| f0 + tx as f64 * step;
+    let expect = |tx: usize| {
+        let x = std::f64::consts::TAU * 2.0 * 3.0 / w.wave_speed_mps()
+            * w.chirp_interval_s()
+            * f_at(tx);
+        (x + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+    };
+    assert!(
+        (advance(0) - expect(0)).abs() < 1e-9,
+        "{} {}",
+        advance(0),
+        expect(0)
+    );
+    assert!(
+        (advance(1) - expect(1)).abs() < 1e-9,
+        "{} {}",
+        advance(1),
+        expect(1)
+    );
+}
