@@ -134,7 +134,7 @@ pub(crate) fn phasor(turns: f64) -> Complex<f64> {
 
 /// Time at which Tx `tx`'s contribution to raw chirp `chirp` starts, and
 /// the start of its block, s.
-fn chirp_times(config: &RadarConfig, chirp: usize) -> (f64, f64) {
+pub(crate) fn chirp_times(config: &RadarConfig, chirp: usize) -> (f64, f64) {
     let m = config.array().num_tx();
     let start = config.chirp_start_s(chirp);
     let block = match config.mimo() {
@@ -168,34 +168,53 @@ fn beat_band_hz(config: &RadarConfig, path: &Path) -> (f64, f64) {
     (lo, hi)
 }
 
-/// Checks every path against the out-of-band policy before any work is
-/// done, then calls `synth` for each path to synthesize. Returns the number
-/// of paths skipped.
-pub(crate) fn for_each_kept_path(
+/// True when the path's beat frequency stays inside the ADC band `[0, fs)`
+/// over the whole frame; otherwise also the extreme frequency, Hz.
+fn in_band(config: &RadarConfig, path: &Path) -> (bool, f64) {
+    let fs = config.waveform().sample_rate_hz();
+    let (lo, hi) = beat_band_hz(config, path);
+    (lo >= 0.0 && hi < fs, if lo < 0.0 { lo } else { hi })
+}
+
+/// Validates every path and applies [`OutOfBand::Reject`] before any work
+/// is done.
+///
+/// # Errors
+/// As [`Path::validate`]; [`Error::BeatFrequencyOutOfBand`] under
+/// [`OutOfBand::Reject`].
+pub(crate) fn screen_paths(config: &RadarConfig, paths: &[Path], policy: OutOfBand) -> Result<(), Error> {
+    for (i, p) in paths.iter().enumerate() {
+        p.validate()?;
+        let (inside, extreme) = in_band(config, p);
+        if !inside && policy == OutOfBand::Reject {
+            return Err(Error::BeatFrequencyOutOfBand {
+                path: i,
+                beat_frequency_hz: extreme,
+                sample_rate_hz: config.waveform().sample_rate_hz(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// True when a path that passed [`screen_paths`] is to be synthesized under
+/// `policy` (only [`OutOfBand::Skip`] drops any).
+pub(crate) fn is_kept(config: &RadarConfig, path: &Path, policy: OutOfBand) -> bool {
+    policy != OutOfBand::Skip || in_band(config, path).0
+}
+
+/// Screens the paths, then calls `synth` for each path to synthesize.
+/// Returns the number of paths skipped.
+fn for_each_kept_path(
     config: &RadarConfig,
     paths: &[Path],
     policy: OutOfBand,
     mut synth: impl FnMut(&Path),
 ) -> Result<usize, Error> {
-    let fs = config.waveform().sample_rate_hz();
-    let in_band = |p: &Path| {
-        let (lo, hi) = beat_band_hz(config, p);
-        (lo >= 0.0 && hi < fs, if lo < 0.0 { lo } else { hi })
-    };
-    for (i, p) in paths.iter().enumerate() {
-        p.validate()?;
-        let (inside, extreme) = in_band(p);
-        if !inside && policy == OutOfBand::Reject {
-            return Err(Error::BeatFrequencyOutOfBand {
-                path: i,
-                beat_frequency_hz: extreme,
-                sample_rate_hz: fs,
-            });
-        }
-    }
+    screen_paths(config, paths, policy)?;
     let mut skipped = 0;
     for p in paths {
-        if policy == OutOfBand::Alias || in_band(p).0 {
+        if is_kept(config, p, policy) {
             synth(p);
         } else {
             skipped += 1;
