@@ -46,12 +46,16 @@ pub mod constants;
 pub mod error;
 pub mod geometry;
 pub mod path;
+pub mod pattern;
+pub mod rcs;
 pub mod waveform;
 
 pub use array::{AntennaArray, VirtualElement};
 pub use error::Error;
 pub use geometry::{Orientation, Vec3};
 pub use path::{Path, PathGeometry};
+pub use pattern::{FieldOfView, GainPattern, Isotropic, Patch, TabulatedPattern};
+pub use rcs::RcsModel;
 pub use waveform::{Sweep, VelocityFigures, Waveform, WaveformSpec};
 
 /// Re-export of the complex number type used throughout the API.
