@@ -113,17 +113,22 @@ pub enum RcsModel {
     ///
     /// and `σ = 0` when the radar is outside the positive octant (any
     /// cosine negative). The peak `4π a⁴/(3λ²)` is on the boresight
-    /// `(1, 1, 1)/√3`, 35.26° from each face.
+    /// `(1, 1, 1)/√3` (body azimuth 45°, elevation 35.26°), which makes
+    /// `atan(1/√2) = 35.26°` with each face.
     Trihedral {
         /// Length of each of the three orthogonal edges, m.
         edge_m: f64,
     },
-    /// An octahedral reflector: three mutually orthogonal square plates
-    /// through the origin (along the body axes), forming eight trihedral
-    /// corners. Each octant behaves as a [`Trihedral`](Self::Trihedral)
-    /// with the same edge: `σ(u) = σ_trihedral(|u_x|, |u_y|, |u_z|)`.
+    /// An octahedral reflector: three mutually orthogonal square plates in
+    /// the body coordinate planes, each with its diagonals along the axes
+    /// (corners at ±a on each axis, so the outline is a regular
+    /// octahedron). Every octant is then a triangular trihedral of edge `a`,
+    /// and the radar sees the one whose open side faces it:
+    /// `σ(u) = σ_trihedral(|u_x|, |u_y|, |u_z|)`. Like S2's use of eq 3.7
+    /// for this reflector, this ignores shadowing and coupling between
+    /// neighbouring octants.
     Octahedral {
-        /// Edge length of each trihedral corner (half the plate width), m.
+        /// Edge length of each trihedral corner (half a plate's diagonal), m.
         edge_m: f64,
     },
     /// A perfectly conducting ellipsoid with semi-axes `a`, `b`, `c` along

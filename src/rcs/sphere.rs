@@ -202,12 +202,13 @@ pub(crate) fn mie_sum(x: f64, n_max: usize, n_start: usize) -> (f64, f64) {
                 return (x, 0.0);
             };
             let scale = |v: f64| libm::scalbn(v, -RESCALE_EXP * (rescales - cp.rescales)) * norm;
-            let (mut a, mut b) = (scale(cp.j_above), scale(cp.j_top));
+            // j_{m+1}, j_m, starting at m = top = (k+1)·BLOCK.
+            let (mut j_up, mut j_m) = (scale(cp.j_above), scale(cp.j_top));
             let top = (k + 1) * BLOCK;
             for m in (k * BLOCK + 1..=top).rev() {
-                let below = (2 * m + 1) as f64 / x * b - a;
-                a = b;
-                b = below;
+                let below = (2 * m + 1) as f64 / x * j_m - j_up;
+                j_up = j_m;
+                j_m = below;
                 if let Some(slot) = buf.get_mut(m - 1 - k * BLOCK) {
                     *slot = below;
                 }
@@ -217,7 +218,8 @@ pub(crate) fn mie_sum(x: f64, n_max: usize, n_start: usize) -> (f64, f64) {
         let nf = n as f64;
         let (a_re, a_im) = ratio(j, y);
         let (b_re, b_im) = ratio(x * j_prev - nf * j, x * y_prev - nf * y);
-        let w = if n % 2 == 0 { 1.0 } else { -1.0 } * (2.0 * nf + 1.0);
+        let sign = if n % 2 == 0 { 1.0 } else { -1.0 };
+        let w = sign * (2.0 * nf + 1.0);
         sum_re += w * (a_re - b_re);
         sum_im += w * (a_im - b_im);
         let y_next = (2.0 * nf + 1.0) / x * y - y_prev;
@@ -334,8 +336,8 @@ mod tests {
         // arithmetic (mpmath Bessel functions of half-integer order, series
         // run to x + 14x^{1/3} + 20). f64 round-off grows with the number
         // and size (~2n) of the alternating terms: ~1e-15 at ka ≤ 20,
-        // ~1e-13 at ka = 500, a few 1e-12 at ka = 1000.
-        const REFERENCE: [(f64, f64, f64); 13] = [
+        // observed ≤ 2e-13 up to ka = 2000.
+        const REFERENCE: [(f64, f64, f64); 14] = [
             (0.001, 8.9999983333337504847e-12, 1e-13),
             (0.01, 8.9998333374958510673e-8, 1e-13),
             (0.1, 8.9833659715227067272e-4, 1e-13),
@@ -350,6 +352,7 @@ mod tests {
             (100.0, 0.99902541524328478239, 1e-13),
             (500.0, 0.99999990215256420928, 1e-12),
             (1000.0, 1.0000002659209592448, 1e-12),
+            (2000.0, 1.000000062534174759, 1e-12),
         ];
         for &(x, reference, tol) in &REFERENCE {
             let e = backscatter_efficiency(x);
