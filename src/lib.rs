@@ -53,7 +53,10 @@ pub mod geometry;
 pub mod mimo;
 pub mod noise;
 pub mod path;
+pub mod pattern;
+pub mod rcs;
 pub mod reference;
+pub mod target;
 pub mod waveform;
 
 pub use array::{AntennaArray, VirtualElement};
@@ -66,7 +69,10 @@ pub use frontend::{FrontEnd, FrontEndSpec};
 pub use geometry::{Orientation, Vec3};
 pub use mimo::{CubeShape, MimoScheme, TdmCompensation};
 pub use path::{Path, PathGeometry};
+pub use pattern::{FieldOfView, GainPattern, Isotropic, Patch, TabulatedPattern};
+pub use rcs::RcsModel;
 pub use reference::{OutOfBand, SynthesisOptions, SynthesisReport};
+pub use target::{NearField, Platform, PointTarget};
 pub use waveform::{Sweep, VelocityFigures, Waveform, WaveformSpec};
 
 /// Re-export of the complex number type used throughout the API.

@@ -182,7 +182,11 @@ fn in_band(config: &RadarConfig, path: &Path) -> (bool, f64) {
 /// # Errors
 /// As [`Path::validate`]; [`Error::BeatFrequencyOutOfBand`] under
 /// [`OutOfBand::Reject`].
-pub(crate) fn screen_paths(config: &RadarConfig, paths: &[Path], policy: OutOfBand) -> Result<(), Error> {
+pub(crate) fn screen_paths(
+    config: &RadarConfig,
+    paths: &[Path],
+    policy: OutOfBand,
+) -> Result<(), Error> {
     for (i, p) in paths.iter().enumerate() {
         p.validate()?;
         let (inside, extreme) = in_band(config, p);

@@ -74,7 +74,9 @@ pub enum NearField {
 
 impl Default for NearField {
     fn default() -> Self {
-        NearField::Auto { tolerance_rad: 1e-6 }
+        NearField::Auto {
+            tolerance_rad: 1e-6,
+        }
     }
 }
 
@@ -113,7 +115,9 @@ impl PointTarget {
         self.position_m.check_finite("target.position_m")?;
         self.velocity_mps.check_finite("target.velocity_mps")?;
         platform.position_m.check_finite("platform.position_m")?;
-        platform.velocity_mps.check_finite("platform.velocity_mps")?;
+        platform
+            .velocity_mps
+            .check_finite("platform.velocity_mps")?;
         finite("target.scattering_phase_rad", self.scattering_phase_rad)?;
         let o = &platform.orientation;
         let d = o.to_body(self.position_m - platform.position_m);
@@ -138,7 +142,9 @@ impl PointTarget {
         let incidence = self.orientation.to_body(incidence_scene);
         let sigma = self.rcs.try_rcs_m2(incidence, wavelength_m)?;
         let four_pi = 4.0 * core::f64::consts::PI;
-        let power_w = config.front_end().tx_power_w() * tx_pattern.gain(u_tx) * rx_pattern.gain(u_rx)
+        let power_w = config.front_end().tx_power_w()
+            * tx_pattern.gain(u_tx)
+            * rx_pattern.gain(u_rx)
             * wavelength_m
             * wavelength_m
             * sigma
@@ -167,7 +173,8 @@ impl PointTarget {
                 let tol = crate::error::positive("near_field tolerance_rad", tolerance_rad)?;
                 let k = 4.0 * core::f64::consts::PI / wavelength_m;
                 array.virtual_elements().any(|e| {
-                    let diff = near.half_path_offset_m(array, e.tx, e.rx) - far.half_path_offset_m(array, e.tx, e.rx);
+                    let diff = near.half_path_offset_m(array, e.tx, e.rx)
+                        - far.half_path_offset_m(array, e.tx, e.rx);
                     k * libm::fabs(diff) > tol
                 })
             }
@@ -192,7 +199,13 @@ mod tests {
 
     fn cfg(array: AntennaArray) -> RadarConfig {
         let w = Waveform::new(WaveformSpec::s2_table_2_1()).unwrap();
-        RadarConfig::new(w, array, MimoScheme::Tdm, FrontEnd::new(FrontEndSpec::default()).unwrap()).unwrap()
+        RadarConfig::new(
+            w,
+            array,
+            MimoScheme::Tdm,
+            FrontEnd::new(FrontEndSpec::default()).unwrap(),
+        )
+        .unwrap()
     }
 
     fn target(at: Vec3, rcs: RcsModel) -> PointTarget {
@@ -217,20 +230,37 @@ mod tests {
         };
         let refl = Vec3::new(9.3, -9.3, 3.5);
         let t = target(refl, RcsModel::constant(1.0).unwrap());
-        let p = t.path(&robot, &c, &Isotropic, &Isotropic, NearField::Never).unwrap();
+        let p = t
+            .path(&robot, &c, &Isotropic, &Isotropic, NearField::Never)
+            .unwrap();
         let a = (refl - robot.position_m).normalized().unwrap();
         assert!((p.range_m - 10.0985).abs() < 1e-4); // S2 Table 2.2: 10.10 m
         assert!((p.range_rate_mps - -robot.velocity_mps.dot(a)).abs() < 1e-12);
-        assert!(p.range_rate_mps > 0.0, "the robot drives away from this reflector");
+        assert!(
+            p.range_rate_mps > 0.0,
+            "the robot drives away from this reflector"
+        );
     }
 
     #[test]
     fn amplitude_follows_the_radar_equation() {
         let c = cfg(AntennaArray::siso());
-        let t = target(Vec3::new(10.0, 0.0, 0.0), RcsModel::constant(268.0).unwrap());
-        let p = t.path(&Platform::default(), &c, &Isotropic, &Isotropic, NearField::Never).unwrap();
+        let t = target(
+            Vec3::new(10.0, 0.0, 0.0),
+            RcsModel::constant(268.0).unwrap(),
+        );
+        let p = t
+            .path(
+                &Platform::default(),
+                &c,
+                &Isotropic,
+                &Isotropic,
+                NearField::Never,
+            )
+            .unwrap();
         let lambda = c.waveform().wave_speed_mps() / c.waveform().centre_frequency_hz();
-        let pr = 5e-3 * lambda * lambda * 268.0 / (libm::pow(4.0 * core::f64::consts::PI, 3.0) * 1e4);
+        let pr =
+            5e-3 * lambda * lambda * 268.0 / (libm::pow(4.0 * core::f64::consts::PI, 3.0) * 1e4);
         assert!((p.amplitude_v.norm() / libm::sqrt(pr * 50.0) - 1.0).abs() < 1e-12);
     }
 
@@ -240,11 +270,23 @@ mod tests {
         let c = cfg(AntennaArray::ula(2, 4, w.wavelength_m()).unwrap());
         let rcs = RcsModel::constant(1.0).unwrap();
         let close = target(Vec3::new(0.2, 0.05, 0.0), rcs)
-            .path(&Platform::default(), &c, &Isotropic, &Isotropic, NearField::default())
+            .path(
+                &Platform::default(),
+                &c,
+                &Isotropic,
+                &Isotropic,
+                NearField::default(),
+            )
             .unwrap();
         assert!(matches!(close.geometry, PathGeometry::NearField { .. }));
         let far = target(Vec3::new(1e5, 0.0, 0.0), rcs)
-            .path(&Platform::default(), &c, &Isotropic, &Isotropic, NearField::default())
+            .path(
+                &Platform::default(),
+                &c,
+                &Isotropic,
+                &Isotropic,
+                NearField::default(),
+            )
             .unwrap();
         assert!(!matches!(far.geometry, PathGeometry::NearField { .. }));
     }
@@ -254,11 +296,23 @@ mod tests {
         let c = cfg(AntennaArray::siso());
         let rcs = RcsModel::constant(1.0).unwrap();
         assert!(matches!(
-            target(Vec3::ZERO, rcs).path(&Platform::default(), &c, &Isotropic, &Isotropic, NearField::Never),
+            target(Vec3::ZERO, rcs).path(
+                &Platform::default(),
+                &c,
+                &Isotropic,
+                &Isotropic,
+                NearField::Never
+            ),
             Err(Error::Inconsistent { .. })
         ));
         assert!(matches!(
-            target(Vec3::new(f64::NAN, 0.0, 0.0), rcs).path(&Platform::default(), &c, &Isotropic, &Isotropic, NearField::Never),
+            target(Vec3::new(f64::NAN, 0.0, 0.0), rcs).path(
+                &Platform::default(),
+                &c,
+                &Isotropic,
+                &Isotropic,
+                NearField::Never
+            ),
             Err(Error::NotFinite { .. })
         ));
     }
