@@ -15,23 +15,10 @@ use std::process::ExitCode;
 
 use beatsim::noise::add_thermal_noise;
 use beatsim::pattern::Isotropic;
-use beatsim::rcs::RcsModel;
 use beatsim::reference::{SynthesisOptions, synthesize_raw};
-use beatsim::target::{NearField, Platform, PointTarget};
-use beatsim::{
-    AntennaArray, Complex, Error, Fidelity, FrontEnd, FrontEndSpec, MimoScheme, Orientation,
-    OutOfBand, RadarConfig, Vec3, Waveform, WaveformSpec,
-};
-
-/// Reflector centres (S2 Table 2.2 text) and the signs of the scene x and y
-/// axes that point from each one's room corner into the room.
-const REFLECTORS: [([f64; 3], [f64; 2]); 5] = [
-    ([9.3, -9.3, 3.5], [-1.0, 1.0]),
-    ([0.7, 9.3, 3.5], [1.0, -1.0]),
-    ([-9.3, -0.7, 3.5], [1.0, -1.0]),
-    ([9.3, 9.3, 3.5], [-1.0, -1.0]),
-    ([-9.3, -9.3, 3.5], [1.0, 1.0]),
-];
+use beatsim::scenes::S2Localization;
+use beatsim::target::NearField;
+use beatsim::{Complex, Error, Fidelity, OutOfBand};
 
 fn main() -> ExitCode {
     match run() {
@@ -43,48 +30,18 @@ fn main() -> ExitCode {
     }
 }
 
-/// The trihedral's edges run from the room corner along the two walls and
-/// down from the ceiling, so its open side faces into the room.
-fn corner_orientation(into_room: [f64; 2]) -> Result<Orientation, Error> {
-    let e1 = Vec3::new(into_room[0], 0.0, 0.0);
-    let e2 = Vec3::new(0.0, into_room[1], 0.0);
-    // Right-handed with the third edge pointing down (−z); the trihedral's
-    // RCS is symmetric in its three edges, so the order of e1, e2 is free.
-    if e1.cross(e2).z < 0.0 {
-        Orientation::from_axes(e1, e2)
-    } else {
-        Orientation::from_axes(e2, e1)
-    }
-}
-
 fn run() -> Result<(), Error> {
-    let waveform = Waveform::new(WaveformSpec::s2_table_2_1())?;
-    let front_end = FrontEnd::new(FrontEndSpec::default())?;
-    let config = RadarConfig::new(waveform, AntennaArray::siso(), MimoScheme::Tdm, front_end)?;
-    let robot = Platform {
-        position_m: Vec3::new(3.0, -2.0, 0.5),
-        velocity_mps: Vec3::new(1.0, 2.0, 0.0),
-        orientation: Orientation::IDENTITY,
-    };
+    let scene = S2Localization::new()?;
+    let config = &scene.config;
     let mut paths = Vec::new();
-    let mut truth = Vec::new();
-    for (centre, into_room) in REFLECTORS {
-        let target = PointTarget {
-            position_m: Vec3::from_array(centre),
-            velocity_mps: Vec3::ZERO,
-            orientation: corner_orientation(into_room)?,
-            rcs: RcsModel::trihedral(0.2)?,
-            scattering_phase_rad: 0.0,
-        };
-        let path = target.path(
-            &robot,
-            &config,
+    for target in &scene.reflectors {
+        paths.push(target.path(
+            &scene.platform,
+            config,
             &Isotropic,
             &Isotropic,
             NearField::default(),
-        )?;
-        truth.push((centre, path));
-        paths.push(path);
+        )?);
     }
 
     let shape = config.raw_shape();
@@ -93,12 +50,12 @@ fn run() -> Result<(), Error> {
         fidelity: Fidelity::Auto { tolerance: 1e-6 },
         out_of_band: OutOfBand::Reject,
     };
-    let report = synthesize_raw(&config, &paths, options, &mut cube)?;
-    add_thermal_noise(&config, 1, 0, &mut cube)?;
+    let report = synthesize_raw(config, &paths, options, &mut cube)?;
+    add_thermal_noise(config, 1, 0, &mut cube)?;
 
     let (ns, nc) = (shape.samples, shape.chirps);
     let rdm = range_doppler_power(&cube, ns, nc);
-    let peaks = strongest_local_maxima(&rdm, ns, nc, truth.len());
+    let peaks = strongest_local_maxima(&rdm, ns, nc, paths.len());
 
     let w = config.waveform();
     let dr = w.range_resolution_m();
@@ -128,7 +85,8 @@ fn run() -> Result<(), Error> {
         "snr_db"
     );
     let noise_floor = median(&rdm);
-    for (centre, path) in &truth {
+    for (target, path) in scene.reflectors.iter().zip(&paths) {
+        let centre = target.position_m.to_array();
         let expect_range_bin = path.range_m / dr;
         let expect_doppler_bin = vel.alias_mps(path.range_rate_mps) / dv;
         let Some((rb, db)) = nearest_peak(&peaks, expect_range_bin, expect_doppler_bin, nc) else {

@@ -56,6 +56,7 @@ pub mod path;
 pub mod pattern;
 pub mod rcs;
 pub mod reference;
+pub mod scenes;
 pub mod target;
 pub mod waveform;
 
