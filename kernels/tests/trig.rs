@@ -1,0 +1,203 @@
+//! `sincos_turns`: accuracy against `f64`, special values, and the SIMD
+//! backend against the scalar one (bit for bit).
+
+mod common;
+
+use beatsim_kernels::backends::{portable, scalar};
+use beatsim_kernels::{KernelError, sincos_turns, sincos_turns_slice};
+use common::{SINCOS_BOUND, SplitMix64, centred};
+
+/// Arguments: an even grid, random values, every f32 near each octant
+/// boundary in [−1/2, 1/2], and tiny values.
+fn dense_points() -> Vec<f32> {
+    let mut pts = Vec::new();
+    let n = 1 << 22;
+    for i in 0..=n {
+        pts.push(-0.5 + i as f32 / n as f32);
+    }
+    let mut rng = SplitMix64(0x5eed_0001);
+    for _ in 0..(1 << 21) {
+        pts.push(rng.range(-0.5, 0.5) as f32);
+    }
+    for b in [0.125_f32, 0.25, 0.375, 0.5] {
+        for sign in [1.0_f32, -1.0] {
+            let centre = (sign * b).to_bits() as i64;
+            for d in -4096..=4096_i64 {
+                let x = f32::from_bits((centre + d) as u32);
+                if x.abs() <= 0.5 {
+                    pts.push(x);
+                }
+            }
+        }
+    }
+    for e in [1e-38_f32, 1e-30, 1e-10, 1e-7, 1e-5] {
+        pts.push(e);
+        pts.push(-e);
+    }
+    pts
+}
+
+/// Max |error| of (sin, cos) against f64 over `pts`, computed by the scalar
+/// function, after checking both slice paths agree with it bit for bit.
+fn max_errors(pts: &[f32]) -> (f64, f64) {
+    let mut s_simd = vec![0.0_f32; pts.len()];
+    let mut c_simd = vec![0.0_f32; pts.len()];
+    portable::sincos_turns_slice(pts, &mut s_simd, &mut c_simd);
+    let mut s_pub = vec![0.0_f32; pts.len()];
+    let mut c_pub = vec![0.0_f32; pts.len()];
+    sincos_turns_slice(pts, &mut s_pub, &mut c_pub).unwrap();
+    let (mut es, mut ec) = (0.0_f64, 0.0_f64);
+    for (i, &x) in pts.iter().enumerate() {
+        let (s, c) = scalar::sincos_turns(x);
+        assert_eq!(s.to_bits(), s_simd[i].to_bits(), "sin simd x={x:e}");
+        assert_eq!(c.to_bits(), c_simd[i].to_bits(), "cos simd x={x:e}");
+        assert_eq!(s.to_bits(), s_pub[i].to_bits(), "sin public x={x:e}");
+        assert_eq!(c.to_bits(), c_pub[i].to_bits(), "cos public x={x:e}");
+        let a = core::f64::consts::TAU * centred(x as f64);
+        es = es.max((s as f64 - a.sin()).abs());
+        ec = ec.max((c as f64 - a.cos()).abs());
+    }
+    (es, ec)
+}
+
+#[test]
+fn sincos_error_dense() {
+    let pts = dense_points();
+    let (es, ec) = max_errors(&pts);
+    println!(
+        "sincos_turns over {} points: max |err| sin {es:.3e}, cos {ec:.3e}",
+        pts.len()
+    );
+    assert!(es <= SINCOS_BOUND, "sin error {es:e}");
+    assert!(ec <= SINCOS_BOUND, "cos error {ec:e}");
+}
+
+#[test]
+fn sincos_error_outside_half_turn() {
+    // The reduction is exact, so the bound holds as a function of the f32
+    // value for any finite argument.
+    let mut rng = SplitMix64(0x5eed_0002);
+    let mut pts = Vec::new();
+    for scale in [1.0, 10.0, 1.0e3, 1.0e5, 4.0e6, 1.0e7] {
+        for _ in 0..50_000 {
+            pts.push(rng.range(-scale, scale) as f32);
+        }
+    }
+    let (es, ec) = max_errors(&pts);
+    assert!(es <= SINCOS_BOUND && ec <= SINCOS_BOUND, "{es:e} {ec:e}");
+}
+
+#[test]
+fn exact_values_at_quarter_turns_and_integers() {
+    assert_eq!(sincos_turns(0.0), (0.0, 1.0));
+    assert_eq!(sincos_turns(-0.0).0.to_bits(), (-0.0_f32).to_bits());
+    assert_eq!(sincos_turns(3.0), (0.0, 1.0));
+    assert_eq!(sincos_turns(-7.0), (0.0, 1.0));
+    for (x, want_s, want_c) in [
+        (0.25_f32, 1.0_f32, 0.0_f32),
+        (-0.25, -1.0, 0.0),
+        (0.5, 0.0, -1.0),
+        (-0.5, 0.0, -1.0),
+        (2.75, -1.0, 0.0),
+        (4_194_304.5, 0.0, -1.0), // 2^22 + 1/2: ulp is 1/2 there
+    ] {
+        let (s, c) = sincos_turns(x);
+        assert_eq!((s, c), (want_s, want_c), "x = {x}"); // ±0 compare equal
+    }
+    // Every |x| >= 2^23 is an integer.
+    for x in [
+        8_388_608.0_f32,
+        8_388_609.0,
+        -1.0e20,
+        1.0e30,
+        f32::MAX,
+        f32::MIN,
+    ] {
+        assert_eq!(sincos_turns(x), (0.0, 1.0), "x = {x:e}");
+    }
+}
+
+#[test]
+fn nan_and_infinity_give_nan() {
+    let inputs = [f32::NAN, -f32::NAN, f32::INFINITY, f32::NEG_INFINITY];
+    for x in inputs {
+        let (s, c) = sincos_turns(x);
+        assert!(s.is_nan() && c.is_nan(), "x = {x}");
+    }
+    let (mut s, mut c) = ([0.0_f32; 9], [0.0_f32; 9]);
+    let mut xs = [0.1_f32; 9];
+    xs[..4].copy_from_slice(&inputs);
+    portable::sincos_turns_slice(&xs, &mut s, &mut c);
+    for i in 0..9 {
+        assert_eq!(s[i].is_nan() && c[i].is_nan(), i < 4, "lane {i}");
+    }
+}
+
+#[test]
+fn odd_sine_and_even_cosine_bit_for_bit() {
+    let mut rng = SplitMix64(0x5eed_0003);
+    for _ in 0..100_000 {
+        let x = rng.range(-3.0, 3.0) as f32;
+        let (s, c) = sincos_turns(x);
+        let (sn, cn) = sincos_turns(-x);
+        assert_eq!((-s).to_bits(), sn.to_bits(), "x = {x:e}");
+        assert_eq!(c.to_bits(), cn.to_bits(), "x = {x:e}");
+    }
+}
+
+#[test]
+fn slice_tails_match_scalar_for_every_length() {
+    let mut rng = SplitMix64(0x5eed_0004);
+    for len in 0..=35 {
+        let x: Vec<f32> = (0..len).map(|_| rng.range(-2.0, 2.0) as f32).collect();
+        let mut s = vec![f32::NAN; len];
+        let mut c = vec![f32::NAN; len];
+        sincos_turns_slice(&x, &mut s, &mut c).unwrap();
+        for i in 0..len {
+            let (ws, wc) = scalar::sincos_turns(x[i]);
+            assert_eq!(
+                (s[i].to_bits(), c[i].to_bits()),
+                (ws.to_bits(), wc.to_bits())
+            );
+        }
+    }
+}
+
+#[test]
+fn slice_length_mismatch_is_an_error_and_writes_nothing() {
+    let x = [0.1_f32; 5];
+    let mut s = [7.0_f32; 4];
+    let mut c = [7.0_f32; 5];
+    assert_eq!(
+        sincos_turns_slice(&x, &mut s, &mut c),
+        Err(KernelError::LengthMismatch {
+            expected: 5,
+            actual: 4
+        })
+    );
+    let mut s5 = [7.0_f32; 5];
+    let mut c6 = [7.0_f32; 6];
+    assert_eq!(
+        sincos_turns_slice(&x, &mut s5, &mut c6),
+        Err(KernelError::LengthMismatch {
+            expected: 5,
+            actual: 6
+        })
+    );
+    assert!(s.iter().chain(&c).chain(&s5).chain(&c6).all(|&v| v == 7.0));
+    assert_eq!(sincos_turns_slice(&[], &mut [], &mut []), Ok(()));
+}
+
+#[test]
+fn fixed_point_entry_matches_float_entry_on_exact_turns() {
+    // h · 2⁻³² is exact in f32 when h has at most 24 significant bits; both
+    // entry points then see the same reduced argument.
+    let mut rng = SplitMix64(0x5eed_0005);
+    for _ in 0..100_000 {
+        let h = (rng.next_u64() as u32) & 0xffff_ff00;
+        let x = (h as i32) as f32 * (1.0 / 4_294_967_296.0);
+        let a = scalar::sincos_turns_u32(h);
+        let b = scalar::sincos_turns(x);
+        assert_eq!(a, b, "h = {h:#x}");
+    }
+}
