@@ -53,10 +53,11 @@ fn median_frame_seconds(kernel: Kernel, tones: &[QuadraticTone], buf: &mut [Comp
 }
 
 fn main() {
+    // defaults first, so that command-line options override them
     let mut c = Criterion::default()
-        .configure_from_args()
         .sample_size(30)
-        .measurement_time(Duration::from_secs(5));
+        .measurement_time(Duration::from_secs(5))
+        .configure_from_args();
     let tones = tones();
     let mut buf = vec![Complex32::new(0.0, 0.0); SAMPLES * ROWS];
     let backends: [(&str, Kernel); 2] = [

@@ -5,8 +5,9 @@
 //! `sin(2 pi r) ~= r (S0 + S1 r^2 + S2 r^4 + S3 r^6)`,
 //! `cos(2 pi r) ~= 1 + r^2 (C0 + C1 r^2 + C2 r^4 + C3 r^6)`.
 //! Fitted near-minimax in f64, rounded to f32 sequentially; evaluated in f32
-//! with Horner's scheme (separate multiply and add) the script measured
-//! max |error| 7.143e-08 (sin) and 6.733e-08 (cos) on dense f32 arguments.
+//! as the kernels do (inner terms by Estrin's scheme, leading terms outside,
+//! separate multiply and add) the script measured
+//! max |error| 7.377e-08 (sin) and 6.712e-08 (cos) on dense f32 arguments.
 
 /// Coefficients `S0..S3` of the odd sine polynomial in turns.
 // S0 is the fitted value, one f32 ulp below 2 pi: not a stand-in for TAU.

@@ -5,7 +5,7 @@
 //! user input (length mismatches are a [`KernelError`]).
 //!
 //! - [`sincos_turns`], [`sincos_turns_slice`]: sine and cosine of angles in
-//!   turns, max abs error 7.2·10⁻⁸.
+//!   turns, max abs error 7.4·10⁻⁸.
 //! - [`QuadraticTone`], [`accumulate_tones`], [`accumulate_tones_from`]: sums
 //!   of complex tones with exactly quadratic phase, the beat-signal hot path,
 //!   with 64-bit fixed-point phase.

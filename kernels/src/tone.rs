@@ -27,7 +27,7 @@
 //! | phase recurrence | exact (0) |
 //! | truncation of `φ` to its top 32 bits | `2⁻³²` turn = 2.3·10⁻¹⁰ |
 //! | rounding the residual (`|r| < 2²⁹` units) to `f32` | `2⁻²⁸` turn = 3.7·10⁻⁹ |
-//! | `sin`/`cos` polynomial and its `f32` evaluation | 8·10⁻⁸ per component (asserted; 7.2·10⁻⁸ measured) |
+//! | `sin`/`cos` polynomial and its `f32` evaluation | 8·10⁻⁸ per component (asserted; 7.4·10⁻⁸ measured) |
 //! | complex product `a·(c + js)` in `f32` | `√5·u·|a|`, `u = 2⁻²⁴ ≈ 6·10⁻⁸` |
 //! | adding into `out[k]` | `u·|out[k]|` per tone added |
 //!
@@ -49,8 +49,8 @@
 //! output samples they touch.
 //!
 //! # Backends
-//! Both backends give bit-identical results (see [`crate::simd`]); the SIMD
-//! one tiles 8 samples × up to 16 tones and writes each output tile once per
+//! Both backends give bit-identical results (see the [crate docs](crate)); the SIMD
+//! one tiles 16 samples × up to 16 tones and writes each output tile once per
 //! tone chunk.
 
 use num_complex::Complex32;

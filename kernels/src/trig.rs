@@ -6,18 +6,20 @@
 //!    reduction error for any finite `x`.
 //! 2. `sin 2πr ≈ r·P(r²)` (degree 7) and `cos 2πr ≈ 1 + r²·Q(r²)` (degree 8),
 //!    near-minimax coefficients fitted by `kernels/tools/fit_sincos.py`,
-//!    evaluated by Horner's scheme in `f32` without FMA.
+//!    evaluated in `f32` without FMA: inner terms by Estrin's scheme (short
+//!    dependency chains), leading terms outside for accuracy.
 //! 3. Rotation by `q` quarter turns: swap for odd `q`, sign flips by bits.
 //!
 //! # Accuracy
 //! Maximum absolute error against `f64` `sin`/`cos` of the same `f32`
-//! argument: **7.2·10⁻⁸** (sin) and **6.9·10⁻⁸** (cos), measured by the test
-//! `sincos_error_dense` over 2²² evenly spaced arguments in `[−1/2, 1/2]`,
-//! 2²¹ random ones, every `f32` within 4096 ulp of each octant boundary, and
-//! tiny values; the tests assert **≤ 8·10⁻⁸**, well inside the `2·10⁻⁷`
-//! target. Because the reduction is exact, the same bound holds for every
-//! finite `x` (as a function of the `f32` value `x`: for large `|x|` the
-//! input itself is coarse, e.g. every `|x| ≥ 2²³` is an integer and gives
+//! argument: **7.4·10⁻⁸** (sin) and **7.1·10⁻⁸** (cos), measured by the test
+//! `sincos_error_dense` over 8.4·10⁶ arguments (2²² evenly spaced in
+//! `[−1/2, 1/2]`, 2²¹ random, every `f32` within 4096 ulp of each octant
+//! boundary, every `f32` in `±[15/128, 1/8]` where the polynomial error
+//! peaks, and tiny values); the tests assert **≤ 8·10⁻⁸**, well inside the
+//! `2·10⁻⁷` target. Because the reduction is exact, the same bound holds for
+//! every finite `x` (as a function of the `f32` value `x`: for large `|x|`
+//! the input itself is coarse, e.g. every `|x| ≥ 2²³` is an integer and gives
 //! exactly `(0, 1)`).
 //!
 //! # Special values
@@ -30,7 +32,7 @@ use crate::simd;
 
 /// `(sin 2πx, cos 2πx)` for an angle `x` in turns.
 ///
-/// Max abs error 7.2·10⁻⁸ (see the [module docs](self)); NaN or ±∞ → NaN.
+/// Max abs error 7.4·10⁻⁸ (see the [module docs](self)); NaN or ±∞ → NaN.
 ///
 /// # Examples
 /// ```

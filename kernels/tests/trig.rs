@@ -8,7 +8,7 @@ use beatsim_kernels::{KernelError, sincos_turns, sincos_turns_slice};
 use common::{SINCOS_BOUND, SplitMix64, centred};
 
 /// Arguments: an even grid, random values, every f32 near each octant
-/// boundary in [−1/2, 1/2], and tiny values.
+/// boundary in [−1/2, 1/2], every f32 in [15/128, 1/8], and tiny values.
 fn dense_points() -> Vec<f32> {
     let mut pts = Vec::new();
     let n = 1 << 22;
@@ -29,6 +29,13 @@ fn dense_points() -> Vec<f32> {
                 }
             }
         }
+    }
+    // every f32 in the top binade of the reduced interval, [15/128, 1/8]
+    // (where the polynomial errors peak), of both signs
+    for b in 0x3df0_0000_u32..=0x3e00_0000 {
+        let x = f32::from_bits(b);
+        pts.push(x);
+        pts.push(-x);
     }
     for e in [1e-38_f32, 1e-30, 1e-10, 1e-7, 1e-5] {
         pts.push(e);

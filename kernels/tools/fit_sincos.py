@@ -13,9 +13,9 @@ Method (all numpy, float64):
    the remaining ones with it held fixed, repeat. This recovers most of what
    plain rounding of all coefficients would lose.
 3. Check: evaluate the polynomials in float32 with exactly the operation order
-   of the Rust kernels (Horner, separate multiply and add, no FMA) on a dense
-   set of f32 arguments, and report the maximum absolute error against float64
-   sin/cos.
+   of the Rust kernels (inner terms in Estrin's scheme, leading terms outside,
+   separate multiply and add, no FMA) on a dense set of f32 arguments, and
+   report the maximum absolute error against float64 sin/cos.
 
 Usage:
     python3 kernels/tools/fit_sincos.py            # print report and Rust source
@@ -68,23 +68,21 @@ def fit_sequential_f32(basis, target):
 
 
 def eval_sin_f32(r, s):
+    """f32, operation for operation as in the Rust kernels:
+    r*(S0 + r^2*((S1 + r^2*S2) + r^4*S3))."""
     r = r.astype(np.float32)
     r2 = r * r
-    p = s[3]
-    p = s[2] + r2 * p
-    p = s[1] + r2 * p
-    p = s[0] + r2 * p
-    return r * p
+    r4 = r2 * r2
+    return r * (s[0] + r2 * ((s[1] + r2 * s[2]) + r4 * s[3]))
 
 
 def eval_cos_f32(r, c):
+    """f32, operation for operation as in the Rust kernels:
+    1 + (r^2*C0 + r^4*((C1 + r^2*C2) + r^4*C3))."""
     r = r.astype(np.float32)
     r2 = r * r
-    p = c[3]
-    p = c[2] + r2 * p
-    p = c[1] + r2 * p
-    p = c[0] + r2 * p
-    return np.float32(1.0) + r2 * p
+    r4 = r2 * r2
+    return np.float32(1.0) + (r2 * c[0] + r4 * ((c[1] + r2 * c[2]) + r4 * c[3]))
 
 
 def check_points():
@@ -112,7 +110,8 @@ def rust_source(s, c, es, ec):
         "//! `sin(2 pi r) ~= r (S0 + S1 r^2 + S2 r^4 + S3 r^6)`,",
         "//! `cos(2 pi r) ~= 1 + r^2 (C0 + C1 r^2 + C2 r^4 + C3 r^6)`.",
         "//! Fitted near-minimax in f64, rounded to f32 sequentially; evaluated in f32",
-        "//! with Horner's scheme (separate multiply and add) the script measured",
+        "//! as the kernels do (inner terms by Estrin's scheme, leading terms outside,",
+        "//! separate multiply and add) the script measured",
         f"//! max |error| {es:.3e} (sin) and {ec:.3e} (cos) on dense f32 arguments.",
         "",
         "/// Coefficients `S0..S3` of the odd sine polynomial in turns.",

@@ -7,23 +7,26 @@
 //! backend (the tests check this with `==` on the bit patterns).
 //!
 //! # Tone accumulation layout
-//! A tile is 8 consecutive output samples held as two `f32x8` (real and
-//! imaginary parts); tones are processed in chunks of [`TONE_CHUNK`] with an
-//! on-stack array of per-tone lane state, and for each tile the loop over the
-//! chunk's tones runs inside, so the output is read and written once per tile
-//! and chunk.
+//! A tile is `TILE` = 16 consecutive output samples held as two pairs of
+//! `f32x8` (real and imaginary parts); tones are processed in chunks of
+//! `TONE_CHUNK` with an on-stack array of per-tone lane state, and for each
+//! tile the loop over the chunk's tones runs inside, so the output is read
+//! and written once per tile and chunk. (Measured: 16-sample tiles beat 8-
+//! and 32-sample ones on SSE2 and AVX2; wider tiles spill registers.)
 //!
-//! Per tone the lane state is the exact 64-bit phase of the 8 samples of the
-//! current tile, `Φ_j = ψ(k + j)`, and the exact block difference
+//! Per tone the lane state is the exact 64-bit phase of 8 consecutive
+//! samples, `Φ_j = ψ(k + j)`, and the exact block difference
 //! `D_j = ψ(k + 8 + j) − ψ(k + j) = 8 p1 + p2 (16 (k + j) + 64)`, both as
-//! hi/lo pairs of 32-bit lanes with explicit carry. From one tile to the next
-//! `Φ ← Φ + D` and `D ← D + 128 p2` (the second difference of `ψ` at a stride
-//! of 8 samples is `2 · 8² · p2`). All of this is wrapping arithmetic modulo
-//! `2⁶⁴`, so the lane phases equal the scalar recurrence exactly.
+//! hi/lo pairs of 32-bit lanes with explicit carry. From one block of 8 to the
+//! next `Φ ← Φ + D` and `D ← D + 128 p2` (the second difference of `ψ` at a
+//! stride of 8 samples is `2 · 8² · p2`). All of this is wrapping arithmetic
+//! modulo `2⁶⁴`, so the lane phases equal the scalar recurrence exactly.
+//! (`wide` 0.7 has `u64x4` addition but no cheap way to gather the high
+//! words of two `u64x4` into one `i32x8`, hence the 32-bit pairs.)
 
 use bytemuck::cast;
 use num_complex::Complex32;
-use wide::{CmpEq, CmpGt, CmpLt, f32x8, i32x8};
+use wide::{CmpGt, CmpLt, f32x8, i32x8};
 
 use super::scalar::{ROUND_MAGIC, TWO_POW_23, TWO_POW_M32};
 use crate::coeffs::{COS, SIN};
@@ -31,30 +34,28 @@ use crate::tone::QuadraticTone;
 
 /// Lanes per vector.
 const LANES: usize = 8;
-/// Tones whose lane state is kept on the stack at once.
+/// Tones whose lane state is kept on the stack at once (16 × 256 bytes).
 pub(crate) const TONE_CHUNK: usize = 16;
+/// Vectors of 8 samples per output tile.
+const TILE_VECS: usize = 2;
+/// Samples per output tile.
+pub(crate) const TILE: usize = TILE_VECS * LANES;
 
 /// Lane-wise [`super::scalar::sincos_reduced`].
 #[inline(always)]
-fn sincos_reduced(r: f32x8, quadrant: i32x8) -> (f32x8, f32x8) {
+fn sincos_reduced(r: f32x8, quadrant_hi: i32x8) -> (f32x8, f32x8) {
+    let [s0, s1, s2, s3] = SIN.map(f32x8::splat);
+    let [c0, c1, c2, c3] = COS.map(f32x8::splat);
     let r2 = r * r;
-    let mut ps = f32x8::splat(SIN[3]);
-    ps = f32x8::splat(SIN[2]) + r2 * ps;
-    ps = f32x8::splat(SIN[1]) + r2 * ps;
-    ps = f32x8::splat(SIN[0]) + r2 * ps;
-    let s = r * ps;
-    let mut pc = f32x8::splat(COS[3]);
-    pc = f32x8::splat(COS[2]) + r2 * pc;
-    pc = f32x8::splat(COS[1]) + r2 * pc;
-    pc = f32x8::splat(COS[0]) + r2 * pc;
-    let c = f32x8::splat(1.0) + r2 * pc;
-    let one = i32x8::splat(1);
-    let odd: f32x8 = cast((quadrant & one).cmp_eq(one));
-    let (s, c) = (odd.blend(c, s), odd.blend(s, c));
-    let two = i32x8::splat(2);
-    let s_sign: f32x8 = cast((quadrant & two) << 30);
-    let c_sign: f32x8 = cast(((quadrant + one) & two) << 30);
-    (s ^ s_sign, c ^ c_sign)
+    let r4 = r2 * r2;
+    let s = r * (s0 + r2 * ((s1 + r2 * s2) + r4 * s3));
+    let c = f32x8::splat(1.0) + (r2 * c0 + r4 * ((c1 + r2 * c2) + r4 * c3));
+    let swap: f32x8 = cast((quadrant_hi << 1_u32) >> 31_u32);
+    let d = (s ^ c) & swap;
+    let sign = i32x8::splat(i32::MIN);
+    let s_sign: f32x8 = cast(quadrant_hi & sign);
+    let c_sign: f32x8 = cast((quadrant_hi + i32x8::splat(1 << 30)) & sign);
+    (s ^ d ^ s_sign, c ^ d ^ c_sign)
 }
 
 /// Lane-wise [`super::scalar::sincos_turns`].
@@ -70,17 +71,17 @@ fn sincos_turns_v(x: f32x8) -> (f32x8, f32x8) {
     let t = f32x8::splat(4.0) * xr + magic;
     let q = t - magic;
     let r = xr - f32x8::splat(0.25) * q;
-    sincos_reduced(r, cast(t))
+    let t: i32x8 = cast(t);
+    sincos_reduced(r, t << 30_u32)
 }
 
 /// Lane-wise [`super::scalar::sincos_turns_u32`] on the high phase words.
 #[inline(always)]
 fn sincos_turns_i32(h: i32x8) -> (f32x8, f32x8) {
-    let t = h + i32x8::splat(1 << 29);
-    let quadrant = t >> 30_u32;
-    let residual = (t & i32x8::splat(0x3fff_ffff)) - i32x8::splat(1 << 29);
+    let quadrant_hi = (h + i32x8::splat(1 << 29)) & i32x8::splat(0xc000_0000_u32 as i32);
+    let residual = h - quadrant_hi;
     let r = residual.round_float() * TWO_POW_M32;
-    sincos_reduced(r, quadrant)
+    sincos_reduced(r, quadrant_hi)
 }
 
 /// Slice form of `sincos_turns` over the common length of the three slices.
@@ -157,7 +158,7 @@ impl Wide64 {
     }
 }
 
-/// Running state of one tone over 8-sample tiles.
+/// Running state of one tone over blocks of 8 samples.
 #[derive(Clone, Copy)]
 struct ToneLanes {
     /// Phases of the current tile's samples.
@@ -206,31 +207,36 @@ impl ToneLanes {
         }
     }
 
-    /// Adds this tone's contribution to the tile and advances by 8 samples.
+    /// Adds this tone's contribution to a tile of `TILE_VECS` vectors and
+    /// advances by as many blocks of 8 samples.
     #[inline(always)]
-    fn accumulate(&mut self, re: &mut f32x8, im: &mut f32x8) {
-        let (s, c) = sincos_turns_i32(self.phase.hi);
-        *re += self.amp_re * c - self.amp_im * s;
-        *im += self.amp_re * s + self.amp_im * c;
-        self.phase = self.phase.add(self.step.hi, self.step.lo());
-        self.step = self.step.add(self.step_step_hi, self.step_step_lo);
+    fn accumulate(&mut self, re: &mut [f32x8; TILE_VECS], im: &mut [f32x8; TILE_VECS]) {
+        for (re, im) in re.iter_mut().zip(im.iter_mut()) {
+            let (s, c) = sincos_turns_i32(self.phase.hi);
+            *re += self.amp_re * c - self.amp_im * s;
+            *im += self.amp_re * s + self.amp_im * c;
+            self.phase = self.phase.add(self.step.hi, self.step.lo());
+            self.step = self.step.add(self.step_step_hi, self.step_step_lo);
+        }
     }
 }
 
-/// Runs all `state` tones over one tile of at most 8 samples.
+/// Runs all `state` tones over one tile of at most `TILE` samples.
 #[inline(always)]
 fn tile(state: &mut [ToneLanes], block: &mut [Complex32]) {
-    let mut re = [0.0_f32; LANES];
-    let mut im = [0.0_f32; LANES];
+    let mut re = [0.0_f32; TILE];
+    let mut im = [0.0_f32; TILE];
     for (j, z) in block.iter().enumerate() {
         re[j] = z.re;
         im[j] = z.im;
     }
-    let (mut vre, mut vim) = (f32x8::new(re), f32x8::new(im));
+    let mut vre: [f32x8; TILE_VECS] = cast(re);
+    let mut vim: [f32x8; TILE_VECS] = cast(im);
     for st in state.iter_mut() {
         st.accumulate(&mut vre, &mut vim);
     }
-    let (re, im) = (vre.as_array_ref(), vim.as_array_ref());
+    let re: [f32; TILE] = cast(vre);
+    let im: [f32; TILE] = cast(vim);
     for (j, z) in block.iter_mut().enumerate() {
         *z = Complex32::new(re[j], im[j]);
     }
@@ -257,7 +263,7 @@ pub fn accumulate_tones_from(tones: &[QuadraticTone], first_sample: u64, out: &m
             *st = ToneLanes::new(tone, first_sample);
         }
         let state = &mut state[..chunk.len()];
-        for block in out.chunks_mut(LANES) {
+        for block in out.chunks_mut(TILE) {
             tile(state, block);
         }
     }

@@ -21,29 +21,28 @@ pub(crate) const TWO_POW_23: f32 = 8_388_608.0;
 /// `2⁻³²`, the weight of one unit of a 32-bit turn.
 pub(crate) const TWO_POW_M32: f32 = 1.0 / 4_294_967_296.0;
 
-/// Sine and cosine of `2π r` for `|r| ≤ 1/8`, rotated by `quadrant` quarter
-/// turns (only the two low bits of `quadrant` are used).
+/// Sine and cosine of `2π r` for `|r| ≤ 1/8`, rotated by `q` quarter turns,
+/// where `quadrant_hi = q << 30` (only the top two bits are used).
 #[inline(always)]
-pub(crate) fn sincos_reduced(r: f32, quadrant: u32) -> (f32, f32) {
+pub(crate) fn sincos_reduced(r: f32, quadrant_hi: u32) -> (f32, f32) {
+    // Inner terms in Estrin's scheme (short dependency chains), the leading
+    // terms outside (accuracy; the sine keeps the sign of a zero r): the same
+    // operations, in the same order, as `fit_sincos.py` checks.
+    let [s0, s1, s2, s3] = SIN;
+    let [c0, c1, c2, c3] = COS;
     let r2 = r * r;
-    let mut ps = SIN[3];
-    ps = SIN[2] + r2 * ps;
-    ps = SIN[1] + r2 * ps;
-    ps = SIN[0] + r2 * ps;
-    let s = r * ps;
-    let mut pc = COS[3];
-    pc = COS[2] + r2 * pc;
-    pc = COS[1] + r2 * pc;
-    pc = COS[0] + r2 * pc;
-    let c = 1.0 + r2 * pc;
-    // Rotation by q quarter turns: q odd swaps sin and cos; bit 1 of q negates
-    // the sine, bit 1 of q + 1 negates the cosine.
-    let (s, c) = if quadrant & 1 != 0 { (c, s) } else { (s, c) };
-    let s_sign = (quadrant & 2) << 30;
-    let c_sign = (quadrant.wrapping_add(1) & 2) << 30;
+    let r4 = r2 * r2;
+    let s = r * (s0 + r2 * ((s1 + r2 * s2) + r4 * s3));
+    let c = 1.0 + (r2 * c0 + r4 * ((c1 + r2 * c2) + r4 * c3));
+    // Rotation by q quarter turns: q odd (bit 30) swaps sin and cos; bit 1 of
+    // q (bit 31) negates the sine, bit 1 of q + 1 negates the cosine.
+    let swap = ((quadrant_hi << 1) as i32 >> 31) as u32;
+    let d = (s.to_bits() ^ c.to_bits()) & swap;
+    let s_sign = quadrant_hi & 0x8000_0000;
+    let c_sign = quadrant_hi.wrapping_add(1 << 30) & 0x8000_0000;
     (
-        f32::from_bits(s.to_bits() ^ s_sign),
-        f32::from_bits(c.to_bits() ^ c_sign),
+        f32::from_bits(s.to_bits() ^ d ^ s_sign),
+        f32::from_bits(c.to_bits() ^ d ^ c_sign),
     )
 }
 
@@ -68,7 +67,7 @@ pub fn sincos_turns(x: f32) -> (f32, f32) {
     let t = 4.0 * xr + ROUND_MAGIC;
     let q = t - ROUND_MAGIC;
     let r = xr - 0.25 * q;
-    sincos_reduced(r, t.to_bits())
+    sincos_reduced(r, t.to_bits() << 30)
 }
 
 /// `(sin, cos)` of the 32-bit turn `h · 2⁻³²` (wrapping): the quadrant is
@@ -82,10 +81,10 @@ pub fn sincos_turns(x: f32) -> (f32, f32) {
 /// ```
 #[inline(always)]
 pub fn sincos_turns_u32(h: u32) -> (f32, f32) {
-    let t = h.wrapping_add(1 << 29);
-    let quadrant = t >> 30;
-    let residual = (t & 0x3fff_ffff) as i32 - (1 << 29);
-    sincos_reduced(residual as f32 * TWO_POW_M32, quadrant)
+    // q = nearest quarter turn, in the top two bits; residual = h − q/4.
+    let quadrant_hi = h.wrapping_add(1 << 29) & 0xc000_0000;
+    let residual = h.wrapping_sub(quadrant_hi) as i32;
+    sincos_reduced(residual as f32 * TWO_POW_M32, quadrant_hi)
 }
 
 /// Slice form of [`sincos_turns`] over the common length of the three slices.
