@@ -57,10 +57,11 @@
 //! Cortex-M4F, where `wide` falls back to plain arrays, the `scalar` feature
 //! needs only a few words of stack).
 //!
-//! Throughput on the development machine (AMD EPYC, 16 tones × 256 samples ×
-//! 1024 rows, `cargo bench -p beatsim-kernels --bench tone`): see the bench;
-//! the SIMD backend is about 3.2× the scalar one with the default SSE2
-//! target and 3.6× with AVX2.
+//! Throughput on the development machine (2-core AMD EPYC VM, ~3 GHz; 16
+//! tones × 256 samples × 1024 rows, `cargo bench -p beatsim-kernels --bench
+//! tone`, criterion medians): scalar 135 M path-samples/s, SIMD 446 M/s
+//! (3.3×) for the default x86-64 target (SSE2); with `-C target-cpu=native`
+//! (AVX2) scalar 137 M/s, SIMD 498 M/s (3.6×).
 
 use num_complex::Complex32;
 
