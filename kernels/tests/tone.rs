@@ -302,8 +302,10 @@ fn nan_amplitude_touches_only_its_samples() {
 fn backend_name_follows_the_feature() {
     if cfg!(feature = "scalar") {
         assert_eq!(backend(), "scalar");
+        println!("backend: {}", backend());
     } else {
         assert!(backend().starts_with("wide-"), "{}", backend());
+        println!("backend: {}", backend());
     }
 }
 
