@@ -29,17 +29,19 @@
 //! | rounding the residual (`|r| < 2²⁹` units) to `f32` | `2⁻²⁸` turn = 3.7·10⁻⁹ |
 //! | `sin`/`cos` polynomial and its `f32` evaluation | 8·10⁻⁸ per component (asserted; 7.4·10⁻⁸ measured) |
 //! | complex product `a·(c + js)` in `f32` | `√5·u·|a|`, `u = 2⁻²⁴ ≈ 6·10⁻⁸` |
-//! | adding into `out[k]` | `u·|out[k]|` per tone added |
+//! | adding into `out[k]` | `u·(|Re| + |Im|)` of the new partial sum, per tone added |
 //!
 //! A phase error `δ` turn moves the unit phasor by at most `2π|δ|`, so the
 //! error of `out[k]` is at most
-//! `Σ_tones |a|·(2π(2⁻⁶⁵(1+k+k²) + 2⁻³² + 2⁻²⁸) + √2·8·10⁻⁸ + √5·u) + Σ_adds u·|partial sum|`.
-//! For a unit tone and `k ≤ 10⁶` this is below 5.1·10⁻⁷; for `k ≤ 10⁴` the
-//! quantisation term is negligible (2.7·10⁻¹² turn) and the bound is
-//! 3.3·10⁻⁷. The tests check exactly this expression against an `f64`
-//! evaluation of `ψ` with exact fractional reduction of every term, on random
-//! tones, a 10⁶-sample record, phases at ±1/2 turn, bin-centred rates and
-//! extreme amplitudes.
+//! `Σ_tones [ |a|·(2π(2⁻⁶⁵(1+k+k²) + 2⁻³² + 2⁻²⁸) + √2·8·10⁻⁸ + √5·u) + u·(|Re| + |Im|)(partial sum) ]`.
+//! For a unit tone alone and `k ≤ 10⁶` this is below 5.3·10⁻⁷; for
+//! `k ≤ 10⁴` the quantisation term is negligible (2.7·10⁻¹² turn) and the
+//! bound is 3.6·10⁻⁷. The tests check exactly this expression, sample by
+//! sample, against an `f64` evaluation of `ψ` with exact fractional reduction
+//! of every term, on random tones, a 10⁶-sample record, phases at ±1/2 turn,
+//! bin-centred rates and extreme amplitudes; the largest error seen is 0.43
+//! of the bound (10⁶-sample record), and the quantisation term alone is
+//! attained to within 1 % by a worst-case curvature.
 //!
 //! # Amplitudes and the `f32` range
 //! Amplitudes are `f32`: magnitudes from about 1.2·10⁻³⁸ (smallest normal;
