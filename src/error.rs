@@ -245,7 +245,6 @@ pub(crate) fn nonzero(parameter: &'static str, value: usize) -> Result<usize, Er
 
 /// Checks that a buffer has the required length.
 // Not yet called on this branch (the synthesizer lands separately).
-#[allow(dead_code)]
 pub(crate) fn buffer_len(
     parameter: &'static str,
     expected: usize,

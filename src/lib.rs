@@ -57,6 +57,7 @@ pub mod pattern;
 pub mod rcs;
 pub mod reference;
 pub mod scenes;
+pub mod synth;
 pub mod target;
 pub mod waveform;
 

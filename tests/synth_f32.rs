@@ -1,0 +1,102 @@
+//! The f32 synthesizer against the f64 reference: same model, kernel error only.
+
+mod common;
+
+use beatsim::reference::{SynthesisOptions, synthesize_raw};
+use beatsim::synth::synthesize_raw_f32;
+use beatsim::{
+    AntennaArray, Complex, Effects, Fidelity, FrontEnd, FrontEndSpec, MimoScheme, OutOfBand, Path,
+    RadarConfig, Sweep, Vec3, Waveform, WaveformSpec, constants::SPEED_OF_LIGHT_MPS,
+};
+use common::small_radar;
+use num_complex::Complex32;
+use proptest::prelude::*;
+
+/// Relative RMS error ‖a − b‖/‖b‖ and max |a − b|.
+fn errors(a: &[Complex32], b: &[Complex<f64>]) -> (f64, f64) {
+    let mut num = 0.0;
+    let mut den = 0.0;
+    let mut max: f64 = 0.0;
+    for (x, y) in a.iter().zip(b) {
+        let d = Complex::new(x.re as f64, x.im as f64) - y;
+        num += d.norm_sqr();
+        den += y.norm_sqr();
+        max = max.max(d.norm());
+    }
+    ((num / den).sqrt(), max)
+}
+
+fn both(
+    cfg: &RadarConfig,
+    paths: &[Path],
+    fidelity: Fidelity,
+) -> (Vec<Complex32>, Vec<Complex<f64>>) {
+    let opts = SynthesisOptions {
+        fidelity,
+        out_of_band: OutOfBand::Reject,
+    };
+    let mut f32_cube = vec![Complex32::new(0.0, 0.0); cfg.raw_shape().len()];
+    let mut f64_cube = vec![Complex::new(0.0, 0.0); cfg.raw_shape().len()];
+    let r32 = synthesize_raw_f32(cfg, paths, opts, &mut f32_cube).unwrap();
+    let r64 = synthesize_raw(cfg, paths, opts, &mut f64_cube).unwrap();
+    assert_eq!(r32, r64, "both report the same effects and bound");
+    (f32_cube, f64_cube)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, .. ProptestConfig::default() })]
+
+    /// Every scheme, exact and approximate fidelity, a handful of paths:
+    /// the f32 cube matches the f64 reference to f32 precision.
+    #[test]
+    fn f32_matches_the_reference(
+        ranges in prop::collection::vec(0.5f64..45.0, 1..6),
+        rates in prop::collection::vec(-20.0f64..20.0, 6),
+        azs in prop::collection::vec(-1.2f64..1.2, 6),
+        scheme_index in 0usize..4,
+        exact in any::<bool>(),
+    ) {
+        let scheme = [MimoScheme::Tdm, MimoScheme::Ddm, MimoScheme::Bpm, MimoScheme::Fdm { carrier_step_hz: 1e9 }][scheme_index];
+        let cfg = small_radar(64, 16, 2, 4, scheme);
+        let paths: Vec<Path> = ranges.iter().enumerate().map(|(i, &r)| {
+            Path::far_field(r, rates[i], Complex::from_polar(1e-3 * (i + 1) as f64, azs[i]), Vec3::from_az_el(azs[i], 0.1)).unwrap()
+        }).collect();
+        let fid = if exact { Fidelity::Exact } else { Fidelity::Custom(Effects::NONE) };
+        let (a, b) = both(&cfg, &paths, fid);
+        let (rel, max) = errors(&a, &b);
+        let total: f64 = paths.iter().map(|p| p.amplitude_v.norm()).sum();
+        // f32 sin/cos (≤ 2e-7) and f32 accumulation over ≤ 5·2 tones: well under 1e-6.
+        prop_assert!(rel < 1e-6, "relative RMS error {rel}");
+        prop_assert!(max < 1e-6 * total, "max error {max}");
+    }
+}
+
+/// Issue hard case: 77 GHz, 250 m, 1024 chirps of 1024 samples — a phase of
+/// ~1.3·10⁵ turns that f32 could not form — stays within 1e-5 of f64.
+#[test]
+fn large_phase_77_ghz_250_m_stays_within_1e_5() {
+    let spec = WaveformSpec {
+        start_frequency_hz: 77e9,
+        sweep: Sweep::Slope { hz_per_s: 10e12 },
+        chirp_duration_s: 60e-6,
+        chirp_interval_s: 64e-6,
+        adc_start_delay_s: 5e-6,
+        sample_rate_hz: 20e6,
+        samples_per_chirp: 1024,
+        chirps_per_frame: 1024,
+        frame_period_s: 70e-3,
+        wave_speed_mps: SPEED_OF_LIGHT_MPS,
+    };
+    let w = Waveform::new(spec).unwrap();
+    let cfg = RadarConfig::new(
+        w,
+        AntennaArray::siso(),
+        MimoScheme::Tdm,
+        FrontEnd::new(FrontEndSpec::default()).unwrap(),
+    )
+    .unwrap();
+    let p = Path::far_field(250.0, -12.0, Complex::new(1.0, 0.0), Vec3::X).unwrap();
+    let (a, b) = both(&cfg, &[p], Fidelity::Exact);
+    let (rel, max) = errors(&a, &b);
+    assert!(rel < 1e-5 && max < 1e-5, "rel {rel} max {max}");
+}
