@@ -66,6 +66,68 @@ pub struct SynthesisReport {
     pub skipped_paths: usize,
 }
 
+/// The delays of one path through one Tx–Rx pair for one chirp, as the
+/// [effects](crate::effects) switches select them: the quantities both
+/// synthesizers evaluate the beat phase from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct PairDelays {
+    /// Carrier of the transmitter, Hz.
+    pub carrier_hz: f64,
+    /// Delay at the chirp start with the full pair geometry (carrier term), s.
+    pub tau_carrier_s: f64,
+    /// Delay at the chirp start seen by the beat and RVP terms, s.
+    pub tau_beat_s: f64,
+    /// Growth rate of the delay during the chirp, 2v/c (0 without coupling).
+    pub delay_rate: f64,
+    /// Whether the residual video phase is kept.
+    pub residual_video_phase: bool,
+}
+
+impl PairDelays {
+    /// Delays of `path` through Tx `tx` with pair offset `half_path_offset_m`
+    /// for a chirp starting at `chirp_start_s`; `block_start_s` is the start
+    /// of the chirp's TDM block, used instead when TDM slot timing is off.
+    pub(crate) fn new(
+        config: &RadarConfig,
+        effects: Effects,
+        path: &Path,
+        tx: usize,
+        half_path_offset_m: f64,
+        chirp_start_s: f64,
+        block_start_s: f64,
+    ) -> Self {
+        let w = config.waveform();
+        let c = w.wave_speed_mps();
+        let t_chirp = if effects.tdm_slot_timing {
+            chirp_start_s
+        } else {
+            block_start_s
+        };
+        let range_chirp = path.range_at_m(t_chirp);
+        let range_beat = if effects.range_migration {
+            range_chirp
+        } else {
+            path.range_m
+        };
+        let delta_beat = if effects.aperture_delay {
+            half_path_offset_m
+        } else {
+            0.0
+        };
+        PairDelays {
+            carrier_hz: w.start_frequency_hz() + config.mimo().carrier_offset_hz(tx),
+            tau_carrier_s: 2.0 * (range_chirp + half_path_offset_m) / c,
+            tau_beat_s: 2.0 * (range_beat + delta_beat) / c,
+            delay_rate: if effects.range_doppler_coupling {
+                2.0 * path.range_rate_mps / c
+            } else {
+                0.0
+            },
+            residual_video_phase: effects.residual_video_phase,
+        }
+    }
+}
+
 /// The exact or approximated beat phase, in turns, of one path through one
 /// Tx–Rx pair, for a chirp starting at `chirp_start_s` (after the frame's
 /// reference time) and a sample `fast_time_s` after ramp start.
@@ -84,36 +146,22 @@ pub fn beat_phase_turns(
     block_start_s: f64,
     fast_time_s: f64,
 ) -> f64 {
-    let w = config.waveform();
-    let c = w.wave_speed_mps();
-    let mu = w.slope_hz_per_s();
-    let f = w.start_frequency_hz() + config.mimo().carrier_offset_hz(tx);
-    let t_chirp = if effects.tdm_slot_timing {
-        chirp_start_s
-    } else {
-        block_start_s
-    };
-    let v = path.range_rate_mps;
-    let delta = half_path_offset_m;
-    // Delay at the chirp start with the full geometry (carrier term).
-    let tau_carrier = 2.0 * (path.range_at_m(t_chirp) + delta) / c;
+    let d = PairDelays::new(
+        config,
+        effects,
+        path,
+        tx,
+        half_path_offset_m,
+        chirp_start_s,
+        block_start_s,
+    );
+    let mu = config.waveform().slope_hz_per_s();
     // Growth of the delay during the chirp.
-    let dtau = if effects.range_doppler_coupling {
-        2.0 * v * fast_time_s / c
-    } else {
-        0.0
-    };
-    // Delay seen by the beat-frequency and residual-video-phase terms.
-    let range_beat = if effects.range_migration {
-        path.range_at_m(t_chirp)
-    } else {
-        path.range_m
-    };
-    let delta_beat = if effects.aperture_delay { delta } else { 0.0 };
-    let tau_beat = 2.0 * (range_beat + delta_beat) / c + dtau;
-    let carrier = frac(f * tau_carrier) + frac(f * dtau);
+    let dtau = d.delay_rate * fast_time_s;
+    let tau_beat = d.tau_beat_s + dtau;
+    let carrier = frac(d.carrier_hz * d.tau_carrier_s) + frac(d.carrier_hz * dtau);
     let beat = frac(mu * fast_time_s * tau_beat);
-    let rvp = if effects.residual_video_phase {
+    let rvp = if d.residual_video_phase {
         frac(0.5 * mu * tau_beat * tau_beat)
     } else {
         0.0

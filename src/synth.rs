@@ -25,7 +25,9 @@ use crate::effects::Effects;
 use crate::error::{Error, buffer_len};
 use crate::mimo::MimoScheme;
 use crate::path::Path;
-use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept, screen_paths};
+use crate::reference::{
+    PairDelays, SynthesisOptions, SynthesisReport, chirp_times, is_kept, screen_paths,
+};
 
 /// Paths processed together (kept on the stack).
 const PATH_CHUNK: usize = 16;
@@ -48,38 +50,19 @@ pub fn quadratic_phase_turns(
     chirp_start_s: f64,
     block_start_s: f64,
 ) -> (f64, f64, f64) {
+    let d = PairDelays::new(
+        config,
+        effects,
+        path,
+        tx,
+        half_path_offset_m,
+        chirp_start_s,
+        block_start_s,
+    );
     let w = config.waveform();
-    let c = w.wave_speed_mps();
     let mu = w.slope_hz_per_s();
-    let f = w.start_frequency_hz() + config.mimo().carrier_offset_hz(tx);
-    let t_chirp = if effects.tdm_slot_timing {
-        chirp_start_s
-    } else {
-        block_start_s
-    };
-    let range_chirp = path.range_at_m(t_chirp);
-    let tau0 = 2.0 * (range_chirp + half_path_offset_m) / c;
-    let range_beat = if effects.range_migration {
-        range_chirp
-    } else {
-        path.range_m
-    };
-    let delta_beat = if effects.aperture_delay {
-        half_path_offset_m
-    } else {
-        0.0
-    };
-    let beta0 = 2.0 * (range_beat + delta_beat) / c;
-    let g = if effects.range_doppler_coupling {
-        2.0 * path.range_rate_mps / c
-    } else {
-        0.0
-    };
-    let rvp = if effects.residual_video_phase {
-        1.0
-    } else {
-        0.0
-    };
+    let (f, tau0, beta0, g) = (d.carrier_hz, d.tau_carrier_s, d.tau_beat_s, d.delay_rate);
+    let rvp = if d.residual_video_phase { 1.0 } else { 0.0 };
     // ψ(t̃) = A0 + A1 t̃ + A2 t̃².
     let a0 = f * tau0 - rvp * 0.5 * mu * beta0 * beta0;
     let a1 = f * g + mu * beta0 - rvp * mu * beta0 * g;
