@@ -100,3 +100,98 @@ fn large_phase_77_ghz_250_m_stays_within_1e_5() {
     let (rel, max) = errors(&a, &b);
     assert!(rel < 1e-5 && max < 1e-5, "rel {rel} max {max}");
 }
+
+mod factored_method {
+    use super::*;
+    use beatsim::synth::factored::{self, Analysis, Settings};
+
+    fn run(
+        cfg: &RadarConfig,
+        paths: &[Path],
+        fid: Fidelity,
+        settings: Settings,
+    ) -> (Vec<Complex32>, Vec<Complex<f64>>) {
+        let opts = SynthesisOptions {
+            fidelity: fid,
+            out_of_band: OutOfBand::Reject,
+        };
+        let mut a = vec![Complex32::new(0.0, 0.0); cfg.raw_shape().len()];
+        let mut b = vec![Complex::new(0.0, 0.0); cfg.raw_shape().len()];
+        factored::synthesize(cfg, paths, opts, settings, &mut a).unwrap();
+        synthesize_raw(cfg, paths, opts, &mut b).unwrap();
+        (a, b)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 24, .. ProptestConfig::default() })]
+
+        /// Every scheme and effect set: the factored method meets the bound
+        /// its settings promise for the tolerance asked.
+        #[test]
+        fn factored_meets_its_bound(
+            ranges in prop::collection::vec(0.5f64..45.0, 1..8),
+            rates in prop::collection::vec(-30.0f64..30.0, 8),
+            azs in prop::collection::vec(-1.2f64..1.2, 8),
+            scheme_index in 0usize..4,
+            exact in any::<bool>(),
+            tol_exp in -6.0f64..-3.0,
+        ) {
+            let scheme = [MimoScheme::Tdm, MimoScheme::Ddm, MimoScheme::Bpm, MimoScheme::Fdm { carrier_step_hz: 1e9 }][scheme_index];
+            let cfg = small_radar(64, 32, 2, 4, scheme);
+            let paths: Vec<Path> = ranges.iter().enumerate().map(|(i, &r)| {
+                Path::far_field(r, rates[i], Complex::from_polar(1e-3, azs[i] * 3.0), Vec3::from_az_el(azs[i], -0.2)).unwrap()
+            }).collect();
+            let fid = if exact { Fidelity::Exact } else { Fidelity::Custom(Effects { aperture_delay: false, ..Effects::NONE }) };
+            let (effects, _) = fid.resolve(&cfg, &paths).unwrap();
+            let analysis = Analysis::new(&cfg, effects, &paths);
+            let tolerance = 10f64.powf(tol_exp);
+            let (settings, bound) = Settings::for_tolerance(&analysis, 64, 32, tolerance).unwrap();
+            prop_assert!(bound <= tolerance);
+            let (a, b) = run(&cfg, &paths, fid, settings);
+            let total: f64 = paths.iter().map(|p| p.amplitude_v.norm()).sum();
+            let (rel, max) = errors(&a, &b);
+            prop_assert!(max <= bound * total, "max {max} > bound {bound}·{total} ({settings:?})");
+            prop_assert!(rel <= tolerance, "rel {rel}");
+        }
+    }
+
+    /// Re-seeding every chirp, rotating for the whole frame, and high
+    /// orders all agree with the reference within their own bounds.
+    #[test]
+    fn extreme_settings_stay_within_their_bounds() {
+        let cfg = small_radar(128, 64, 2, 4, MimoScheme::Tdm);
+        let paths: Vec<Path> = (0..20)
+            .map(|i| {
+                let az = -1.0 + 0.1 * i as f64;
+                Path::far_field(
+                    2.0 + 2.0 * i as f64,
+                    -25.0 + 2.5 * i as f64,
+                    Complex::from_polar(1.0, i as f64),
+                    Vec3::from_az_el(az, 0.0),
+                )
+                .unwrap()
+            })
+            .collect();
+        let (effects, _) = Fidelity::Exact.resolve(&cfg, &paths).unwrap();
+        let analysis = Analysis::new(&cfg, effects, &paths);
+        for settings in [
+            Settings {
+                reseed_chirps: 1,
+                order: 4,
+            },
+            Settings {
+                reseed_chirps: 64,
+                order: 2,
+            },
+            Settings {
+                reseed_chirps: 7,
+                order: 3,
+            },
+        ] {
+            let (a, b) = run(&cfg, &paths, Fidelity::Exact, settings);
+            let bound = settings.error_bound(&analysis, 128);
+            let (_, max) = errors(&a, &b);
+            assert!(max <= bound * 20.0, "{settings:?}: {max} > {bound}·20");
+        }
+    }
+}

@@ -34,6 +34,13 @@ pub enum KernelError {
         /// Name of the parameter.
         parameter: &'static str,
     },
+    /// A correction order outside `1..=max`.
+    UnsupportedOrder {
+        /// The order asked for.
+        order: usize,
+        /// The highest order supported.
+        max: usize,
+    },
 }
 
 impl fmt::Display for KernelError {
@@ -45,6 +52,9 @@ impl fmt::Display for KernelError {
             ),
             KernelError::NotFinite { parameter } => {
                 write!(f, "parameter `{parameter}` is NaN or infinite")
+            }
+            KernelError::UnsupportedOrder { order, max } => {
+                write!(f, "correction order {order} is not in 1..={max}")
             }
         }
     }

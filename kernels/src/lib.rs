@@ -50,6 +50,7 @@ extern crate std;
 
 mod coeffs;
 pub mod error;
+pub mod factored;
 mod simd;
 pub mod tone;
 pub mod trig;

@@ -26,6 +26,8 @@
 //! on AVX2 than these 32-bit pairs, which `wide` 0.7 maps onto plain
 //! `i32x8` arithmetic everywhere.)
 
+pub mod factored;
+
 use bytemuck::cast;
 use num_complex::Complex32;
 use wide::{CmpGt, CmpLt, f32x8, i32x8};

@@ -7,6 +7,8 @@
 //! integer arithmetic appear in the loops, which suits the Cortex-M4F (single
 //! precision FPU only).
 
+pub mod factored;
+
 use num_complex::Complex32;
 
 use crate::coeffs::{COS, SIN};

@@ -1,0 +1,123 @@
+//! Fast f32 synthesis of the beat-signal model of
+//! [`reference`](crate::reference), by several methods with measured and
+//! bounded errors.
+//!
+//! Along one chirp's fast-time samples `k` the phase of a path through one
+//! Tx–Rx pair is exactly a quadratic polynomial, `ψ(k) = p₀ + p₁k + p₂k²`
+//! (turns): the delay is linear in time, so every term of
+//! `f τ + μ t̃ τ − ½ μ τ²` is at most quadratic in `t̃ = t_adc + k/fs`
+//! ([`quadratic_phase_turns`]). The coefficients are formed in f64 (set-up
+//! work, outside every inner loop); the methods differ in how they evaluate
+//! the sum over paths:
+//!
+//! | method | module | idea |
+//! |---|---|---|
+//! | direct | [`direct`] | every path and row through the kernels' exact fixed-point phase recurrence and f32 sin/cos |
+//! | factored | [`factored`] | per chirp, one fast-time vector per path shared by all rows, advanced from chirp to chirp by a rotating phasor with periodic exact re-seeding; rows are complex matrix products over paths with a polynomial correction for the per-row frequency offsets |
+
+pub mod direct;
+pub mod factored;
+
+use core::ops::Range;
+
+use crate::config::RadarConfig;
+use crate::effects::Effects;
+use crate::mimo::MimoScheme;
+use crate::path::Path;
+use crate::reference::PairDelays;
+
+pub use direct::synthesize_raw_f32;
+
+/// Quadratic phase coefficients `(p₀, p₁, p₂)` in turns, per sample and per
+/// sample², of one path through Tx `tx` with pair offset
+/// `half_path_offset_m`, for a chirp starting at `chirp_start_s` (block start
+/// `block_start_s`, used when TDM slot timing is off). Equal, sample for
+/// sample, to [`beat_phase_turns`](crate::reference::beat_phase_turns) up to
+/// f64 rounding.
+#[allow(clippy::too_many_arguments)]
+pub fn quadratic_phase_turns(
+    config: &RadarConfig,
+    effects: Effects,
+    path: &Path,
+    tx: usize,
+    half_path_offset_m: f64,
+    chirp_start_s: f64,
+    block_start_s: f64,
+) -> (f64, f64, f64) {
+    let d = PairDelays::new(
+        config,
+        effects,
+        path,
+        tx,
+        half_path_offset_m,
+        chirp_start_s,
+        block_start_s,
+    );
+    let w = config.waveform();
+    let mu = w.slope_hz_per_s();
+    let (f, tau0, beta0, g) = (d.carrier_hz, d.tau_carrier_s, d.tau_beat_s, d.delay_rate);
+    let rvp = if d.residual_video_phase { 1.0 } else { 0.0 };
+    // ψ(t̃) = A0 + A1 t̃ + A2 t̃².
+    let a0 = f * tau0 - rvp * 0.5 * mu * beta0 * beta0;
+    let a1 = f * g + mu * beta0 - rvp * mu * beta0 * g;
+    let a2 = mu * g - rvp * 0.5 * mu * g * g;
+    let (ta, ts) = (w.adc_start_delay_s(), w.sample_interval_s());
+    // The carrier part f·τ₀ is ~10⁵ turns; reduce it before adding the rest.
+    let carrier = f * tau0;
+    let p0 = (carrier - libm::round(carrier)) + (a0 - carrier) + a1 * ta + a2 * ta * ta;
+    let p1 = (a1 + 2.0 * a2 * ta) * ts;
+    let p2 = a2 * ts * ts;
+    (p0, p1, p2)
+}
+
+/// The transmitters feeding raw channel `channel`, and its receiver.
+pub(crate) fn row_sources(config: &RadarConfig, channel: usize) -> (Range<usize>, usize) {
+    let (num_tx, num_rx) = (config.array().num_tx(), config.array().num_rx());
+    match config.mimo() {
+        MimoScheme::Fdm { .. } => (channel / num_rx..channel / num_rx + 1, channel % num_rx),
+        _ => (0..num_tx, channel),
+    }
+}
+
+/// Fractional part `x − round(x)`, in `[-0.5, 0.5]`.
+pub(crate) fn frac(x: f64) -> f64 {
+    x - libm::round(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::{beat_phase_turns, chirp_times};
+    use num_complex::Complex;
+
+    #[test]
+    fn quadratic_coefficients_reproduce_the_reference_phase() {
+        let w = crate::Waveform::new(crate::WaveformSpec::s2_table_2_1()).unwrap();
+        let a = crate::AntennaArray::ula(2, 2, w.wavelength_m()).unwrap();
+        let fe = crate::FrontEnd::new(crate::FrontEndSpec::default()).unwrap();
+        let cfg = RadarConfig::new(w, a, MimoScheme::Tdm, fe).unwrap();
+        let u = crate::Vec3::from_az_el(0.4, 0.1);
+        let p = Path::far_field(17.3, -4.2, Complex::new(1.0, 0.0), u).unwrap();
+        for effects in [Effects::ALL, Effects::NONE] {
+            let delta = p.half_path_offset_m(cfg.array(), 1, 1);
+            let (start, block) = chirp_times(&cfg, 31);
+            let (p0, p1, p2) = quadratic_phase_turns(&cfg, effects, &p, 1, delta, start, block);
+            for k in [0usize, 1, 100, 255] {
+                let poly = p0 + p1 * k as f64 + p2 * (k * k) as f64;
+                let direct = beat_phase_turns(
+                    &cfg,
+                    effects,
+                    &p,
+                    1,
+                    delta,
+                    start,
+                    block,
+                    w.sample_time_s(k),
+                );
+                let d = poly - direct;
+                // Same phase modulo whole turns, to f64 rounding of ~10⁵-turn terms.
+                assert!(frac(d).abs() < 1e-9, "{effects:?} k={k}: {d}");
+            }
+        }
+    }
+}
