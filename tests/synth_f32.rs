@@ -103,7 +103,7 @@ fn large_phase_77_ghz_250_m_stays_within_1e_5() {
 
 mod factored_method {
     use super::*;
-    use beatsim::synth::factored::{self, Analysis, Settings};
+    use beatsim::synth::factored::{self, Analysis, Settings, Variant};
 
     fn run(
         cfg: &RadarConfig,
@@ -145,7 +145,7 @@ mod factored_method {
             let (effects, _) = fid.resolve(&cfg, &paths).unwrap();
             let analysis = Analysis::new(&cfg, effects, &paths);
             let tolerance = 10f64.powf(tol_exp);
-            let (settings, bound) = Settings::for_tolerance(&analysis, 64, 32, tolerance).unwrap();
+            let (settings, bound) = Settings::for_tolerance(&cfg, &analysis, tolerance).unwrap();
             prop_assert!(bound <= tolerance);
             let (a, b) = run(&cfg, &paths, fid, settings);
             let total: f64 = paths.iter().map(|p| p.amplitude_v.norm()).sum();
@@ -177,15 +177,23 @@ mod factored_method {
         for settings in [
             Settings {
                 reseed_chirps: 1,
-                order: 4,
+                variant: Variant::Taylor { order: 4 },
             },
             Settings {
                 reseed_chirps: 64,
-                order: 2,
+                variant: Variant::Taylor { order: 2 },
             },
             Settings {
                 reseed_chirps: 7,
-                order: 3,
+                variant: Variant::Taylor { order: 3 },
+            },
+            Settings {
+                reseed_chirps: 64,
+                variant: Variant::Pairs,
+            },
+            Settings {
+                reseed_chirps: 1,
+                variant: Variant::Pairs,
             },
         ] {
             let (a, b) = run(&cfg, &paths, Fidelity::Exact, settings);

@@ -3,7 +3,8 @@
 
 use beatsim_kernels::backends::{portable, scalar};
 use beatsim_kernels::factored::{
-    MAX_ORDER, accumulate_factored, basis, rotate_planes, tones_to_planes,
+    MAX_ORDER, PairVectors, Shared, accumulate_pairs, accumulate_taylor, basis, rotate_planes,
+    tiled_index, tiled_len, tones_to_tiled,
 };
 use beatsim_kernels::{KernelError, QuadraticTone, accumulate_tones};
 use num_complex::{Complex32, Complex64};
@@ -18,90 +19,69 @@ impl Rng {
         z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
         z ^ (z >> 31)
     }
-    fn uniform(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    fn uniform(&mut self) -> f32 {
+        ((self.next() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) as f32
+    }
+    fn planes(&mut self, n: usize) -> (Vec<f32>, Vec<f32>) {
+        (
+            (0..n).map(|_| self.uniform()).collect(),
+            (0..n).map(|_| self.uniform()).collect(),
+        )
     }
 }
 
-struct Case {
-    paths: usize,
-    samples: usize,
-    rows: usize,
-    order: usize,
-    g_re: Vec<f32>,
-    g_im: Vec<f32>,
-    coef: Vec<Complex32>,
+fn c64(z: Complex32) -> Complex64 {
+    Complex64::new(z.re as f64, z.im as f64)
 }
 
-fn case(rng: &mut Rng, paths: usize, samples: usize, rows: usize, order: usize) -> Case {
-    let n = paths * samples;
-    Case {
-        paths,
-        samples,
-        rows,
-        order,
-        g_re: (0..n).map(|_| rng.uniform() as f32).collect(),
-        g_im: (0..n).map(|_| rng.uniform() as f32).collect(),
-        coef: (0..paths * rows * order)
-            .map(|_| Complex32::new(rng.uniform() as f32, rng.uniform() as f32) * 1e-3)
-            .collect(),
-    }
+fn get(re: &[f32], im: &[f32], count: usize, v: usize, k: usize) -> Complex64 {
+    let i = tiled_index(count, v, k);
+    Complex64::new(re[i] as f64, im[i] as f64)
 }
 
-/// The f64 reference with the basis in f64.
-fn reference(c: &Case) -> Vec<Complex64> {
-    let mut out = vec![Complex64::new(0.0, 0.0); c.rows * c.samples];
-    for r in 0..c.rows {
-        for k in 0..c.samples {
-            let x = std::f64::consts::TAU * (k as f64 - 0.5 * (c.samples as f64 - 1.0));
-            let mut term = Complex64::new(1.0, 0.0);
-            for q in 0..c.order {
-                let mut acc = Complex64::new(0.0, 0.0);
-                for p in 0..c.paths {
-                    let g = Complex64::new(
-                        c.g_re[p * c.samples + k] as f64,
-                        c.g_im[p * c.samples + k] as f64,
-                    );
-                    let cf = c.coef[(p * c.rows + r) * c.order + q];
-                    acc += Complex64::new(cf.re as f64, cf.im as f64) * g;
-                }
-                out[r * c.samples + k] += acc * term;
-                term = term * Complex64::new(0.0, x) / (q as f64 + 1.0);
-            }
-        }
-    }
-    out
-}
+/// Shapes covering one path, one sample, tails (samples not a multiple of
+/// 8), every row-tile width and path counts on both sides of a tile.
+const SHAPES: [(usize, usize, usize); 7] = [
+    (1, 1, 1),
+    (1, 8, 1),
+    (3, 13, 5),
+    (16, 256, 4),
+    (7, 31, 3),
+    (40, 64, 8),
+    (2, 7, 2),
+];
 
-type Kernel = fn(&[f32], &[f32], usize, usize, &[Complex32], usize, &mut [Complex32]);
-
-fn run(c: &Case, f: Kernel) -> Vec<Complex32> {
-    let mut out = vec![Complex32::new(0.0, 0.0); c.rows * c.samples];
-    f(
-        &c.g_re, &c.g_im, c.paths, c.samples, &c.coef, c.order, &mut out,
-    );
-    out
-}
+type TaylorKernel = fn(Shared<'_>, &[Complex32], usize, &mut [Complex32]);
+type PairKernel = fn(Shared<'_>, PairVectors<'_>, &[usize], &[Complex32], &mut [Complex32]);
 
 #[test]
-fn both_backends_match_the_f64_reference_on_random_and_edge_shapes() {
+fn taylor_backends_match_the_f64_reference_and_rotate_in_place() {
     let mut rng = Rng(7);
-    // Edge shapes: one path, one sample, tails (samples not a multiple of 8),
-    // row counts that exercise every row tile, every order.
-    let shapes = [
-        (1, 1, 1),
-        (1, 8, 1),
-        (3, 13, 5),
-        (16, 256, 4),
-        (7, 31, 3),
-        (40, 64, 8),
-        (2, 7, 2),
-    ];
-    for &(paths, samples, rows) in &shapes {
+    for &(paths, samples, rows) in &SHAPES {
         for order in 1..=MAX_ORDER {
-            let c = case(&mut rng, paths, samples, rows, order);
-            let want = reference(&c);
-            // Bound: each of the paths·order products adds ≤ ~4u|c||g|·|basis|;
+            let n = tiled_len(paths, samples);
+            let (g_re, g_im) = rng.planes(n);
+            let (w_re, w_im) = rng.planes(n);
+            let coef: Vec<Complex32> = (0..paths * rows * order)
+                .map(|_| Complex32::new(rng.uniform(), rng.uniform()) * 1e-3)
+                .collect();
+            let mut want = vec![Complex64::new(0.0, 0.0); rows * samples];
+            for r in 0..rows {
+                for k in 0..samples {
+                    let x = std::f64::consts::TAU * (k as f64 - 0.5 * (samples as f64 - 1.0));
+                    let mut term = Complex64::new(1.0, 0.0);
+                    for q in 0..order {
+                        let mut acc = Complex64::new(0.0, 0.0);
+                        for p in 0..paths {
+                            acc += c64(coef[(p * rows + r) * order + q])
+                                * get(&g_re, &g_im, paths, p, k);
+                        }
+                        want[r * samples + k] += acc * term;
+                        term = term * Complex64::new(0.0, x) / (q as f64 + 1.0);
+                    }
+                }
+            }
+            // Each of the paths·order products adds ≤ ~4u·|c||g||basis|;
             // |g| ≤ √2, |c| ≤ √2·1e-3, |basis_q| ≤ (πK)^q/q!.
             let basis_max: f64 = (0..order)
                 .map(|q| {
@@ -110,15 +90,34 @@ fn both_backends_match_the_f64_reference_on_random_and_edge_shapes() {
                 })
                 .sum();
             let tol = 8.0 * f32::EPSILON as f64 * 2e-3 * (paths as f64 + 1.0) * basis_max;
-            for (name, got) in [
-                ("scalar", run(&c, scalar::factored::accumulate)),
-                ("simd", run(&c, portable::factored::accumulate)),
-            ] {
-                for (i, (g, w)) in got.iter().zip(&want).enumerate() {
-                    let err = (Complex64::new(g.re as f64, g.im as f64) - w).norm();
+            let kernels: [(&str, TaylorKernel); 2] = [
+                ("scalar", scalar::factored::taylor),
+                ("simd", portable::factored::taylor),
+            ];
+            for (name, f) in kernels {
+                let (mut gr, mut gi) = (g_re.clone(), g_im.clone());
+                let mut out = vec![Complex32::new(0.0, 0.0); rows * samples];
+                let g = Shared {
+                    re: &mut gr,
+                    im: &mut gi,
+                    paths,
+                    samples,
+                    rotate_by: Some((&w_re, &w_im)),
+                };
+                f(g, &coef, order, &mut out);
+                for (i, (got, w)) in out.iter().zip(&want).enumerate() {
+                    let err = (c64(*got) - w).norm();
                     assert!(
                         err <= tol,
                         "{name} {paths}x{samples}x{rows} order {order} sample {i}: {err} > {tol}"
+                    );
+                }
+                for i in 0..n {
+                    let rotated = Complex64::new(g_re[i] as f64, g_im[i] as f64)
+                        * Complex64::new(w_re[i] as f64, w_im[i] as f64);
+                    assert!(
+                        (Complex64::new(gr[i] as f64, gi[i] as f64) - rotated).norm()
+                            < 4.0 * f32::EPSILON as f64
                     );
                 }
             }
@@ -127,7 +126,74 @@ fn both_backends_match_the_f64_reference_on_random_and_edge_shapes() {
 }
 
 #[test]
-fn the_basis_expansion_reproduces_a_small_frequency_offset_within_its_bound() {
+fn pair_backends_match_the_f64_reference() {
+    let mut rng = Rng(11);
+    for &(paths, samples, rows) in &SHAPES {
+        let pairs = 3;
+        let n = tiled_len(paths, samples);
+        let (g_re, g_im) = rng.planes(n);
+        let (e_re, e_im) = rng.planes(pairs * n);
+        let row_pair: Vec<usize> = (0..rows).map(|r| (r * 2 + 1) % pairs).collect();
+        let coef: Vec<Complex32> = (0..paths * rows)
+            .map(|_| Complex32::new(rng.uniform(), rng.uniform()))
+            .collect();
+        let mut want = vec![Complex64::new(0.0, 0.0); rows * samples];
+        for r in 0..rows {
+            for k in 0..samples {
+                for p in 0..paths {
+                    let e = get(
+                        &e_re[row_pair[r] * n..],
+                        &e_im[row_pair[r] * n..],
+                        paths,
+                        p,
+                        k,
+                    );
+                    want[r * samples + k] +=
+                        c64(coef[p * rows + r]) * get(&g_re, &g_im, paths, p, k) * e;
+                }
+            }
+        }
+        // |c|, |g|, |e| ≤ √2: each term ≤ 2√2, two products and a sum per term.
+        let tol = 16.0 * f32::EPSILON as f64 * (paths as f64 + 1.0);
+        let kernels: [(&str, PairKernel); 2] = [
+            ("scalar", scalar::factored::pairs),
+            ("simd", portable::factored::pairs),
+        ];
+        for (name, f) in kernels {
+            let (mut gr, mut gi) = (g_re.clone(), g_im.clone());
+            let mut out = vec![Complex32::new(0.0, 0.0); rows * samples];
+            let g = Shared {
+                re: &mut gr,
+                im: &mut gi,
+                paths,
+                samples,
+                rotate_by: None,
+            };
+            f(
+                g,
+                PairVectors {
+                    re: &e_re,
+                    im: &e_im,
+                    pairs,
+                },
+                &row_pair,
+                &coef,
+                &mut out,
+            );
+            for (i, (got, w)) in out.iter().zip(&want).enumerate() {
+                let err = (c64(*got) - w).norm();
+                assert!(
+                    err <= tol,
+                    "{name} {paths}x{samples}x{rows} sample {i}: {err} > {tol}"
+                );
+            }
+            assert_eq!((gr, gi), (g_re.clone(), g_im.clone()), "no rotation asked");
+        }
+    }
+}
+
+#[test]
+fn the_taylor_expansion_reproduces_a_small_frequency_offset_within_its_bound() {
     // One path with g = 1 and coef_q = ε^q: Σ_q basis_q(k)·ε^q ≈ e^{j2πε(k − k₀)}.
     let samples = 256;
     for &eps in &[1e-6, 1e-5, 1e-4] {
@@ -135,15 +201,23 @@ fn the_basis_expansion_reproduces_a_small_frequency_offset_within_its_bound() {
             let coef: Vec<Complex32> = (0..order)
                 .map(|q| Complex32::new((eps as f32).powi(q as i32), 0.0))
                 .collect();
-            let (g_re, g_im) = (vec![1.0_f32; samples], vec![0.0_f32; samples]);
+            let n = tiled_len(1, samples);
+            let (mut re, mut im) = (vec![1.0_f32; n], vec![0.0_f32; n]);
             let mut out = vec![Complex32::new(0.0, 0.0); samples];
-            accumulate_factored(&g_re, &g_im, 1, samples, &coef, order, &mut out).unwrap();
+            let g = Shared {
+                re: &mut re,
+                im: &mut im,
+                paths: 1,
+                samples,
+                rotate_by: None,
+            };
+            accumulate_taylor(g, &coef, order, &mut out).unwrap();
             let arg = std::f64::consts::PI * eps * (samples as f64 - 1.0);
             let bound = arg.powi(order as i32) / (1..=order).product::<usize>() as f64 + 1e-6;
             for (k, z) in out.iter().enumerate() {
                 let want =
                     Complex64::from_polar(1.0, std::f64::consts::TAU * eps * (k as f64 - 127.5));
-                let err = (Complex64::new(z.re as f64, z.im as f64) - want).norm();
+                let err = (c64(*z) - want).norm();
                 assert!(
                     err <= bound,
                     "eps {eps} order {order} k {k}: {err} > {bound}"
@@ -157,24 +231,19 @@ fn the_basis_expansion_reproduces_a_small_frequency_offset_within_its_bound() {
 fn rotation_backends_agree_and_match_f64() {
     let mut rng = Rng(3);
     for n in [0usize, 1, 7, 8, 9, 255, 256] {
-        let g: Vec<(f32, f32)> = (0..n)
-            .map(|_| (rng.uniform() as f32, rng.uniform() as f32))
-            .collect();
-        let w: Vec<(f32, f32)> = (0..n)
-            .map(|_| (rng.uniform() as f32, rng.uniform() as f32))
-            .collect();
-        let (wr, wi): (Vec<f32>, Vec<f32>) = w.iter().copied().unzip();
+        let (g_re, g_im) = rng.planes(n);
+        let (w_re, w_im) = rng.planes(n);
         let mut results = Vec::new();
         for f in [scalar::factored::rotate, portable::factored::rotate] {
-            let (mut gr, mut gi): (Vec<f32>, Vec<f32>) = g.iter().copied().unzip();
-            f(&mut gr, &mut gi, &wr, &wi);
+            let (mut gr, mut gi) = (g_re.clone(), g_im.clone());
+            f(&mut gr, &mut gi, &w_re, &w_im);
             results.push((gr, gi));
         }
         // Both backends compute a·b − c·d without fusing: bit-identical.
         assert_eq!(results[0], results[1]);
         for k in 0..n {
-            let want = Complex64::new(g[k].0 as f64, g[k].1 as f64)
-                * Complex64::new(w[k].0 as f64, w[k].1 as f64);
+            let want = Complex64::new(g_re[k] as f64, g_im[k] as f64)
+                * Complex64::new(w_re[k] as f64, w_im[k] as f64);
             let got = Complex64::new(results[0].0[k] as f64, results[0].1[k] as f64);
             assert!((got - want).norm() < 4.0 * f32::EPSILON as f64);
         }
@@ -182,48 +251,102 @@ fn rotation_backends_agree_and_match_f64() {
 }
 
 #[test]
-fn planes_seeded_from_tones_equal_the_tone_kernel() {
+fn tiled_vectors_seeded_from_tones_equal_the_tone_kernel() {
     let tones = [
         QuadraticTone::from_turns(0.1, 0.013, 1e-6, Complex32::new(1.0, 0.0)),
         QuadraticTone::from_turns(1.3e5 + 0.25, -0.3, -2e-7, Complex32::new(0.5, -0.5)),
     ];
-    let samples = 300; // more than one internal chunk
-    let (mut re, mut im) = (vec![0.0; 2 * samples], vec![0.0; 2 * samples]);
-    tones_to_planes(&tones, samples, &mut re, &mut im).unwrap();
+    let samples = 300; // more than one internal chunk, and a partial last tile
+    let n = tiled_len(2, samples);
+    let (mut re, mut im) = (vec![9.0; n], vec![9.0; n]);
+    tones_to_tiled(&tones, samples, &mut re, &mut im).unwrap();
     for (p, t) in tones.iter().enumerate() {
         let mut want = vec![Complex32::new(0.0, 0.0); samples];
         accumulate_tones(std::slice::from_ref(t), &mut want);
-        for k in 0..samples {
-            assert_eq!(
-                (re[p * samples + k], im[p * samples + k]),
-                (want[k].re, want[k].im)
-            );
+        for (k, w) in want.iter().enumerate() {
+            let i = tiled_index(2, p, k);
+            assert_eq!((re[i], im[i]), (w.re, w.im));
+        }
+        // Padding lanes are zero.
+        for k in samples..samples.div_ceil(8) * 8 {
+            let i = tiled_index(2, p, k);
+            assert_eq!((re[i], im[i]), (0.0, 0.0));
         }
     }
 }
 
 #[test]
 fn bad_lengths_and_orders_are_errors() {
-    let g = [0.0_f32; 8];
+    let (mut re, mut im) = ([0.0_f32; 8], [0.0_f32; 8]);
     let mut out = [Complex32::new(0.0, 0.0); 8];
     let coef = [Complex32::new(0.0, 0.0); 2];
+    for order in [0, MAX_ORDER + 1] {
+        let g = Shared {
+            re: &mut re,
+            im: &mut im,
+            paths: 1,
+            samples: 8,
+            rotate_by: None,
+        };
+        assert!(matches!(
+            accumulate_taylor(g, &coef, order, &mut out),
+            Err(KernelError::UnsupportedOrder { .. })
+        ));
+    }
+    let g = Shared {
+        re: &mut re,
+        im: &mut im,
+        paths: 2,
+        samples: 8,
+        rotate_by: None,
+    };
     assert!(matches!(
-        accumulate_factored(&g, &g, 1, 8, &coef, 0, &mut out),
-        Err(KernelError::UnsupportedOrder { order: 0, .. })
-    ));
-    assert!(matches!(
-        accumulate_factored(&g, &g, 1, 8, &coef, MAX_ORDER + 1, &mut out),
-        Err(KernelError::UnsupportedOrder { .. })
-    ));
-    assert!(matches!(
-        accumulate_factored(&g, &g, 2, 8, &coef[..1], 1, &mut out),
+        accumulate_taylor(g, &coef[..1], 1, &mut out),
         Err(KernelError::LengthMismatch { .. })
     ));
+    let g = Shared {
+        re: &mut re,
+        im: &mut im,
+        paths: 1,
+        samples: 8,
+        rotate_by: None,
+    };
     assert!(matches!(
-        accumulate_factored(&g, &g, 1, 8, &coef, 1, &mut out[..7]),
+        accumulate_taylor(g, &coef, 1, &mut out[..7]),
+        Err(KernelError::LengthMismatch { .. })
+    ));
+    let w = [0.0_f32; 7];
+    let g = Shared {
+        re: &mut re,
+        im: &mut im,
+        paths: 1,
+        samples: 8,
+        rotate_by: Some((&w, &w)),
+    };
+    assert!(matches!(
+        accumulate_taylor(g, &coef[..1], 1, &mut out),
+        Err(KernelError::LengthMismatch { .. })
+    ));
+    let e = [0.0_f32; 8];
+    let g = Shared {
+        re: &mut re,
+        im: &mut im,
+        paths: 1,
+        samples: 8,
+        rotate_by: None,
+    };
+    let pairs = PairVectors {
+        re: &e,
+        im: &e,
+        pairs: 1,
+    };
+    assert!(matches!(
+        accumulate_pairs(g, pairs, &[1], &coef[..1], &mut out),
         Err(KernelError::LengthMismatch { .. })
     ));
     let (mut a, mut b) = ([0.0_f32; 4], [0.0_f32; 3]);
     assert!(rotate_planes(&mut a, &mut b, &[0.0; 4], &[0.0; 4]).is_err());
+    let (mut t_re, mut t_im) = ([0.0_f32; 7], [0.0_f32; 8]);
+    assert!(tones_to_tiled(&[], 1, &mut t_re, &mut t_im).is_err());
     assert_eq!(basis(0, 1, 1)[0], Complex32::new(1.0, 0.0));
 }

@@ -3,26 +3,24 @@
 
 use num_complex::Complex32;
 
-use crate::factored::{MAX_ORDER, basis};
+use crate::factored::{MAX_ORDER, PairVectors, Shared, basis, tiled_index, tiled_len};
 
-/// See [`crate::factored::accumulate_factored`]; lengths already checked.
-pub fn accumulate(
-    g_re: &[f32],
-    g_im: &[f32],
-    paths: usize,
-    samples: usize,
-    coef: &[Complex32],
-    order: usize,
-    out: &mut [Complex32],
-) {
+fn at(re: &[f32], im: &[f32], count: usize, v: usize, k: usize) -> Complex32 {
+    let i = tiled_index(count, v, k);
+    Complex32::new(re[i], im[i])
+}
+
+/// See [`crate::factored::accumulate_taylor`]; lengths already checked.
+pub fn taylor(g: Shared<'_>, coef: &[Complex32], order: usize, out: &mut [Complex32]) {
+    let (paths, samples) = (g.paths, g.samples);
     let rows = out.len() / samples;
     for r in 0..rows {
         for k in 0..samples {
             let mut acc = [Complex32::new(0.0, 0.0); MAX_ORDER];
             for p in 0..paths {
-                let g = Complex32::new(g_re[p * samples + k], g_im[p * samples + k]);
+                let gk = at(g.re, g.im, paths, p, k);
                 for (q, a) in acc.iter_mut().enumerate().take(order) {
-                    *a += coef[(p * rows + r) * order + q] * g;
+                    *a += coef[(p * rows + r) * order + q] * gk;
                 }
             }
             let b = basis(k, samples, order);
@@ -32,6 +30,35 @@ pub fn accumulate(
             }
             out[r * samples + k] += x;
         }
+    }
+    if let Some((wr, wi)) = g.rotate_by {
+        rotate(g.re, g.im, wr, wi);
+    }
+}
+
+/// See [`crate::factored::accumulate_pairs`]; lengths already checked.
+pub fn pairs(
+    g: Shared<'_>,
+    e: PairVectors<'_>,
+    row_pair: &[usize],
+    coef: &[Complex32],
+    out: &mut [Complex32],
+) {
+    let (paths, samples) = (g.paths, g.samples);
+    let rows = out.len() / samples;
+    let set = tiled_len(paths, samples);
+    for r in 0..rows {
+        let (er, ei) = (&e.re[row_pair[r] * set..], &e.im[row_pair[r] * set..]);
+        for k in 0..samples {
+            let mut x = Complex32::new(0.0, 0.0);
+            for p in 0..paths {
+                x += coef[p * rows + r] * (at(g.re, g.im, paths, p, k) * at(er, ei, paths, p, k));
+            }
+            out[r * samples + k] += x;
+        }
+    }
+    if let Some((wr, wi)) = g.rotate_by {
+        rotate(g.re, g.im, wr, wi);
     }
 }
 
