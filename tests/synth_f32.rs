@@ -203,3 +203,72 @@ mod factored_method {
         }
     }
 }
+
+mod nufft_method {
+    use super::*;
+    use beatsim::synth::factored::Analysis;
+    use beatsim::synth::nufft::{Kernel, Plan, terms_for};
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 16, .. ProptestConfig::default() })]
+
+        /// Every scheme, the separable models (S1 eq 21, and every effect but
+        /// migration and coupling for moving paths; the exact model for
+        /// static paths): the NUFFT meets its error estimate.
+        #[test]
+        fn nufft_meets_its_error_estimate(
+            n_paths in 1usize..60,
+            seed in 0u64..1000,
+            scheme_index in 0usize..4,
+            model in 0usize..3,
+            tol_exp in -6.0f64..-2.0,
+        ) {
+            let scheme = [MimoScheme::Tdm, MimoScheme::Ddm, MimoScheme::Bpm, MimoScheme::Fdm { carrier_step_hz: 1e9 }][scheme_index];
+            let cfg = small_radar(64, 32, 2, 4, scheme);
+            let mut s = seed.wrapping_mul(2654435761) | 1;
+            let mut uniform = || { s ^= s << 13; s ^= s >> 7; s ^= s << 17; (s >> 11) as f64 / (1u64 << 53) as f64 };
+            let moving = model != 2;
+            let paths: Vec<Path> = (0..n_paths).map(|_| {
+                let az = uniform() * 2.0 - 1.0;
+                let v = if moving { uniform() * 40.0 - 20.0 } else { 0.0 };
+                Path::far_field(0.5 + 44.0 * uniform(), v, Complex::from_polar(1e-3 * (0.1 + uniform()), 6.3 * uniform()), Vec3::from_az_el(az, 0.2)).unwrap()
+            }).collect();
+            let fid = match model {
+                0 => Fidelity::Custom(Effects::NONE),
+                1 => Fidelity::Custom(Effects { range_migration: false, range_doppler_coupling: false, ..Effects::ALL }),
+                _ => Fidelity::Exact,
+            };
+            let tolerance = 10f64.powf(tol_exp);
+            let (effects, _) = fid.resolve(&cfg, &paths).unwrap();
+            let analysis = Analysis::new(&cfg, effects, &paths);
+            let kernel = Kernel::for_tolerance(tolerance / 2.0).unwrap();
+            let (terms, truncation) = terms_for(&analysis, 64, tolerance / 2.0).unwrap();
+            let mut plan = Plan::new(&cfg, kernel, terms).unwrap();
+            let opts = SynthesisOptions { fidelity: fid, out_of_band: OutOfBand::Reject };
+            let mut a = vec![Complex32::new(0.0, 0.0); cfg.raw_shape().len()];
+            let mut b = vec![Complex::new(0.0, 0.0); cfg.raw_shape().len()];
+            plan.synthesize(&paths, opts, &mut a).unwrap();
+            synthesize_raw(&cfg, &paths, opts, &mut b).unwrap();
+            let (rel, _) = errors(&a, &b);
+            let estimate = kernel.error_estimate() + truncation;
+            prop_assert!(rel <= estimate, "rel {rel} > estimate {estimate} (w {}, terms {terms})", kernel.width);
+        }
+    }
+
+    #[test]
+    fn nufft_rejects_moving_paths_that_need_migration() {
+        let cfg = small_radar(32, 8, 1, 1, MimoScheme::Tdm);
+        let p = Path::far_field(10.0, 5.0, Complex::new(1.0, 0.0), Vec3::X).unwrap();
+        let mut plan = Plan::new(&cfg, Kernel::with_width(6), 1).unwrap();
+        let mut out = vec![Complex32::new(0.0, 0.0); cfg.raw_shape().len()];
+        let opts = SynthesisOptions {
+            fidelity: Fidelity::Exact,
+            out_of_band: OutOfBand::Reject,
+        };
+        assert!(matches!(
+            plan.synthesize(&[p], opts, &mut out),
+            Err(beatsim::Error::Inconsistent { .. })
+        ));
+        assert!(Plan::new(&cfg, Kernel::with_width(6), 0).is_err());
+    }
+}

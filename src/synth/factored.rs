@@ -44,6 +44,7 @@ use beatsim_kernels::factored::{
 };
 use num_complex::{Complex, Complex32};
 
+use super::phase::{PAIR_PHASE_LEN, PairPhase, rate_terms};
 use super::{frac, row_sources};
 use crate::config::RadarConfig;
 use crate::effects::Effects;
@@ -189,91 +190,6 @@ impl Settings {
             Variant::Taylor { order } => order,
             Variant::Pairs => 1,
         }
-    }
-}
-
-/// The phase of one path through one pair as exact polynomials in the
-/// effective chirp time `t`: row constant
-/// `p₀(t) = frac(c₀ + c₁t) + r₀ + r₁t + r₂t²`, and the rate offset from the
-/// shared vector.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct PairPhase {
-    carrier0: f64,
-    carrier1: f64,
-    rest0: f64,
-    rest1: f64,
-    rest2: f64,
-    rate_offset: f64,
-}
-
-/// Doubles per [`PairPhase`] in the f64 scratch.
-const PAIR_PHASE_LEN: usize = 6;
-
-/// Rate `p₁(t) = q₀ + q₁t`, curvature `p₂` and phase polynomials of a pair,
-/// derived from the same delays as [`PairDelays`](crate::reference).
-fn rate_terms(
-    config: &RadarConfig,
-    effects: Effects,
-    path: &Path,
-    tx: usize,
-    delta: f64,
-) -> (f64, f64, f64, PairPhase) {
-    let w = config.waveform();
-    let c = w.wave_speed_mps();
-    let mu = w.slope_hz_per_s();
-    let f = w.start_frequency_hz() + config.mimo().carrier_offset_hz(tx);
-    let v = path.range_rate_mps;
-    let (ta, ts) = (w.adc_start_delay_s(), w.sample_interval_s());
-    let flag = |b: bool| if b { 1.0 } else { 0.0 };
-    let (rvp, mig) = (
-        flag(effects.residual_video_phase),
-        flag(effects.range_migration),
-    );
-    let g = flag(effects.range_doppler_coupling) * 2.0 * v / c;
-    let delta_beat = flag(effects.aperture_delay) * delta;
-    let b0 = 2.0 * (path.range_m + delta_beat) / c;
-    let b1 = mig * 2.0 * v / c;
-    let a2 = mu * g - rvp * 0.5 * mu * g * g;
-    let slope = mu * (1.0 - rvp * g);
-    let q0 = (f * g + slope * b0 + 2.0 * a2 * ta) * ts;
-    let q1 = slope * b1 * ts;
-    let phase = PairPhase {
-        carrier0: 2.0 * f * (path.range_m + delta) / c,
-        carrier1: 2.0 * f * v / c,
-        rest0: -rvp * 0.5 * mu * b0 * b0 + (f * g + slope * b0) * ta + a2 * ta * ta,
-        rest1: -rvp * mu * b0 * b1 + slope * b1 * ta,
-        rest2: -rvp * 0.5 * mu * b1 * b1,
-        rate_offset: 0.0,
-    };
-    (q0, q1, a2 * ts * ts, phase)
-}
-
-impl PairPhase {
-    fn store(&self, out: &mut [f64]) {
-        out[..PAIR_PHASE_LEN].copy_from_slice(&[
-            self.carrier0,
-            self.carrier1,
-            self.rest0,
-            self.rest1,
-            self.rest2,
-            self.rate_offset,
-        ]);
-    }
-
-    fn load(s: &[f64]) -> Self {
-        PairPhase {
-            carrier0: s[0],
-            carrier1: s[1],
-            rest0: s[2],
-            rest1: s[3],
-            rest2: s[4],
-            rate_offset: s[5],
-        }
-    }
-
-    /// The row constant `p₀` at effective chirp time `t`, turns.
-    fn constant_turns(&self, t: f64) -> f64 {
-        frac(self.carrier0 + self.carrier1 * t) + self.rest0 + t * (self.rest1 + t * self.rest2)
     }
 }
 
@@ -652,6 +568,7 @@ impl Frame<'_> {
 mod tests {
     use super::*;
     use crate::mimo::MimoScheme;
+    use crate::reference::chirp_times;
 
     #[test]
     fn pair_phase_matches_the_quadratic_phase_coefficients() {

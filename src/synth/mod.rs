@@ -17,6 +17,9 @@
 
 pub mod direct;
 pub mod factored;
+#[cfg(feature = "std")]
+pub mod nufft;
+mod phase;
 
 use core::ops::Range;
 

@@ -1,0 +1,269 @@
+//! The NUFFT method: the cube as a batched 2-D type-1 non-uniform FFT
+//! (`std` feature).
+//!
+//! When no path needs the chirp-to-chirp change of its beat frequency (range
+//! migration of moving paths) nor the within-chirp curvature (coupling of
+//! moving paths), the phase of path `p` in virtual channel `d` at fast-time
+//! sample `k` and slow-time index `j` is
+//! `θ_pd + x_p·k + y_p·j + ε_pd·k` ([`phase`](super::phase) polynomials):
+//! every path is a point `(x_p, y_p)` of a 2-D non-uniform FFT whose
+//! strengths are the per-channel constants, and the small per-channel rate
+//! offsets `ε` (aperture delay, FDM carriers) are Taylor terms in
+//! `k − k₀` ([`engine`]). The slow-time axis is the virtual chirp of one
+//! channel: `L/M` chirps at `M·Tp` for TDM (the slot offset of Tx `m` goes
+//! into the strength), every chirp for CDM (the codes combine the channels
+//! afterwards) and FDM (one transform per transmitter, whose carrier sets
+//! its Doppler).
+//!
+//! # Error
+//! The kernel's measured error ([`Kernel::error_estimate`]) plus the Taylor
+//! truncation `(π·ε_max·(K − 1))^T / T!`.
+
+pub mod engine;
+
+use std::vec::Vec;
+
+use num_complex::{Complex, Complex32};
+
+pub use engine::{Engine, Kernel, Point};
+
+use super::factored::Analysis;
+use super::frac;
+use super::phase::rate_terms;
+use crate::config::RadarConfig;
+use crate::effects::Effects;
+use crate::error::{Error, buffer_len};
+use crate::mimo::MimoScheme;
+use crate::path::Path;
+use crate::reference::{SynthesisOptions, SynthesisReport, is_kept, screen_paths};
+
+/// Highest number of Taylor terms for the per-channel offsets.
+pub const MAX_TERMS: usize = 4;
+
+/// True when every path's phase is separable enough for the NUFFT method:
+/// no chirp-to-chirp change of the beat frequency and no within-chirp
+/// curvature (both need a moving path with range migration or coupling on).
+pub fn is_eligible(effects: Effects, paths: &[Path]) -> bool {
+    !((effects.range_migration || effects.range_doppler_coupling)
+        && paths.iter().any(|p| p.range_rate_mps != 0.0))
+}
+
+/// The number of Taylor terms (1 ..= [`MAX_TERMS`]) whose truncation bound
+/// fits `budget`, with that bound.
+pub fn terms_for(analysis: &Analysis, samples: usize, budget: f64) -> Option<(usize, f64)> {
+    (1..=MAX_TERMS)
+        .map(|t| (t, analysis.truncation_bound(samples, t)))
+        .find(|&(_, b)| b <= budget)
+}
+
+/// One transform of the plan: its engine and which transmitter it serves
+/// (FDM) or `None` (all of them).
+#[derive(Debug)]
+struct Group {
+    engine: Engine,
+    tx: Option<usize>,
+    output: Vec<Complex32>,
+}
+
+/// A planned NUFFT synthesis for one radar configuration.
+#[derive(Debug)]
+pub struct Plan {
+    config: RadarConfig,
+    kernel: Kernel,
+    terms: usize,
+    groups: Vec<Group>,
+    strengths: Vec<Complex32>,
+    points: Vec<Point>,
+}
+
+impl Plan {
+    /// Plans the transforms for `config` with `kernel` and `terms` Taylor
+    /// terms.
+    ///
+    /// # Errors
+    /// [`Error::OutOfRange`] for `terms` outside `1 ..= MAX_TERMS`.
+    pub fn new(config: &RadarConfig, kernel: Kernel, terms: usize) -> Result<Self, Error> {
+        if terms == 0 || terms > MAX_TERMS {
+            return Err(Error::OutOfRange {
+                parameter: "terms",
+                value: terms as f64,
+                min: 1.0,
+                max: MAX_TERMS as f64,
+            });
+        }
+        let shape = config.raw_shape();
+        let (num_tx, num_rx) = (config.array().num_tx(), config.array().num_rx());
+        let k_len = shape.samples;
+        let mut groups = Vec::new();
+        match config.mimo() {
+            MimoScheme::Tdm => {
+                let j_len = shape.chirps / num_tx;
+                groups.push(group(k_len, j_len, num_tx * num_rx, terms, kernel, None));
+            }
+            MimoScheme::Ddm | MimoScheme::Bpm => {
+                groups.push(group(
+                    k_len,
+                    shape.chirps,
+                    num_tx * num_rx,
+                    terms,
+                    kernel,
+                    None,
+                ));
+            }
+            MimoScheme::Fdm { .. } => {
+                for m in 0..num_tx {
+                    groups.push(group(k_len, shape.chirps, num_rx, terms, kernel, Some(m)));
+                }
+            }
+        }
+        Ok(Plan {
+            config: config.clone(),
+            kernel,
+            terms,
+            groups,
+            strengths: Vec::new(),
+            points: Vec::new(),
+        })
+    }
+
+    /// The kernel of this plan.
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+
+    /// Taylor terms of this plan.
+    pub fn terms(&self) -> usize {
+        self.terms
+    }
+
+    /// Synthesizes the raw f32 cube (overwriting `out`).
+    ///
+    /// # Errors
+    /// [`Error::BufferSize`] for a wrong `out`; [`Error::Inconsistent`] when
+    /// a path is not eligible ([`is_eligible`]); as
+    /// [`reference::synthesize_raw`](crate::reference::synthesize_raw).
+    pub fn synthesize(
+        &mut self,
+        paths: &[Path],
+        options: SynthesisOptions,
+        out: &mut [Complex32],
+    ) -> Result<SynthesisReport, Error> {
+        let config = &self.config;
+        let shape = config.raw_shape();
+        buffer_len("raw cube", shape.len(), out.len())?;
+        let (effects, error_bound_rad) = options.fidelity.resolve(config, paths)?;
+        screen_paths(config, paths, options.out_of_band)?;
+        if !is_eligible(effects, paths) {
+            return Err(Error::Inconsistent {
+                what: "the NUFFT method needs paths without range migration and coupling curvature",
+            });
+        }
+        let kept: Vec<&Path> = paths
+            .iter()
+            .filter(|p| is_kept(config, p, options.out_of_band))
+            .collect();
+        let skipped_paths = paths.len() - kept.len();
+        let (num_tx, num_rx) = (config.array().num_tx(), config.array().num_rx());
+        let k_len = shape.samples;
+        let k0 = 0.5 * (k_len as f64 - 1.0);
+        let tp = config.waveform().chirp_interval_s();
+        let gain = config.front_end().rx_voltage_gain();
+        let scheme = config.mimo();
+        out.fill(Complex32::new(0.0, 0.0));
+        for g in &mut self.groups {
+            let txs = match g.tx {
+                Some(m) => m..m + 1,
+                None => 0..num_tx,
+            };
+            let channels = txs.len() * num_rx;
+            let reference_tx = txs.start;
+            // Slow-time step of this group's index j, and the chirp-time offset of Tx m.
+            let step = if scheme == MimoScheme::Tdm {
+                num_tx as f64 * tp
+            } else {
+                tp
+            };
+            let slot_offset = |m: usize| match scheme {
+                MimoScheme::Tdm if effects.tdm_slot_timing => m as f64 * tp,
+                _ => 0.0,
+            };
+            self.points.clear();
+            self.strengths.clear();
+            for p in &kept {
+                let (x, _, _, reference) = rate_terms(config, effects, p, reference_tx, 0.0);
+                self.points.push(Point {
+                    fast: x,
+                    slow: reference.carrier1 * step,
+                });
+                let a = p.amplitude_v * gain;
+                for m in txs.clone() {
+                    for n in 0..num_rx {
+                        let delta = p.half_path_offset_m(config.array(), m, n);
+                        let (q0, _, _, phase) = rate_terms(config, effects, p, m, delta);
+                        let eps = q0 - x;
+                        let theta = frac(phase.constant_turns(slot_offset(m)) + eps * k0);
+                        let c = a * Complex::from_polar(1.0, core::f64::consts::TAU * theta);
+                        // (j2πε)^t / t!
+                        let mut factor = Complex::new(1.0, 0.0);
+                        for t in 0..self.terms {
+                            let s = c * factor;
+                            self.strengths
+                                .push(Complex32::new(s.re as f32, s.im as f32));
+                            factor = factor * Complex::new(0.0, core::f64::consts::TAU * eps)
+                                / (t as f64 + 1.0);
+                        }
+                    }
+                }
+            }
+            g.engine
+                .execute(&self.points, &self.strengths, &mut g.output);
+            // Place the group's channels into the raw cube.
+            let j_len = g.output.len() / (channels * k_len);
+            for j in 0..j_len {
+                for (local, m) in txs.clone().enumerate() {
+                    for n in 0..num_rx {
+                        let src = &g.output[(j * channels + local * num_rx + n) * k_len..][..k_len];
+                        match scheme {
+                            MimoScheme::Tdm => {
+                                let dst = shape.index(j * num_tx + m, n, 0);
+                                out[dst..dst + k_len].copy_from_slice(src);
+                            }
+                            MimoScheme::Fdm { .. } => {
+                                let dst = shape.index(j, m * num_rx + n, 0);
+                                out[dst..dst + k_len].copy_from_slice(src);
+                            }
+                            MimoScheme::Ddm | MimoScheme::Bpm => {
+                                let w = scheme.code(m, j, num_tx);
+                                let w = Complex32::new(w.re as f32, w.im as f32);
+                                let dst = shape.index(j, n, 0);
+                                for (o, s) in out[dst..dst + k_len].iter_mut().zip(src) {
+                                    *o += w * s;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Ok(SynthesisReport {
+            effects,
+            error_bound_rad,
+            skipped_paths,
+        })
+    }
+}
+
+fn group(
+    k_len: usize,
+    j_len: usize,
+    channels: usize,
+    terms: usize,
+    kernel: Kernel,
+    tx: Option<usize>,
+) -> Group {
+    Group {
+        engine: Engine::new(k_len, j_len, channels, terms, kernel),
+        tx,
+        output: std::vec![Complex32::new(0.0, 0.0); j_len * channels * k_len],
+    }
+}
