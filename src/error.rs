@@ -124,6 +124,21 @@ pub enum Error {
         /// What is inconsistent.
         what: &'static str,
     },
+    /// A Hermitian matrix that must be positive definite (a covariance
+    /// to be factorised) is singular or indefinite.
+    NotPositiveDefinite {
+        /// Name of the matrix.
+        parameter: &'static str,
+        /// Index of the first pivot that was not positive.
+        pivot: usize,
+    },
+    /// An iterative numerical method did not reach its tolerance.
+    NotConverged {
+        /// Which method.
+        what: &'static str,
+        /// Iterations (or sweeps) performed.
+        iterations: usize,
+    },
 }
 
 impl fmt::Display for Error {
@@ -199,6 +214,13 @@ impl fmt::Display for Error {
                 "path {path} has a beat frequency of {beat_frequency_hz} Hz, outside the ADC band [0, {sample_rate_hz}) Hz"
             ),
             Error::Inconsistent { what } => write!(f, "inconsistent input: {what}"),
+            Error::NotPositiveDefinite { parameter, pivot } => write!(
+                f,
+                "{parameter} is not positive definite (pivot {pivot}); add diagonal loading"
+            ),
+            Error::NotConverged { what, iterations } => {
+                write!(f, "{what} did not converge in {iterations} iterations")
+            }
         }
     }
 }

@@ -41,6 +41,7 @@ extern crate alloc;
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod angle;
 pub mod array;
 pub mod budget;
 pub mod config;
