@@ -46,3 +46,6 @@ pub use spectrum::{
     music_scratch_len, music_spectrum,
 };
 pub use steering::{ScanGrid, Steering, uniform_grid_deg};
+
+#[cfg(test)]
+mod tests;
