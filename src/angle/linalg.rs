@@ -267,7 +267,8 @@ pub fn cholesky_in_place(a: &mut [C64], n: usize) -> Result<(), Error> {
         for k in 0..j {
             d -= a[j * n + k].norm_sqr();
         }
-        if !(d > floor) {
+        // Also catches a NaN pivot.
+        if d.is_nan() || d <= floor {
             return Err(Error::NotPositiveDefinite {
                 parameter: "matrix",
                 pivot: j,

@@ -35,9 +35,14 @@ pub struct Steering<'a> {
 }
 
 impl<'a> Steering<'a> {
-    /// Steering for `array` at `wavelength_m` (use the waveform's
-    /// [`wavelength_m`](crate::Waveform::wavelength_m), the one the
-    /// synthesizer's carrier phase uses).
+    /// Steering for `array` at `wavelength_m`.
+    ///
+    /// For range-transformed FMCW data use the wavelength at the centre of
+    /// the ADC window, `c/f_c` ([`centre_frequency_hz`](crate::Waveform::centre_frequency_hz)):
+    /// the array phase of sample `t̃` is `(f₀ + μt̃)·2δ/c` (carrier plus
+    /// aperture term), which the range DFT averages to `f_c`. The start
+    /// wavelength `c/f₀` scales `sin θ` by `f_c/f₀` (0.19 % for 144 MHz of
+    /// sweep before the window centre at 77 GHz).
     ///
     /// # Errors
     /// [`Error::NotPositive`] / [`Error::NotFinite`] for a bad wavelength.
