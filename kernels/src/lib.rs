@@ -9,6 +9,8 @@
 //! - [`QuadraticTone`], [`accumulate_tones`], [`accumulate_tones_from`]: sums
 //!   of complex tones with exactly quadratic phase, the beat-signal hot path,
 //!   with 64-bit fixed-point phase.
+//! - [`metrics`]: image similarity (NMSE, global and windowed SSIM, NCC,
+//!   mutual information; S3 eqs 13–16) on f32/f64 images.
 //!
 //! # Units
 //! - Angles and phases are in **turns** (1 turn = 2π rad = 360°).
@@ -50,6 +52,7 @@ extern crate std;
 
 mod coeffs;
 pub mod error;
+pub mod metrics;
 mod simd;
 pub mod tone;
 pub mod trig;
