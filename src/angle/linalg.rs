@@ -7,8 +7,8 @@
 //!
 //! # Limits
 //! - [`hermitian_eigen`]: `n ≤` [`MAX_EIGEN_DIM`] (64). One cyclic sweep
-//!   costs about `8n³` complex multiply-adds; the method converges
-//!   quadratically, typically in 6–10 sweeps for `n ≤ 64`. It stops when the
+//!   costs about `4n³` complex multiply-adds; the method converges
+//!   quadratically (measured: 7–12 sweeps for `16 ≤ n ≤ 64`). It stops when the
 //!   off-diagonal Frobenius norm is at most [`JACOBI_TOLERANCE`] times the
 //!   Frobenius norm of the input, and gives up after [`JACOBI_MAX_SWEEPS`].
 //! - Cholesky: any `n`; a pivot that is not positive and larger than

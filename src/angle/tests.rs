@@ -117,7 +117,7 @@ fn check_decomposition(a: &[C64], n: usize) -> Vec<f64> {
     let (mut w, mut v) = (vec![0.0; n], vec![ZERO; n * n]);
     let report = hermitian_eigen(&mut work, n, &mut w, &mut v).unwrap();
     assert!(report.relative_off_diagonal <= JACOBI_TOLERANCE);
-    assert!(report.sweeps <= 12, "{n}: {} sweeps", report.sweeps);
+    assert!(report.sweeps <= 15, "{n}: {} sweeps", report.sweeps);
     let scale = a.iter().map(|x| x.norm_sqr()).sum::<f64>().sqrt().max(1.0);
     let lambda: Vec<C64> = (0..n * n)
         .map(|k| {

@@ -1,17 +1,5 @@
-//! Histogram entropy and mutual information (S3 eq 16).
-//!
-//! # Binning
-//! Each image is binned on its own range: `B` equal-width bins over
-//! `[min, max]` of that image, pixel `v` in bin
-//! `⌊(v − min)/(max − min)·B⌋`, the maximum in the last bin; a flat image
-//! puts every pixel in bin 0. Probabilities are relative frequencies
-//! `count/N` (S3: "the frequency of occurrence of the pixel value").
-//!
-//! # Bias
-//! The plug-in estimate is biased upwards: for independent images
-//! `2N·MI` (in nats) is asymptotically χ² with `(B − 1)²` degrees of
-//! freedom (the G-test statistic), so `E[MI] ≈ (B − 1)²/(2N)` nats with
-//! standard deviation `√2·(B − 1)/(2N)`.
+//! Histogram entropy and mutual information (S3 eq 16); binning and bias
+//! are described in the [`metrics`](crate::metrics#histogram-binning) docs.
 
 use super::{Image, MetricError, Pixel, same_size};
 
@@ -70,7 +58,7 @@ fn check_bins(bins: usize, counts: &[usize], needed: usize) -> Result<(), Metric
 }
 
 /// Entropy `H = −Σ p log p` of an image's `bins`-bin histogram (binning as
-/// in the [module docs](self)); `counts` holds `bins` elements and receives
+/// in [the module docs](crate::metrics#histogram-binning)); `counts` holds `bins` elements and receives
 /// the histogram.
 ///
 /// # Errors
@@ -111,8 +99,8 @@ pub fn entropy<T: Pixel>(
 
 /// Mutual information, S3 eq 16:
 /// `MI = Σ_{x,y} p(x, y) log(p(x, y) / (p(x) p(y)))` over the joint
-/// `bins × bins` histogram of the pixel pairs (binning as in the
-/// [module docs](self)), empty cells contributing 0. Symmetric; 0 for
+/// `bins × bins` histogram of the pixel pairs (binning as in
+/// [the module docs](crate::metrics#histogram-binning)), empty cells contributing 0. Symmetric; 0 for
 /// independent histograms; `MI(a, a)` is the binned [`entropy`] of `a`.
 ///
 /// `counts` holds [`mutual_information_counts_len`]`(bins)` elements and

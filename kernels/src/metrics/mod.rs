@@ -16,6 +16,20 @@
 //! | [`mutual_information`] (eq 16) | `Σ p(x, y) log(p(x, y)/(p(x)p(y)))` over a joint histogram | the binned entropy |
 //!
 //! Moments are population moments (`1/N`, window weights summing to 1).
+//!
+//! # Histogram binning
+//! [`entropy`] and [`mutual_information`] bin each image on its own range:
+//! `B` equal-width bins over `[min, max]` of that image, pixel `v` in bin
+//! `⌊(v − min)/(max − min)·B⌋`, the maximum in the last bin; a flat image
+//! puts every pixel in bin 0. Probabilities are relative frequencies
+//! `count/N` (S3: "the frequency of occurrence of the pixel value"); the
+//! logarithm is natural (nats) or base 2 (bits), [`LogBase`].
+//!
+//! The plug-in estimate is biased upwards: for independent images `2N·MI`
+//! (in nats) is asymptotically χ² with `(B − 1)²` degrees of freedom (the
+//! G-test statistic), so `E[MI] ≈ (B − 1)²/(2N)` nats with standard
+//! deviation `√2·(B − 1)/(2N)` (N pixels, expected counts per cell `N/B²`
+//! large).
 
 mod info;
 mod ssim;
