@@ -43,6 +43,15 @@ pub struct EigenReport {
 /// # Errors
 /// [`Error::BufferSize`] for a wrong length, [`Error::NotFinite`] for a
 /// non-finite entry, [`Error::Inconsistent`] when it is not Hermitian.
+///
+/// # Examples
+/// ```
+/// use beatsim::Complex;
+/// use beatsim::angle::linalg::check_hermitian;
+/// let c = |re: f64, im: f64| Complex::new(re, im);
+/// assert_eq!(check_hermitian("r", &[c(3.0, 0.0), c(0.0, 4.0), c(0.0, -4.0), c(0.0, 0.0)], 2), Ok(41f64.sqrt()));
+/// assert!(check_hermitian("r", &[c(1.0, 0.0), c(1.0, 0.0), c(0.0, 0.0), c(1.0, 0.0)], 2).is_err());
+/// ```
 pub fn check_hermitian(parameter: &'static str, a: &[C64], n: usize) -> Result<f64, Error> {
     buffer_len(parameter, n * n, a.len())?;
     let mut frob2 = 0.0;
@@ -325,10 +334,24 @@ pub fn backward_substitute(l: &[C64], n: usize, y: &mut [C64]) -> Result<(), Err
     Ok(())
 }
 
-/// Solves `A x = b` in place for the Cholesky factor `L` of `A`.
+/// Solves `A x = b` in place for the Cholesky factor `L` of `A`
+/// ([`forward_substitute`] then [`backward_substitute`]).
 ///
 /// # Errors
 /// [`Error::BufferSize`] for wrong lengths.
+///
+/// # Examples
+/// ```
+/// use beatsim::Complex;
+/// use beatsim::angle::linalg::{cholesky_in_place, cholesky_solve};
+/// let c = |re: f64, im: f64| Complex::new(re, im);
+/// let mut l = [c(4.0, 0.0), c(0.0, 2.0), c(0.0, -2.0), c(2.0, 0.0)];
+/// cholesky_in_place(&mut l, 2).unwrap();
+/// // A·(1, j) = (4 + 2j·j, −2j + 2j) = (2, 0).
+/// let mut b = [c(2.0, 0.0), c(0.0, 0.0)];
+/// cholesky_solve(&l, 2, &mut b).unwrap();
+/// assert!((b[0] - c(1.0, 0.0)).norm() < 1e-15 && (b[1] - c(0.0, 1.0)).norm() < 1e-15);
+/// ```
 pub fn cholesky_solve(l: &[C64], n: usize, b: &mut [C64]) -> Result<(), Error> {
     forward_substitute(l, n, b)?;
     backward_substitute(l, n, b)

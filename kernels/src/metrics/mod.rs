@@ -327,6 +327,16 @@ pub fn ncc<T: Pixel>(a: Image<'_, T>, b: Image<'_, T>) -> Result<f64, MetricErro
 /// # Errors
 /// [`MetricError::SizeMismatch`]; [`MetricError::Degenerate`] when an
 /// image is flat.
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::metrics::{ncc, ncc_zero_mean, Image};
+/// let x = [1.0, 2.0, 3.0];
+/// let y = [9.0, 8.0, 7.0]; // 10 − x: inverted, but positive
+/// let (x, y) = (Image::new(&x, 3, 1).unwrap(), Image::new(&y, 3, 1).unwrap());
+/// assert!((ncc_zero_mean(x, y).unwrap() + 1.0).abs() < 1e-15);
+/// assert!(ncc(x, y).unwrap() > 0.0);
+/// ```
 pub fn ncc_zero_mean<T: Pixel>(a: Image<'_, T>, b: Image<'_, T>) -> Result<f64, MetricError> {
     same_size(&a, &b)?;
     correlation(&a, &b, mean(&a), mean(&b))

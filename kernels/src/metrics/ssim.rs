@@ -160,6 +160,19 @@ fn map_size<T: Pixel>(a: &Image<'_, T>) -> Result<(usize, usize), MetricError> {
 ///
 /// # Errors
 /// As [`ssim_windowed`]; [`MetricError::BufferSize`] for a wrong `out`.
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::metrics::{ssim_windowed_map, Image, SsimConstants};
+/// let a = [1.0_f32; 12 * 11];
+/// let b = [3.0_f32; 12 * 11];
+/// let (a, b) = (Image::new(&a, 12, 11).unwrap(), Image::new(&b, 12, 11).unwrap());
+/// let c = SsimConstants::wang2004(1.0).unwrap();
+/// let mut map = [0.0; 2]; // (12 − 10) × (11 − 10) window positions
+/// let mean = ssim_windowed_map(a, b, c, &mut map).unwrap();
+/// // Flat images: (2·1·3 + C₁)/(1 + 9 + C₁).
+/// assert!((mean - (6.0 + 1e-4) / (10.0 + 1e-4)).abs() < 1e-6);
+/// ```
 pub fn ssim_windowed_map<T: Pixel>(
     a: Image<'_, T>,
     b: Image<'_, T>,
