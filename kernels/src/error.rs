@@ -34,6 +34,33 @@ pub enum KernelError {
         /// Name of the parameter.
         parameter: &'static str,
     },
+    /// A length that must be at least one is zero (a window or an FFT).
+    ZeroLength {
+        /// Name of the length or slice.
+        parameter: &'static str,
+    },
+    /// A parameter lies outside the domain the kernel accepts (e.g. a
+    /// positive sidelobe level, Taylor `n̄ = 0`, a window whose coefficients
+    /// sum to zero).
+    OutOfDomain {
+        /// Name of the parameter.
+        parameter: &'static str,
+        /// What it must be, completing "must be …".
+        requirement: &'static str,
+    },
+    /// An FFT length this build cannot transform: without the `std` feature
+    /// only powers of two from 1 to [`MAX_NO_STD_FFT_LEN`](crate::fft::MAX_NO_STD_FFT_LEN).
+    UnsupportedFftLength {
+        /// The length asked for.
+        len: usize,
+    },
+    /// An output slice is shorter than its input (zero padding).
+    TooShort {
+        /// Smallest admissible length.
+        minimum: usize,
+        /// Length of the offending slice.
+        actual: usize,
+    },
 }
 
 impl fmt::Display for KernelError {
@@ -46,6 +73,21 @@ impl fmt::Display for KernelError {
             KernelError::NotFinite { parameter } => {
                 write!(f, "parameter `{parameter}` is NaN or infinite")
             }
+            KernelError::ZeroLength { parameter } => {
+                write!(f, "`{parameter}` must hold at least one element")
+            }
+            KernelError::OutOfDomain {
+                parameter,
+                requirement,
+            } => write!(f, "parameter `{parameter}` must be {requirement}"),
+            KernelError::UnsupportedFftLength { len } => write!(
+                f,
+                "FFT length {len} is not supported (without `std`: powers of two from 1 to 4096)"
+            ),
+            KernelError::TooShort { minimum, actual } => write!(
+                f,
+                "slice too short: at least {minimum} elements required, got {actual}"
+            ),
         }
     }
 }
@@ -75,6 +117,38 @@ mod tests {
         assert_eq!(
             e.to_string(),
             "parameter `rate_turns_per_sample` is NaN or infinite"
+        );
+    }
+
+    #[test]
+    fn display_of_the_window_and_fft_errors() {
+        let e = KernelError::OutOfDomain {
+            parameter: "sidelobe_level_db",
+            requirement: "in [-300, 0) dB",
+        };
+        assert_eq!(
+            e.to_string(),
+            "parameter `sidelobe_level_db` must be in [-300, 0) dB"
+        );
+        assert_eq!(
+            KernelError::TooShort {
+                minimum: 8,
+                actual: 4
+            }
+            .to_string(),
+            "slice too short: at least 8 elements required, got 4"
+        );
+        assert!(
+            KernelError::UnsupportedFftLength { len: 6 }
+                .to_string()
+                .starts_with("FFT length 6 is not supported")
+        );
+        assert_eq!(
+            KernelError::ZeroLength {
+                parameter: "window"
+            }
+            .to_string(),
+            "`window` must hold at least one element"
         );
     }
 

@@ -9,6 +9,19 @@
 //! - [`QuadraticTone`], [`accumulate_tones`], [`accumulate_tones_from`]: sums
 //!   of complex tones with exactly quadratic phase, the beat-signal hot path,
 //!   with 64-bit fixed-point phase.
+//! - [`window`]: rectangular, Hann, Hamming, Blackman, Blackman-Harris,
+//!   Nuttall, Taylor and Dolph-Chebyshev windows (symmetric and periodic,
+//!   `f32` or `f64`) and their figures of merit ([`WindowMetrics`]).
+//! - [`fft`]: complex `f32` FFTs ([`FftPlan`], [`fft_radix2`]), `fftshift`,
+//!   zero padding.
+//!
+//! # FFT convention
+//! Forward transforms are **unscaled** with a negative exponent,
+//! `X[k] = Σ_{n=0}^{N−1} x[n] e^{−j2πkn/N}`; inverse transforms carry the
+//! `1/N`, `x[n] = (1/N) Σ_k X[k] e^{+j2πkn/N}`. Without `std`, FFT lengths
+//! are powers of two from 1 to 4096 (`microfft`); with `std`, any length
+//! (`rustfft`, planned once per [`FftPlan`]). Neither allocates per
+//! transform.
 //!
 //! # Units
 //! - Angles and phases are in **turns** (1 turn = 2π rad = 360°).
@@ -39,7 +52,8 @@
 //! used in set-up code only ([`QuadraticTone::from_turns`]).
 //!
 //! # Features
-//! - `std` (default): nothing beyond `core` yet; kept for the workspace.
+//! - `std` (default): FFTs of any length through `rustfft` (plans and their
+//!   scratch are allocated once, when an [`FftPlan`] is made).
 //! - `scalar`: force the scalar backend.
 #![no_std]
 #![deny(missing_docs)]
@@ -50,14 +64,18 @@ extern crate std;
 
 mod coeffs;
 pub mod error;
+pub mod fft;
 mod simd;
 pub mod tone;
 pub mod trig;
+pub mod window;
 
 pub use error::KernelError;
+pub use fft::{Direction, FftPlan, fft_radix2, fftshift, ifftshift, zero_pad, zero_pad_windowed};
 pub use simd::backend;
 pub use tone::{QuadraticTone, accumulate_tones, accumulate_tones_from};
 pub use trig::{sincos_turns, sincos_turns_slice};
+pub use window::{Symmetry, Window, WindowMetrics};
 
 /// Both backends, always compiled, for tests and benches that compare them in
 /// one build. Not part of the stable API.
