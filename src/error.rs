@@ -124,6 +124,14 @@ pub enum Error {
         /// What is inconsistent.
         what: &'static str,
     },
+    /// A numeric kernel (window, FFT) rejected its input.
+    Kernel(beatsim_kernels::KernelError),
+}
+
+impl From<beatsim_kernels::KernelError> for Error {
+    fn from(e: beatsim_kernels::KernelError) -> Self {
+        Error::Kernel(e)
+    }
 }
 
 impl fmt::Display for Error {
@@ -199,11 +207,19 @@ impl fmt::Display for Error {
                 "path {path} has a beat frequency of {beat_frequency_hz} Hz, outside the ADC band [0, {sample_rate_hz}) Hz"
             ),
             Error::Inconsistent { what } => write!(f, "inconsistent input: {what}"),
+            Error::Kernel(e) => write!(f, "kernel: {e}"),
         }
     }
 }
 
-impl core::error::Error for Error {}
+impl core::error::Error for Error {
+    fn source(&self) -> Option<&(dyn core::error::Error + 'static)> {
+        match self {
+            Error::Kernel(e) => Some(e),
+            _ => None,
+        }
+    }
+}
 
 /// Checks that `value` is finite.
 pub(crate) fn finite(parameter: &'static str, value: f64) -> Result<f64, Error> {

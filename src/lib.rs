@@ -54,6 +54,7 @@ pub mod mimo;
 pub mod noise;
 pub mod path;
 pub mod pattern;
+pub mod processing;
 pub mod rcs;
 pub mod reference;
 pub mod scenes;

@@ -1,0 +1,331 @@
+//! Range, Doppler and angle FFT maps with physical axes.
+//!
+//! Every transform works on caller-provided buffers and an [`FftPlan`]
+//! the caller keeps (planned once; without `std` its length must be a power
+//! of two up to 4096), so nothing here allocates. With `alloc`,
+//! [`RangeDopplerCube`], [`RangeDopplerMap`] and [`AngleSpectrum`] wrap
+//! the whole chain and carry their axes.
+//!
+//! | stage | input | output | axis |
+//! |---|---|---|---|
+//! | [`range_fft`] | `[chirp][channel][sample]` | `[chirp][channel][range bin]` | [`range_axis`]: `k·Δr·Ns/N_r` |
+//! | [`doppler_fft`] | `[chirp][channel][range bin]` | `[Doppler bin][channel][range bin]`, fftshifted | [`velocity_axis`]: `(i − ⌊N_d/2⌋)·λ/(2 N_d T)` |
+//! | [`angle_fft`] | `[Doppler bin][channel][range bin]` | `[Doppler bin][angle bin][range bin]`, fftshifted | [`angle_axis`]: `u_y = (i − ⌊N_a/2⌋)·λ_c/(N_a d)` |
+//! | [`integrate_channels`] | `[a][channel][b]` | `[a][b]` power, `Σ_c |x|²` | — |
+//!
+//! Each FFT is the kernels' unscaled forward transform of the windowed,
+//! zero-padded sequence. A receding target has a positive slow-time
+//! frequency `2v/λ` (see the crate's sign conventions), so positive
+//! velocities land on positive Doppler bins. Across the virtual ULA the
+//! steering phase of channel `c` is `−u_y·c·d/λ` turns, which a forward
+//! FFT puts on the *negative* bin `−N_a·u_y·d/λ`; the angle FFT therefore
+//! uses the positive exponent (`Y[b] = X[−b mod N_a]`, exact), so the angle
+//! bin grows with azimuth.
+
+mod axes;
+#[cfg(feature = "alloc")]
+mod owned;
+
+pub use axes::{
+    AngleAxis, LinearAxis, angle_axis, range_axis, ula_spacing_m, velocity_axis, velocity_axis_for,
+};
+#[cfg(feature = "alloc")]
+pub use owned::{AngleSpectrum, MapOptions, MapPeak, RangeDopplerCube, RangeDopplerMap};
+
+use beatsim_kernels::fft::{FftPlan, fftshift, zero_pad_windowed};
+use num_complex::Complex32;
+
+use crate::error::{Error, buffer_len, nonzero};
+use crate::mimo::CubeShape;
+
+const ZERO: Complex32 = Complex32::new(0.0, 0.0);
+
+fn check_shape(shape: CubeShape) -> Result<(), Error> {
+    nonzero("chirps", shape.chirps)?;
+    nonzero("channels", shape.channels)?;
+    nonzero("samples", shape.samples).map(|_| ())
+}
+
+fn check_plan(parameter: &'static str, plan: &FftPlan, minimum: usize) -> Result<usize, Error> {
+    let n = plan.len();
+    if n < minimum {
+        return Err(Error::OutOfRange {
+            parameter,
+            value: n as f64,
+            min: minimum as f64,
+            max: f64::INFINITY,
+        });
+    }
+    Ok(n)
+}
+
+/// Range FFT of every chirp and channel: each row of `shape.samples`
+/// samples is multiplied by `window`, zero-padded to `plan.len()` and
+/// transformed into the matching row of `out`
+/// (`[chirp][channel][range bin]`, `chirps·channels·plan.len()` values).
+///
+/// # Errors
+/// [`Error::ZeroCount`] for an empty shape; [`Error::BufferSize`] when
+/// `cube`, `window` (`shape.samples`) or `out` have the wrong length;
+/// [`Error::OutOfRange`] when the plan is shorter than a row.
+///
+/// # Examples
+/// ```
+/// use beatsim::mimo::CubeShape;
+/// use beatsim::processing::FftPlan;
+/// use beatsim::processing::maps::range_fft;
+/// use num_complex::Complex32;
+/// let shape = CubeShape { chirps: 1, channels: 1, samples: 4 };
+/// let cube = [Complex32::new(1.0, 0.0); 4];
+/// let mut out = [Complex32::new(0.0, 0.0); 8];
+/// range_fft(shape, &cube, &[1.0; 4], &mut FftPlan::new(8).unwrap(), &mut out).unwrap();
+/// assert!((out[0].re - 4.0).abs() < 1e-6);
+/// ```
+pub fn range_fft(
+    shape: CubeShape,
+    cube: &[Complex32],
+    window: &[f32],
+    plan: &mut FftPlan,
+    out: &mut [Complex32],
+) -> Result<(), Error> {
+    check_shape(shape)?;
+    buffer_len("cube", shape.len(), cube.len())?;
+    buffer_len("range window", shape.samples, window.len())?;
+    let n = check_plan("range FFT length", plan, shape.samples)?;
+    buffer_len("range cube", shape.chirps * shape.channels * n, out.len())?;
+    for (row, dst) in cube
+        .chunks_exact(shape.samples)
+        .zip(out.chunks_exact_mut(n))
+    {
+        zero_pad_windowed(row, window, dst)?;
+        plan.forward(dst)?;
+    }
+    Ok(())
+}
+
+/// Doppler FFT of every range bin and channel of a range cube
+/// (`shape.chirps × shape.channels × shape.samples` range bins): the
+/// `chirps` values of each (channel, range bin) are windowed, zero-padded
+/// to `plan.len()` in `column`, transformed and fftshifted (zero velocity
+/// at index `⌊N_d/2⌋`) into `out`, laid out `[Doppler bin][channel][range
+/// bin]` (`plan.len()·channels·samples` values).
+///
+/// # Errors
+/// [`Error::ZeroCount`] for an empty shape; [`Error::BufferSize`] when
+/// `range_cube`, `window` (`shape.chirps`), `column` (`plan.len()`) or
+/// `out` have the wrong length; [`Error::OutOfRange`] when the plan is
+/// shorter than the chirp count.
+pub fn doppler_fft(
+    shape: CubeShape,
+    range_cube: &[Complex32],
+    window: &[f32],
+    plan: &mut FftPlan,
+    column: &mut [Complex32],
+    out: &mut [Complex32],
+) -> Result<(), Error> {
+    check_shape(shape)?;
+    buffer_len("range cube", shape.len(), range_cube.len())?;
+    buffer_len("Doppler window", shape.chirps, window.len())?;
+    let n = check_plan("Doppler FFT length", plan, shape.chirps)?;
+    buffer_len("column", n, column.len())?;
+    let (channels, bins) = (shape.channels, shape.samples);
+    buffer_len("range-Doppler cube", n * channels * bins, out.len())?;
+    for c in 0..channels {
+        for r in 0..bins {
+            for (l, (v, w)) in column.iter_mut().zip(window).enumerate() {
+                *v = range_cube[(l * channels + c) * bins + r] * *w;
+            }
+            column[shape.chirps..].fill(ZERO);
+            plan.forward(column)?;
+            fftshift(column);
+            for (d, v) in column.iter().enumerate() {
+                out[(d * channels + c) * bins + r] = *v;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Angle spectrum of one range-Doppler cell: the `shape.channels` values
+/// at `(doppler_bin, range_bin)` of `rd_cube` (`[Doppler bin][channel][range
+/// bin]`, the virtual ULA in channel order), windowed, zero-padded to
+/// `plan.len()` and transformed with the positive exponent into `out`,
+/// fftshifted: index `i` is the signed bin `i − ⌊N_a/2⌋` of
+/// [`angle_axis`], increasing with azimuth.
+///
+/// # Errors
+/// As [`angle_fft`], plus [`Error::OutOfRange`] for a cell outside the
+/// cube and [`Error::BufferSize`] unless `out.len() == plan.len()`.
+pub fn angle_spectrum(
+    shape: CubeShape,
+    rd_cube: &[Complex32],
+    doppler_bin: usize,
+    range_bin: usize,
+    window: &[f32],
+    plan: &mut FftPlan,
+    out: &mut [Complex32],
+) -> Result<(), Error> {
+    check_shape(shape)?;
+    buffer_len("range-Doppler cube", shape.len(), rd_cube.len())?;
+    buffer_len("angle window", shape.channels, window.len())?;
+    let n = check_plan("angle FFT length", plan, shape.channels)?;
+    buffer_len("angle spectrum", n, out.len())?;
+    for (parameter, value, len) in [
+        ("doppler_bin", doppler_bin, shape.chirps),
+        ("range_bin", range_bin, shape.samples),
+    ] {
+        if value >= len {
+            return Err(Error::OutOfRange {
+                parameter,
+                value: value as f64,
+                min: 0.0,
+                max: (len - 1) as f64,
+            });
+        }
+    }
+    let base = shape.index(doppler_bin, 0, range_bin);
+    for (c, (v, w)) in out.iter_mut().zip(window).enumerate() {
+        *v = rd_cube[base + c * shape.samples] * *w;
+    }
+    out[shape.channels..].fill(ZERO);
+    angle_transform(plan, out)
+}
+
+/// Forward FFT, then `Y[i] = X[(⌊N/2⌋ − i) mod N]`: the positive-exponent
+/// transform, fftshifted. The index map is a reversal followed by a
+/// rotation by `⌊N/2⌋ + 1`.
+fn angle_transform(plan: &mut FftPlan, data: &mut [Complex32]) -> Result<(), Error> {
+    plan.forward(data)?;
+    let n = data.len();
+    data.reverse();
+    data.rotate_right((n / 2 + 1) % n);
+    Ok(())
+}
+
+/// Angle FFT of every range-Doppler cell (as [`angle_spectrum`] for each),
+/// into `out` laid out `[Doppler bin][angle bin][range bin]`
+/// (`shape.chirps·plan.len()·shape.samples` values), using `column`
+/// (`plan.len()`) as scratch.
+///
+/// # Errors
+/// [`Error::ZeroCount`] for an empty shape; [`Error::BufferSize`] when
+/// `rd_cube`, `window` (`shape.channels`), `column` or `out` have the wrong
+/// length; [`Error::OutOfRange`] when the plan is shorter than the channel
+/// count.
+pub fn angle_fft(
+    shape: CubeShape,
+    rd_cube: &[Complex32],
+    window: &[f32],
+    plan: &mut FftPlan,
+    column: &mut [Complex32],
+    out: &mut [Complex32],
+) -> Result<(), Error> {
+    check_shape(shape)?;
+    buffer_len("range-Doppler cube", shape.len(), rd_cube.len())?;
+    buffer_len("angle window", shape.channels, window.len())?;
+    let n = check_plan("angle FFT length", plan, shape.channels)?;
+    buffer_len("column", n, column.len())?;
+    let bins = shape.samples;
+    buffer_len("angle cube", shape.chirps * n * bins, out.len())?;
+    for d in 0..shape.chirps {
+        for r in 0..bins {
+            angle_spectrum(shape, rd_cube, d, r, window, plan, column)?;
+            for (a, v) in column.iter().enumerate() {
+                out[(d * n + a) * bins + r] = *v;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Non-coherent integration over the middle (channel) axis: `out[a][b] =
+/// Σ_c |cube[a][c][b]|²` for a cube `shape.chirps × shape.channels ×
+/// shape.samples` (e.g. a range-Doppler cube into a range-Doppler power
+/// map, `[Doppler bin][range bin]`).
+///
+/// # Errors
+/// [`Error::ZeroCount`] for an empty shape; [`Error::BufferSize`] when
+/// `cube` or `out` (`chirps·samples`) have the wrong length.
+///
+/// # Examples
+/// ```
+/// use beatsim::mimo::CubeShape;
+/// use beatsim::processing::maps::integrate_channels;
+/// use num_complex::Complex32;
+/// let shape = CubeShape { chirps: 1, channels: 2, samples: 2 };
+/// let cube = [Complex32::new(1.0, 0.0), Complex32::new(0.0, 2.0),
+///             Complex32::new(3.0, 0.0), Complex32::new(0.0, 0.0)];
+/// let mut power = [0.0_f32; 2];
+/// integrate_channels(shape, &cube, &mut power).unwrap();
+/// assert_eq!(power, [10.0, 4.0]);
+/// ```
+pub fn integrate_channels(
+    shape: CubeShape,
+    cube: &[Complex32],
+    out: &mut [f32],
+) -> Result<(), Error> {
+    check_shape(shape)?;
+    buffer_len("cube", shape.len(), cube.len())?;
+    buffer_len("power map", shape.chirps * shape.samples, out.len())?;
+    out.fill(0.0);
+    for (a, block) in cube
+        .chunks_exact(shape.channels * shape.samples)
+        .enumerate()
+    {
+        let dst = &mut out[a * shape.samples..(a + 1) * shape.samples];
+        for row in block.chunks_exact(shape.samples) {
+            for (o, v) in dst.iter_mut().zip(row) {
+                *o += v.norm_sqr();
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `out[i] = |x[i]|²`.
+///
+/// # Errors
+/// [`Error::BufferSize`] unless `out.len() == cube.len()`.
+pub fn power(cube: &[Complex32], out: &mut [f32]) -> Result<(), Error> {
+    buffer_len("power map", cube.len(), out.len())?;
+    for (o, v) in out.iter_mut().zip(cube) {
+        *o = v.norm_sqr();
+    }
+    Ok(())
+}
+
+/// `out[i] = |x[i]|`.
+///
+/// # Errors
+/// [`Error::BufferSize`] unless `out.len() == cube.len()`.
+pub fn magnitude(cube: &[Complex32], out: &mut [f32]) -> Result<(), Error> {
+    buffer_len("magnitude map", cube.len(), out.len())?;
+    for (o, v) in out.iter_mut().zip(cube) {
+        *o = v.norm();
+    }
+    Ok(())
+}
+
+/// `out[i] = 10·log₁₀|x[i]|²`, dB (−∞ for an exact zero).
+///
+/// # Errors
+/// [`Error::BufferSize`] unless `out.len() == cube.len()`.
+pub fn power_db(cube: &[Complex32], out: &mut [f32]) -> Result<(), Error> {
+    power(cube, out)?;
+    power_to_db(out);
+    Ok(())
+}
+
+/// Converts a power map to dB in place, `10·log₁₀ p` (−∞ for 0).
+///
+/// # Examples
+/// ```
+/// let mut p = [1.0_f32, 100.0, 0.0];
+/// beatsim::processing::maps::power_to_db(&mut p);
+/// assert_eq!(p, [0.0, 20.0, f32::NEG_INFINITY]);
+/// ```
+pub fn power_to_db(power: &mut [f32]) {
+    for p in power {
+        *p = 10.0 * libm::log10f(*p);
+    }
+}
