@@ -101,6 +101,20 @@ pub fn range_axis(config: &RadarConfig, fft_len: usize) -> Result<LinearAxis, Er
 ///
 /// # Errors
 /// [`Error::ZeroCount`] for `fft_len = 0`.
+///
+/// # Examples
+/// ```
+/// use beatsim::{AntennaArray, FrontEnd, FrontEndSpec, MimoScheme, RadarConfig, Waveform, WaveformSpec};
+/// use beatsim::processing::maps::velocity_axis;
+/// let w = Waveform::new(WaveformSpec::s2_table_2_1()).unwrap();
+/// let a = AntennaArray::ula(2, 4, w.wavelength_m()).unwrap();
+/// let cfg = RadarConfig::new(w, a, MimoScheme::Tdm, FrontEnd::new(FrontEndSpec::default()).unwrap()).unwrap();
+/// let n = cfg.virtual_shape().chirps;
+/// let v = velocity_axis(&cfg, n).unwrap();
+/// // Unpadded: the TDM virtual channels' FFT velocity grid.
+/// assert!((v.value(0) - cfg.velocity().min_mps()).abs() < 1e-12);
+/// assert!((v.value(n - 1) - cfg.velocity().max_mps()).abs() < 1e-12);
+/// ```
 pub fn velocity_axis(config: &RadarConfig, fft_len: usize) -> Result<LinearAxis, Error> {
     velocity_axis_for(&config.velocity(), fft_len)
 }
@@ -192,6 +206,19 @@ pub fn ula_spacing_m(config: &RadarConfig) -> Result<f64, Error> {
 ///
 /// # Errors
 /// [`Error::ZeroCount`] for `fft_len = 0`; as [`ula_spacing_m`].
+///
+/// # Examples
+/// ```
+/// use beatsim::{AntennaArray, FrontEnd, FrontEndSpec, MimoScheme, RadarConfig, Waveform, WaveformSpec};
+/// use beatsim::processing::maps::angle_axis;
+/// let w = Waveform::new(WaveformSpec::s2_table_2_1()).unwrap();
+/// let a = AntennaArray::ula(2, 4, w.wavelength_m()).unwrap();
+/// let cfg = RadarConfig::new(w, a, MimoScheme::Tdm, FrontEnd::new(FrontEndSpec::default()).unwrap()).unwrap();
+/// let axis = angle_axis(&cfg, 64).unwrap();
+/// assert_eq!(axis.angle_deg(32), 0.0);
+/// let step = 2.0 / 64.0 * w.start_frequency_hz() / w.centre_frequency_hz();
+/// assert!((axis.sine.step - step).abs() < 1e-15);
+/// ```
 pub fn angle_axis(config: &RadarConfig, fft_len: usize) -> Result<AngleAxis, Error> {
     crate::error::nonzero("fft_len", fft_len)?;
     let d = ula_spacing_m(config)?;

@@ -115,6 +115,21 @@ pub fn range_fft(
 /// `range_cube`, `window` (`shape.chirps`), `column` (`plan.len()`) or
 /// `out` have the wrong length; [`Error::OutOfRange`] when the plan is
 /// shorter than the chirp count.
+///
+/// # Examples
+/// ```
+/// use beatsim::mimo::CubeShape;
+/// use beatsim::processing::FftPlan;
+/// use beatsim::processing::maps::doppler_fft;
+/// use num_complex::Complex32;
+/// // One channel, one range bin, 4 chirps rotating by +1/4 turn: bin +1,
+/// // which sits at index ⌊4/2⌋ + 1 = 3 after the shift.
+/// let shape = CubeShape { chirps: 4, channels: 1, samples: 1 };
+/// let rows: Vec<Complex32> = (0..4).map(|l| Complex32::from_polar(1.0, std::f32::consts::FRAC_PI_2 * l as f32)).collect();
+/// let (mut column, mut out) = ([Complex32::new(0.0, 0.0); 4], [Complex32::new(0.0, 0.0); 4]);
+/// doppler_fft(shape, &rows, &[1.0; 4], &mut FftPlan::new(4).unwrap(), &mut column, &mut out).unwrap();
+/// assert!((out[3].norm() - 4.0).abs() < 1e-5 && out[2].norm() < 1e-5);
+/// ```
 pub fn doppler_fft(
     shape: CubeShape,
     range_cube: &[Complex32],
@@ -212,6 +227,21 @@ fn angle_transform(plan: &mut FftPlan, data: &mut [Complex32]) -> Result<(), Err
 /// `rd_cube`, `window` (`shape.channels`), `column` or `out` have the wrong
 /// length; [`Error::OutOfRange`] when the plan is shorter than the channel
 /// count.
+///
+/// # Examples
+/// ```
+/// use beatsim::mimo::CubeShape;
+/// use beatsim::processing::FftPlan;
+/// use beatsim::processing::maps::angle_fft;
+/// use num_complex::Complex32;
+/// // 4 elements with the steering phase −u·c·d/λ = −c/4 turn (u_y = ½ at
+/// // d = λ/2): angle bin +1 of 4, index ⌊4/2⌋ + 1 = 3.
+/// let shape = CubeShape { chirps: 1, channels: 4, samples: 1 };
+/// let cell: Vec<Complex32> = (0..4).map(|c| Complex32::from_polar(1.0, -std::f32::consts::FRAC_PI_2 * c as f32)).collect();
+/// let (mut column, mut out) = ([Complex32::new(0.0, 0.0); 4], [Complex32::new(0.0, 0.0); 4]);
+/// angle_fft(shape, &cell, &[1.0; 4], &mut FftPlan::new(4).unwrap(), &mut column, &mut out).unwrap();
+/// assert!((out[3].norm() - 4.0).abs() < 1e-5 && out[1].norm() < 1e-5);
+/// ```
 pub fn angle_fft(
     shape: CubeShape,
     rd_cube: &[Complex32],

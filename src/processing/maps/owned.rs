@@ -220,6 +220,29 @@ pub struct MapPeak {
 
 /// A range-Doppler power map, `power[doppler_bin·range_bins + range_bin]`,
 /// integrated over the virtual channels, with its axes.
+///
+/// # Examples
+/// ```
+/// use beatsim::{AntennaArray, Complex, FrontEnd, FrontEndSpec, MimoScheme, Path, RadarConfig, Vec3, Waveform, WaveformSpec};
+/// use beatsim::processing::maps::{MapOptions, RangeDopplerCube, RangeDopplerMap};
+/// use beatsim::reference::SynthesisOptions;
+/// use beatsim::synth::synthesize_raw_f32;
+/// let w = Waveform::new(WaveformSpec::s2_table_2_1()).unwrap();
+/// let cfg = RadarConfig::new(w, AntennaArray::ula(1, 4, w.wavelength_m()).unwrap(), MimoScheme::Tdm,
+///     FrontEnd::new(FrontEndSpec::default()).unwrap()).unwrap();
+/// let target = Path::far_field(5.0, -1.0, Complex::new(1e-3, 0.0), Vec3::from_az_el(0.3, 0.0)).unwrap();
+/// let mut cube = vec![num_complex::Complex32::new(0.0, 0.0); cfg.raw_shape().len()];
+/// synthesize_raw_f32(&cfg, &[target], SynthesisOptions::default(), &mut cube).unwrap();
+/// let opts = MapOptions::default();
+/// let rd = RangeDopplerCube::compute(&cfg, &cube, &opts).unwrap();
+/// let map = rd.power_map();
+/// let peak = map.peak();
+/// assert!((peak.range_m - 5.0).abs() <= rd.range_axis().step / 2.0);
+/// assert!((peak.velocity_mps + 1.0).abs() <= rd.velocity_axis().step / 2.0);
+/// // The angle spectrum of that cell points at the target's azimuth.
+/// let s = rd.angle_spectrum(&cfg, peak.doppler_bin, peak.range_bin, &opts).unwrap();
+/// assert!((s.sine_axis[s.peak_bin()] - 0.3_f64.sin()).abs() < 0.02);
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct RangeDopplerMap {
     /// Power per cell, `[Doppler bin][range bin]` (V² in the cube's unit).
