@@ -80,6 +80,9 @@ pub enum Window {
     /// by a direct inverse DFT (`O(M²)`, fine up to a few thousand points)
     /// of the frequency samples `W_k = T_{M−1}(β cos(πk/M))`,
     /// `β = cosh(acosh(10^(−SLL/20))/(M − 1))`, normalized to a peak of 1.
+    /// Only the symmetric form is equiripple: the periodic form is the
+    /// symmetric window of `N + 1` points truncated, with sidelobes up to a
+    /// few dB above the design level.
     Chebyshev {
         /// Sidelobe level, dB (negative).
         sidelobe_level_db: f64,
