@@ -139,6 +139,14 @@ pub enum Error {
         /// Iterations (or sweeps) performed.
         iterations: usize,
     },
+    /// A numeric kernel (window, FFT) rejected its input.
+    Kernel(beatsim_kernels::KernelError),
+}
+
+impl From<beatsim_kernels::KernelError> for Error {
+    fn from(e: beatsim_kernels::KernelError) -> Self {
+        Error::Kernel(e)
+    }
 }
 
 impl fmt::Display for Error {
@@ -221,11 +229,19 @@ impl fmt::Display for Error {
             Error::NotConverged { what, iterations } => {
                 write!(f, "{what} did not converge in {iterations} iterations")
             }
+            Error::Kernel(e) => write!(f, "kernel: {e}"),
         }
     }
 }
 
-impl core::error::Error for Error {}
+impl core::error::Error for Error {
+    fn source(&self) -> Option<&(dyn core::error::Error + 'static)> {
+        match self {
+            Error::Kernel(e) => Some(e),
+            _ => None,
+        }
+    }
+}
 
 /// Checks that `value` is finite.
 pub(crate) fn finite(parameter: &'static str, value: f64) -> Result<f64, Error> {
