@@ -13,13 +13,18 @@
 //! | method | module | idea |
 //! |---|---|---|
 //! | direct | [`direct`] | every path and row through the kernels' exact fixed-point phase recurrence and f32 sin/cos |
-//! | factored | [`factored`] | per chirp, one fast-time vector per path shared by all rows, advanced from chirp to chirp by a rotating phasor with periodic exact re-seeding; rows are complex matrix products over paths with a polynomial correction for the per-row frequency offsets |
+//! | factored | [`factored`] | per chirp, one fast-time vector per path shared by all rows, advanced from chirp to chirp by a rotating phasor with periodic exact re-seeding; rows are complex matrix products over paths with exact per-pair offset vectors or a Taylor correction |
+//! | NUFFT | `nufft` (`std`) | the cube as a batched 2-D type-1 non-uniform FFT (exponential-of-semicircle kernel), for paths without migration and coupling curvature |
+//!
+//! [`plan`] picks the fastest method that meets a tolerance and reports
+//! its choice and error bound.
 
 pub mod direct;
 pub mod factored;
 #[cfg(feature = "std")]
 pub mod nufft;
 mod phase;
+pub mod plan;
 
 use core::ops::Range;
 

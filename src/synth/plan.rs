@@ -1,0 +1,299 @@
+//! The planner: given the configuration, the paths and a tolerance, pick
+//! the fastest method whose error bound meets the tolerance, and report the
+//! choice and its bound.
+//!
+//! # Tolerance
+//! `tolerance` bounds the relative error of the result against the exact
+//! model. It is split: the model may drop effects worth up to half of it
+//! ([`Fidelity::Auto`]), and the method gets the rest (`tolerance` minus the
+//! model's bound).
+//!
+//! # Cost model
+//! Deterministic (the same inputs always choose the same method, so outputs
+//! are bit-identical from run to run): per-operation costs measured once on
+//! the development machine (AMD EPYC, AVX2 + FMA, one core; see
+//! docs/PERFORMANCE.md) and kept as constants. Only their ratios matter.
+
+use crate::config::RadarConfig;
+use crate::effects::{Effects, Fidelity};
+use crate::error::Error;
+use crate::path::Path;
+#[cfg(feature = "alloc")]
+use crate::reference::{OutOfBand, SynthesisOptions};
+
+use super::factored::{self, Analysis, Variant};
+
+/// Seconds per path-sample of the direct method (tone kernel).
+const DIRECT_PER_PATH_SAMPLE: f64 = 1.9e-9;
+/// Seconds per path-sample of the factored method's pair variant.
+const PAIRS_PER_PATH_SAMPLE: f64 = 0.30e-9;
+/// Seconds per path-sample and Taylor term of the factored method.
+const TAYLOR_PER_PATH_SAMPLE_TERM: f64 = 0.17e-9;
+/// Seconds per (path, row, chirp) coefficient of the factored method.
+const FACTORED_PER_COEFFICIENT: f64 = 12e-9;
+/// Seconds per seeded fast-time sample (tone kernel) of the factored method.
+const FACTORED_PER_SEED_SAMPLE: f64 = 1.9e-9;
+/// Seconds per spread cell (kernel width² × channels × terms) of the NUFFT.
+#[cfg(feature = "std")]
+const NUFFT_PER_SPREAD_CELL: f64 = 0.5e-9;
+/// Seconds per grid point and FFT stage (log₂ n) of the NUFFT.
+#[cfg(feature = "std")]
+const NUFFT_PER_FFT_POINT_LOG: f64 = 0.7e-9;
+/// Seconds per output sample (deconvolution, placement) of the NUFFT.
+#[cfg(feature = "std")]
+const NUFFT_PER_OUTPUT: f64 = 3e-9;
+
+/// A synthesis method with its parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Method {
+    /// Every path and row through the tone kernel ([`direct`](super::direct)).
+    Direct,
+    /// Shared fast-time vectors and matrix products ([`factored`](super::factored)).
+    Factored(factored::Settings),
+    /// Batched 2-D non-uniform FFT ([`nufft`](super::nufft), `std` only).
+    #[cfg(feature = "std")]
+    Nufft {
+        /// Spreading kernel.
+        kernel: super::nufft::Kernel,
+        /// Taylor terms of the per-channel offsets.
+        terms: usize,
+    },
+}
+
+impl Method {
+    /// A short name for reports: `direct`, `factored-pairs`,
+    /// `factored-taylor`, `nufft`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Direct => "direct",
+            Method::Factored(s) => match s.variant {
+                Variant::Pairs => "factored-pairs",
+                Variant::Taylor { .. } => "factored-taylor",
+            },
+            #[cfg(feature = "std")]
+            Method::Nufft { .. } => "nufft",
+        }
+    }
+}
+
+/// One candidate: a method, its error bound and its predicted cost.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Candidate {
+    /// The method.
+    pub method: Method,
+    /// Its relative error bound (excluding the model's).
+    pub error_bound: f64,
+    /// Predicted run time, s (only ratios are meaningful).
+    pub predicted_s: f64,
+}
+
+/// Direct method: error of the f32 tone kernel and summation.
+pub const DIRECT_ERROR: f64 = 6e-7;
+
+/// The candidates for `paths` under `effects`, each with its bound and
+/// predicted cost, whether or not it meets a tolerance; `method_tolerance`
+/// sets the parameters (re-seed interval, orders, kernel width).
+pub fn candidates(
+    config: &RadarConfig,
+    effects: Effects,
+    paths: &[Path],
+    method_tolerance: f64,
+) -> heapless::Vec<Candidate, 4> {
+    let shape = config.raw_shape();
+    let p = paths.len() as f64;
+    let path_samples = p * shape.len() as f64;
+    let mut out = heapless::Vec::new();
+    let _ = out.push(Candidate {
+        method: Method::Direct,
+        error_bound: DIRECT_ERROR,
+        predicted_s: DIRECT_PER_PATH_SAMPLE
+            * path_samples
+            * if config.mimo().is_cdm() {
+                config.array().num_tx() as f64
+            } else {
+                1.0
+            },
+    });
+    let analysis = Analysis::new(config, effects, paths);
+    if let Some((settings, bound)) =
+        factored::Settings::for_tolerance(config, &analysis, method_tolerance)
+    {
+        let per = match settings.variant {
+            Variant::Pairs => {
+                PAIRS_PER_PATH_SAMPLE
+                    * if config.mimo().is_cdm() {
+                        config.array().num_tx() as f64
+                    } else {
+                        1.0
+                    }
+            }
+            Variant::Taylor { order } => TAYLOR_PER_PATH_SAMPLE_TERM * order as f64,
+        };
+        let coefficients = p
+            * (shape.chirps * shape.channels) as f64
+            * if config.mimo().is_cdm() {
+                config.array().num_tx() as f64
+            } else {
+                1.0
+            };
+        let seeds = if analysis.rotates {
+            p * shape.samples as f64 * (shape.chirps as f64 / settings.reseed_chirps as f64 + 1.0)
+        } else {
+            p * shape.samples as f64
+        };
+        let pair_vectors = if settings.variant == Variant::Pairs {
+            p * shape.samples as f64 * config.array().virtual_channels() as f64
+        } else {
+            0.0
+        };
+        let _ = out.push(Candidate {
+            method: Method::Factored(settings),
+            error_bound: bound,
+            predicted_s: per * path_samples
+                + FACTORED_PER_COEFFICIENT * coefficients
+                + FACTORED_PER_SEED_SAMPLE * (seeds + pair_vectors),
+        });
+    }
+    #[cfg(feature = "std")]
+    if super::nufft::is_eligible(effects, paths) {
+        if let Some(kernel) = super::nufft::Kernel::for_tolerance(0.5 * method_tolerance) {
+            if let Some((terms, truncation)) =
+                super::nufft::terms_for(&analysis, shape.samples, 0.5 * method_tolerance)
+            {
+                let w = kernel.width as f64;
+                let channels = config.array().virtual_channels() as f64;
+                let grid = 4.0 * (shape.samples * shape.chirps) as f64
+                    / config
+                        .mimo()
+                        .virtual_interval_chirps(config.array().num_tx())
+                        as f64;
+                let log = libm::log2(grid.max(2.0));
+                let _ = out.push(Candidate {
+                    method: Method::Nufft { kernel, terms },
+                    error_bound: kernel.error_estimate() + truncation,
+                    predicted_s: NUFFT_PER_SPREAD_CELL * p * w * w * channels * terms as f64
+                        + NUFFT_PER_FFT_POINT_LOG * grid * channels * terms as f64 * log
+                        + NUFFT_PER_OUTPUT * shape.len() as f64,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// The planner's decision.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plan {
+    /// Effects the model keeps.
+    pub effects: Effects,
+    /// Bound of the effects switched off, rad (relative per path).
+    pub model_error_bound: f64,
+    /// The chosen candidate.
+    pub choice: Candidate,
+}
+
+impl Plan {
+    /// Total relative error bound: model plus method.
+    pub fn error_bound(&self) -> f64 {
+        self.model_error_bound + self.choice.error_bound
+    }
+}
+
+/// Plans the synthesis of `paths` with `config` to `tolerance`.
+///
+/// # Errors
+/// [`Error::NotPositive`] / [`Error::NotFinite`] for a bad tolerance;
+/// [`Error::OutOfRange`] when the tolerance is below what f32 methods reach
+/// (the direct method's [`DIRECT_ERROR`] plus the model's share); as
+/// [`Path::validate`].
+pub fn plan(config: &RadarConfig, paths: &[Path], tolerance: f64) -> Result<Plan, Error> {
+    let tolerance = crate::error::positive("tolerance", tolerance)?;
+    let (effects, model_error_bound) = Fidelity::Auto {
+        tolerance: 0.5 * tolerance,
+    }
+    .resolve(config, paths)?;
+    let method_tolerance = tolerance - model_error_bound;
+    let choice = candidates(config, effects, paths, method_tolerance)
+        .into_iter()
+        .filter(|c| c.error_bound <= method_tolerance)
+        .min_by(|a, b| a.predicted_s.total_cmp(&b.predicted_s))
+        .ok_or(Error::OutOfRange {
+            parameter: "tolerance",
+            value: tolerance,
+            min: 2.0 * DIRECT_ERROR,
+            max: f64::INFINITY,
+        })?;
+    Ok(Plan {
+        effects,
+        model_error_bound,
+        choice,
+    })
+}
+
+/// What [`synthesize`] did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Report {
+    /// The plan carried out.
+    pub plan: Plan,
+    /// Paths left out by [`OutOfBand::Skip`].
+    pub skipped_paths: usize,
+}
+
+/// Plans and synthesizes the raw f32 cube (overwriting `out`).
+///
+/// # Errors
+/// As [`plan`] and the chosen method.
+///
+/// # Examples
+/// ```
+/// use beatsim::{AntennaArray, Complex, FrontEnd, FrontEndSpec, MimoScheme, OutOfBand, Path, RadarConfig, Vec3, Waveform, WaveformSpec};
+/// use beatsim::synth::plan::synthesize;
+/// let w = Waveform::new(WaveformSpec::s2_table_2_1()).unwrap();
+/// let cfg = RadarConfig::new(w, AntennaArray::siso(), MimoScheme::Tdm,
+///     FrontEnd::new(FrontEndSpec::default()).unwrap()).unwrap();
+/// let p = Path::far_field(3.0, 0.5, Complex::new(1e-3, 0.0), Vec3::X).unwrap();
+/// let mut cube = vec![num_complex::Complex32::new(0.0, 0.0); cfg.raw_shape().len()];
+/// let report = synthesize(&cfg, &[p], 1e-5, OutOfBand::Reject, &mut cube).unwrap();
+/// assert!(report.plan.error_bound() <= 1e-5);
+/// ```
+#[cfg(feature = "alloc")]
+pub fn synthesize(
+    config: &RadarConfig,
+    paths: &[Path],
+    tolerance: f64,
+    out_of_band: OutOfBand,
+    out: &mut [num_complex::Complex32],
+) -> Result<Report, Error> {
+    let plan = plan(config, paths, tolerance)?;
+    let report = run(config, paths, plan, out_of_band, out)?;
+    Ok(Report {
+        plan,
+        skipped_paths: report.skipped_paths,
+    })
+}
+
+/// Runs a given plan (e.g. to benchmark a method the planner did not pick).
+///
+/// # Errors
+/// As the method.
+#[cfg(feature = "alloc")]
+pub fn run(
+    config: &RadarConfig,
+    paths: &[Path],
+    plan: Plan,
+    out_of_band: OutOfBand,
+    out: &mut [num_complex::Complex32],
+) -> Result<crate::reference::SynthesisReport, Error> {
+    let options = SynthesisOptions {
+        fidelity: Fidelity::Custom(plan.effects),
+        out_of_band,
+    };
+    match plan.choice.method {
+        Method::Direct => super::direct::synthesize_raw_f32(config, paths, options, out),
+        Method::Factored(settings) => factored::synthesize(config, paths, options, settings, out),
+        #[cfg(feature = "std")]
+        Method::Nufft { kernel, terms } => {
+            super::nufft::Plan::new(config, kernel, terms)?.synthesize(paths, options, out)
+        }
+    }
+}
