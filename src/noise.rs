@@ -9,9 +9,9 @@
 //! dechirp stream gets independent noise: the streams' IF bands map to
 //! disjoint RF bands when the carrier step is at least the sampled bandwidth.
 
-use num_complex::Complex;
+use num_complex::{Complex, Complex32};
 use rand_chacha::ChaCha8Rng;
-use rand_core::SeedableRng;
+use rand_core::{Rng, SeedableRng};
 use rand_distr::{Distribution, StandardNormal};
 
 use crate::config::RadarConfig;
@@ -22,7 +22,7 @@ use crate::error::{Error, buffer_len, non_negative};
 /// # Examples
 /// ```
 /// use beatsim::noise::NoiseSource;
-/// use num_complex::Complex;
+/// use num_complex::{Complex, Complex32};
 /// let mut a = [Complex::new(0.0, 0.0); 4];
 /// let mut b = a;
 /// NoiseSource::new(7, 0).add_complex_gaussian(2.0, &mut a).unwrap();
@@ -41,6 +41,31 @@ impl NoiseSource {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(stream);
         NoiseSource { rng }
+    }
+
+    /// Adds `CN(0, variance_v2)` noise to an f32 cube through the
+    /// vectorized kernel ([`beatsim_kernels::noise`]): two ChaCha8 words per
+    /// sample, polar Box–Muller in turns. A different (faster) stream of
+    /// deviates than [`add_complex_gaussian`](Self::add_complex_gaussian),
+    /// equally deterministic.
+    ///
+    /// # Errors
+    /// [`Error::NotFinite`] / [`Error::Negative`] for a bad variance.
+    pub fn add_complex_gaussian_f32(
+        &mut self,
+        variance_v2: f64,
+        out: &mut [Complex32],
+    ) -> Result<(), Error> {
+        let sigma = libm::sqrt(non_negative("noise variance", variance_v2)?) as f32;
+        /// Samples per block of random words.
+        const BLOCK: usize = 256;
+        let mut words = [0u32; 2 * BLOCK];
+        for chunk in out.chunks_mut(BLOCK) {
+            let w = &mut words[..2 * chunk.len()];
+            self.rng.fill_bytes(bytemuck::cast_slice_mut(w));
+            beatsim_kernels::noise::add_complex_gaussian(w, sigma, chunk)?;
+        }
+        Ok(())
     }
 
     /// One standard normal deviate.
@@ -84,6 +109,24 @@ pub fn add_thermal_noise(
         .front_end()
         .noise_variance_v2(config.waveform().sample_rate_hz());
     NoiseSource::new(seed, frame).add_complex_gaussian(variance, raw)
+}
+
+/// Adds the front end's thermal noise to an f32 raw cube (the vectorized
+/// generator; see [`NoiseSource::add_complex_gaussian_f32`]).
+///
+/// # Errors
+/// [`Error::BufferSize`] when `raw` does not match [`RadarConfig::raw_shape`].
+pub fn add_thermal_noise_f32(
+    config: &RadarConfig,
+    seed: u64,
+    frame: u64,
+    raw: &mut [Complex32],
+) -> Result<(), Error> {
+    buffer_len("raw cube", config.raw_shape().len(), raw.len())?;
+    let variance = config
+        .front_end()
+        .noise_variance_v2(config.waveform().sample_rate_hz());
+    NoiseSource::new(seed, frame).add_complex_gaussian_f32(variance, raw)
 }
 
 #[cfg(test)]

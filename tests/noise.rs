@@ -139,3 +139,23 @@ fn noise_rejects_a_wrong_cube_size() {
         Err(beatsim::Error::BufferSize { .. })
     ));
 }
+
+#[test]
+fn f32_noise_power_matches_and_is_deterministic() {
+    use beatsim::noise::add_thermal_noise_f32;
+    use num_complex::Complex32;
+    let cfg = small_radar(256, 64, 2, 4, MimoScheme::Tdm);
+    let mut a = vec![Complex32::new(0.0, 0.0); cfg.raw_shape().len()];
+    let mut b = a.clone();
+    add_thermal_noise_f32(&cfg, 5, 1, &mut a).unwrap();
+    add_thermal_noise_f32(&cfg, 5, 1, &mut b).unwrap();
+    assert_eq!(a, b);
+    let sigma2 = cfg
+        .front_end()
+        .noise_variance_v2(cfg.waveform().sample_rate_hz());
+    let n = a.len() as f64;
+    let p = a.iter().map(|v| v.norm_sqr() as f64).sum::<f64>() / n;
+    assert!((p / sigma2 - 1.0).abs() < 5.0 / n.sqrt(), "{p} vs {sigma2}");
+    let mut wrong = vec![Complex32::new(0.0, 0.0); 3];
+    assert!(add_thermal_noise_f32(&cfg, 0, 0, &mut wrong).is_err());
+}

@@ -69,6 +69,7 @@ pub mod error;
 pub mod factored;
 pub mod fft;
 pub mod metrics;
+pub mod noise;
 mod simd;
 pub mod tone;
 pub mod trig;

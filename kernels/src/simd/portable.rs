@@ -27,6 +27,7 @@
 //! `i32x8` arithmetic everywhere.)
 
 pub mod factored;
+pub mod noise;
 
 use bytemuck::cast;
 use num_complex::Complex32;

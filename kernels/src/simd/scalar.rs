@@ -8,6 +8,7 @@
 //! precision FPU only).
 
 pub mod factored;
+pub mod noise;
 
 use num_complex::Complex32;
 
