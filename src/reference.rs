@@ -416,3 +416,72 @@ pub fn synthesize_ideal_virtual(
         skipped_paths: skipped,
     })
 }
+
+/// Evaluates the raw cube of [`synthesize_raw`] only at the given linear
+/// indices of [`RadarConfig::raw_shape`] (e.g. a random subset, to measure a
+/// fast method's error on frames too large for a full f64 reference).
+///
+/// # Errors
+/// [`Error::BufferSize`] when `out` and `indices` differ in length or an
+/// index is past the cube; as [`synthesize_raw`].
+pub fn synthesize_raw_at(
+    config: &RadarConfig,
+    paths: &[Path],
+    options: SynthesisOptions,
+    indices: &[usize],
+    out: &mut [Complex<f64>],
+) -> Result<SynthesisReport, Error> {
+    let shape = config.raw_shape();
+    buffer_len("samples", indices.len(), out.len())?;
+    if let Some(&bad) = indices.iter().find(|&&i| i >= shape.len()) {
+        return Err(Error::BufferSize {
+            parameter: "sample index",
+            expected: shape.len(),
+            actual: bad + 1,
+        });
+    }
+    let (effects, error_bound_rad) = options.fidelity.resolve(config, paths)?;
+    out.fill(Complex::new(0.0, 0.0));
+    let array = config.array();
+    let (num_tx, num_rx) = (array.num_tx(), array.num_rx());
+    let gain = config.front_end().rx_voltage_gain();
+    let scheme = config.mimo();
+    let w = config.waveform();
+    let skipped = for_each_kept_path(config, paths, options.out_of_band, |path| {
+        for (&index, o) in indices.iter().zip(out.iter_mut()) {
+            let chirp = index / (shape.channels * shape.samples);
+            let channel = (index / shape.samples) % shape.channels;
+            let sample = index % shape.samples;
+            let (start, block) = chirp_times(config, chirp);
+            let (txs, rx) = match scheme {
+                MimoScheme::Fdm { .. } => {
+                    (channel / num_rx..channel / num_rx + 1, channel % num_rx)
+                }
+                _ => (0..num_tx, channel),
+            };
+            for m in txs {
+                let code = scheme.code(m, chirp, num_tx);
+                if code.re == 0.0 && code.im == 0.0 {
+                    continue;
+                }
+                let delta = path.half_path_offset_m(array, m, rx);
+                let psi = beat_phase_turns(
+                    config,
+                    effects,
+                    path,
+                    m,
+                    delta,
+                    start,
+                    block,
+                    w.sample_time_s(sample),
+                );
+                *o += path.amplitude_v * gain * code * phasor(psi);
+            }
+        }
+    })?;
+    Ok(SynthesisReport {
+        effects,
+        error_bound_rad,
+        skipped_paths: skipped,
+    })
+}

@@ -362,3 +362,41 @@ fn fdm_doppler_scales_with_each_transmitters_carrier() {
         expect(1)
     );
 }
+
+/// Sampling the reference at chosen indices gives exactly the full cube's values.
+#[test]
+fn reference_at_indices_equals_the_full_cube() {
+    use beatsim::reference::synthesize_raw_at;
+    for scheme in [
+        MimoScheme::Tdm,
+        MimoScheme::Bpm,
+        MimoScheme::Fdm {
+            carrier_step_hz: 1e9,
+        },
+    ] {
+        let cfg = small_radar(32, 8, 2, 2, scheme);
+        let paths: Vec<Path> = (0..3)
+            .map(|i| {
+                Path::far_field(
+                    5.0 + 3.0 * i as f64,
+                    -4.0 + 3.0 * i as f64,
+                    Complex::new(1.0, i as f64),
+                    direction(20.0 * i as f64 - 20.0, 0.0),
+                )
+                .unwrap()
+            })
+            .collect();
+        let full = raw(&cfg, &paths, Fidelity::Exact);
+        let indices: Vec<usize> = (0..full.len()).step_by(7).collect();
+        let mut some = vec![Complex::new(0.0, 0.0); indices.len()];
+        synthesize_raw_at(&cfg, &paths, opts(Fidelity::Exact), &indices, &mut some).unwrap();
+        for (i, v) in indices.iter().zip(&some) {
+            assert!((full[*i] - v).norm() < 1e-12);
+        }
+        let mut one = [Complex::new(0.0, 0.0)];
+        assert!(
+            synthesize_raw_at(&cfg, &paths, opts(Fidelity::Exact), &[full.len()], &mut one)
+                .is_err()
+        );
+    }
+}

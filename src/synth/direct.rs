@@ -11,7 +11,7 @@
 use beatsim_kernels::{QuadraticTone, accumulate_tones};
 use num_complex::{Complex, Complex32};
 
-use super::{quadratic_phase_turns, row_sources};
+use super::{quadratic_phase_turns, rescale, row_sources, scaled_gain};
 use crate::config::RadarConfig;
 use crate::effects::Effects;
 use crate::error::{Error, buffer_len};
@@ -57,6 +57,7 @@ pub fn synthesize_raw_f32(
     let (effects, error_bound_rad) = options.fidelity.resolve(config, paths)?;
     screen_paths(config, paths, options.out_of_band)?;
     let policy = options.out_of_band;
+    let (gain, multiplier) = scaled_gain(config, paths);
     out.fill(Complex32::new(0.0, 0.0));
     // Paths are taken in chunks; each chunk is added to every row.
     let mut chunk = [Path {
@@ -76,11 +77,12 @@ pub fn synthesize_raw_f32(
         chunk[count] = *path;
         count += 1;
         if count == PATH_CHUNK {
-            add_paths(config, effects, &chunk, out);
+            add_paths(config, effects, gain, &chunk, out);
             count = 0;
         }
     }
-    add_paths(config, effects, &chunk[..count], out);
+    add_paths(config, effects, gain, &chunk[..count], out);
+    rescale(out, multiplier);
     Ok(SynthesisReport {
         effects,
         error_bound_rad,
@@ -89,7 +91,13 @@ pub fn synthesize_raw_f32(
 }
 
 /// Adds the contribution of `paths` (all kept) to every row of the raw cube.
-fn add_paths(config: &RadarConfig, effects: Effects, paths: &[Path], out: &mut [Complex32]) {
+fn add_paths(
+    config: &RadarConfig,
+    effects: Effects,
+    gain: f64,
+    paths: &[Path],
+    out: &mut [Complex32],
+) {
     if paths.is_empty() {
         return;
     }
@@ -97,7 +105,6 @@ fn add_paths(config: &RadarConfig, effects: Effects, paths: &[Path], out: &mut [
     let array = config.array();
     let num_tx = array.num_tx();
     let scheme = config.mimo();
-    let gain = config.front_end().rx_voltage_gain();
     let mut tones =
         [QuadraticTone::from_turns(0.0, 0.0, 0.0, Complex32::new(0.0, 0.0)); TONE_CHUNK];
     for (chirp, chirp_data) in out

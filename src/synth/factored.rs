@@ -45,7 +45,7 @@ use beatsim_kernels::factored::{
 use num_complex::{Complex, Complex32};
 
 use super::phase::{PAIR_PHASE_LEN, PairPhase, rate_terms};
-use super::{frac, row_sources};
+use super::{frac, rescale, row_sources, scaled_gain};
 use crate::config::RadarConfig;
 use crate::effects::Effects;
 use crate::error::{Error, buffer_len};
@@ -296,10 +296,12 @@ pub fn synthesize_with_scratch(
     let (effects, error_bound_rad) = options.fidelity.resolve(config, paths)?;
     screen_paths(config, paths, options.out_of_band)?;
     out.fill(Complex32::new(0.0, 0.0));
+    let (gain, multiplier) = scaled_gain(config, paths);
     let mut frame = Frame {
         config,
         effects,
         settings,
+        gain: gain as f32,
         scratch,
     };
     let mut chunk = [EMPTY_PATH; PATH_CHUNK];
@@ -318,6 +320,7 @@ pub fn synthesize_with_scratch(
         }
     }
     frame.add_chunk(&chunk[..count], out);
+    rescale(out, multiplier);
     Ok(SynthesisReport {
         effects,
         error_bound_rad,
@@ -371,6 +374,8 @@ struct Frame<'a> {
     config: &'a RadarConfig,
     effects: Effects,
     settings: Settings,
+    /// Receiver voltage gain times the amplitude scaling.
+    gain: f32,
     scratch: Scratch<'a>,
 }
 
@@ -390,7 +395,7 @@ impl Frame<'_> {
         let pair_count = array.virtual_channels();
         let num_tx = array.num_tx();
         let scheme = config.mimo();
-        let gain = config.front_end().rx_voltage_gain() as f32;
+        let gain = self.gain;
         let set = tiled_len(paths, k_len);
         let full = tiled_len(PATH_CHUNK, k_len);
         let (g, w) = self.scratch.vectors.split_at_mut(2 * full);

@@ -87,6 +87,37 @@ pub(crate) fn row_sources(config: &RadarConfig, channel: usize) -> (Range<usize>
     }
 }
 
+/// Power-of-two scaling of the f32 arithmetic: the receiver's voltage gain
+/// times `internal` brings the largest path amplitude into `[½, 1)`, and the
+/// f32 result is multiplied by `output` (exact) at the end. Amplitudes from
+/// 10⁻³⁰ to 10¹⁰ V thus never meet f32 subnormals or overflow inside the
+/// kernels. Returns `(scaled gain, output multiplier)`.
+pub(crate) fn scaled_gain(config: &RadarConfig, paths: &[Path]) -> (f64, f32) {
+    let gain = config.front_end().rx_voltage_gain();
+    let largest = paths
+        .iter()
+        .map(|p| p.amplitude_v.norm() * gain)
+        .fold(0.0_f64, f64::max);
+    if !(largest > 0.0 && largest.is_finite()) {
+        return (gain, 1.0);
+    }
+    let (_, exponent) = libm::frexp(largest);
+    let exponent = exponent.clamp(-120, 120);
+    (
+        gain * libm::ldexp(1.0, -exponent),
+        libm::ldexpf(1.0, exponent),
+    )
+}
+
+/// Multiplies the cube by the output multiplier of [`scaled_gain`].
+pub(crate) fn rescale(out: &mut [num_complex::Complex32], multiplier: f32) {
+    if multiplier != 1.0 {
+        for z in out.iter_mut() {
+            *z *= multiplier;
+        }
+    }
+}
+
 /// Fractional part `x − round(x)`, in `[-0.5, 0.5]`.
 pub(crate) fn frac(x: f64) -> f64 {
     x - libm::round(x)

@@ -28,8 +28,8 @@ use num_complex::{Complex, Complex32};
 pub use engine::{Engine, Kernel, Point};
 
 use super::factored::Analysis;
-use super::frac;
 use super::phase::rate_terms;
+use super::{frac, rescale, scaled_gain};
 use crate::config::RadarConfig;
 use crate::effects::Effects;
 use crate::error::{Error, buffer_len};
@@ -167,7 +167,7 @@ impl Plan {
         let k_len = shape.samples;
         let k0 = 0.5 * (k_len as f64 - 1.0);
         let tp = config.waveform().chirp_interval_s();
-        let gain = config.front_end().rx_voltage_gain();
+        let (gain, multiplier) = scaled_gain(config, paths);
         let scheme = config.mimo();
         out.fill(Complex32::new(0.0, 0.0));
         for g in &mut self.groups {
@@ -245,6 +245,7 @@ impl Plan {
                 }
             }
         }
+        rescale(out, multiplier);
         Ok(SynthesisReport {
             effects,
             error_bound_rad,
