@@ -43,6 +43,8 @@ extern crate std;
 
 pub mod angle;
 pub mod array;
+#[cfg(feature = "std")]
+pub mod bench;
 pub mod budget;
 pub mod config;
 pub mod constants;
@@ -61,6 +63,7 @@ pub mod reference;
 pub mod scenes;
 pub mod synth;
 pub mod target;
+mod turns;
 pub mod waveform;
 
 pub use array::{AntennaArray, VirtualElement};

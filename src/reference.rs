@@ -22,6 +22,7 @@ use crate::effects::{Effects, Fidelity};
 use crate::error::{Error, buffer_len};
 use crate::mimo::MimoScheme;
 use crate::path::Path;
+use crate::turns::frac;
 
 /// What to do with a path whose beat frequency leaves the ADC band `[0, fs)`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -167,11 +168,6 @@ pub fn beat_phase_turns(
         0.0
     };
     carrier + beat - rvp
-}
-
-/// Fractional part `x − round(x)`, in `[-0.5, 0.5]`.
-fn frac(x: f64) -> f64 {
-    x - libm::round(x)
 }
 
 /// `exp(j2π·turns)` with exact reduction of the turns first.

@@ -495,46 +495,49 @@ impl Frame<'_> {
             let rows_out = &mut out[l * rows * k_len..(l + 1) * rows * k_len];
             for assignment in 0..assignments {
                 coef.fill(Complex32::new(0.0, 0.0));
-                for (r, slot) in row_pair[..rows].iter_mut().enumerate() {
+                // The transmitter feeding each row in this assignment, its
+                // code and the pair, or None for a row it does not feed.
+                let mut active = [None::<(Complex32, usize)>; crate::array::MAX_VIRTUAL];
+                for (r, slot) in active[..rows].iter_mut().enumerate() {
                     let (txs, rx) = row_sources(config, r);
-                    *slot = txs.start * array.num_rx() + rx;
+                    let m = if scheme.is_cdm() {
+                        assignment
+                    } else if let Some(m) = txs
+                        .clone()
+                        .find(|&m| scheme.code(m, l, num_tx) != Complex::new(0.0, 0.0))
+                    {
+                        m
+                    } else {
+                        continue;
+                    };
+                    let code = scheme.code(m, l, num_tx);
+                    let pair = m * array.num_rx() + rx;
+                    row_pair[r] = pair;
+                    *slot = Some((Complex32::new(code.re as f32, code.im as f32), pair));
                 }
                 for (pi, p) in chunk.iter().enumerate() {
                     let a = p.amplitude_v;
                     let amplitude = Complex32::new(a.re as f32, a.im as f32) * gain;
-                    for r in 0..rows {
-                        let (txs, rx) = row_sources(config, r);
-                        for m in txs {
-                            if scheme.is_cdm() && m != assignment {
-                                continue;
-                            }
-                            let code = scheme.code(m, l, num_tx);
-                            if code == Complex::new(0.0, 0.0) {
-                                continue;
-                            }
-                            let pair = m * array.num_rx() + rx;
-                            if use_pairs {
-                                row_pair[r] = pair;
-                            }
-                            let phase = PairPhase::load(
-                                &phases[(pi * pair_count + pair) * PAIR_PHASE_LEN..],
-                            );
-                            let eps = phase.rate_offset;
-                            // Taylor centres the offset at k₀; pairs apply it from k = 0.
-                            let centre = if use_pairs {
-                                0.0
-                            } else {
-                                eps * 0.5 * (k_len as f64 - 1.0)
-                            };
-                            let turns = frac(phase.constant_turns(t) + centre);
-                            let (s, c) = beatsim_kernels::sincos_turns(turns as f32);
-                            let code = Complex32::new(code.re as f32, code.im as f32);
-                            let c0 = amplitude * code * Complex32::new(c, s);
-                            let mut e = 1.0_f64;
-                            for q in 0..order {
-                                coef[(pi * rows + r) * order + q] += c0 * e as f32;
-                                e *= eps;
-                            }
+                    for (r, slot) in active[..rows].iter().enumerate() {
+                        let Some((code, pair)) = *slot else {
+                            continue;
+                        };
+                        let phase =
+                            PairPhase::load(&phases[(pi * pair_count + pair) * PAIR_PHASE_LEN..]);
+                        let eps = phase.rate_offset;
+                        // Taylor centres the offset at k₀; pairs apply it from k = 0.
+                        let centre = if use_pairs {
+                            0.0
+                        } else {
+                            eps * 0.5 * (k_len as f64 - 1.0)
+                        };
+                        let turns = frac(phase.constant_turns(t) + centre);
+                        let (s, c) = beatsim_kernels::sincos_turns(turns as f32);
+                        let c0 = amplitude * code * Complex32::new(c, s);
+                        let mut e = 1.0_f64;
+                        for q in 0..order {
+                            coef[(pi * rows + r) * order + q] += c0 * e as f32;
+                            e *= eps;
                         }
                     }
                 }

@@ -72,7 +72,7 @@ pub fn quadratic_phase_turns(
     let (ta, ts) = (w.adc_start_delay_s(), w.sample_interval_s());
     // The carrier part f·τ₀ is ~10⁵ turns; reduce it before adding the rest.
     let carrier = f * tau0;
-    let p0 = (carrier - libm::round(carrier)) + (a0 - carrier) + a1 * ta + a2 * ta * ta;
+    let p0 = frac(carrier) + (a0 - carrier) + a1 * ta + a2 * ta * ta;
     let p1 = (a1 + 2.0 * a2 * ta) * ts;
     let p2 = a2 * ts * ts;
     (p0, p1, p2)
@@ -118,10 +118,7 @@ pub(crate) fn rescale(out: &mut [num_complex::Complex32], multiplier: f32) {
     }
 }
 
-/// Fractional part `x − round(x)`, in `[-0.5, 0.5]`.
-pub(crate) fn frac(x: f64) -> f64 {
-    x - libm::round(x)
-}
+pub(crate) use crate::turns::frac;
 
 #[cfg(test)]
 mod tests {

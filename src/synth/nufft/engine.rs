@@ -240,11 +240,11 @@ impl Engine {
         let half_j = (self.j_len / 2) as f64;
         let mut local = std::vec![Complex32::new(0.0, 0.0); d_len * t_len];
         for (p, point) in points.iter().enumerate() {
-            let x = point.fast - libm::round(point.fast);
-            let y = point.slow - libm::round(point.slow);
+            let x = crate::turns::frac(point.fast);
+            let y = crate::turns::frac(point.slow);
             // e^{j2π(x·K/2 + y·J/2)} from the index shift.
             let shift = x * half_k + y * half_j;
-            let shift = core::f64::consts::TAU * (shift - libm::round(shift));
+            let shift = core::f64::consts::TAU * crate::turns::frac(shift);
             let rot = Complex32::new(libm::cos(shift) as f32, libm::sin(shift) as f32);
             for (l, s) in local
                 .iter_mut()
