@@ -272,3 +272,62 @@ mod nufft_method {
         assert!(Plan::new(&cfg, Kernel::with_width(6), 0).is_err());
     }
 }
+
+mod streaming {
+    use super::*;
+    use beatsim::noise::add_thermal_noise_f32;
+    use beatsim::synth::stream::ChirpStream;
+
+    /// Streamed chirp by chirp, a frame is bit-identical to the frame API,
+    /// with and without noise, for every scheme.
+    #[test]
+    fn streamed_frames_equal_the_frame_api_bit_for_bit() {
+        for scheme in [
+            MimoScheme::Tdm,
+            MimoScheme::Bpm,
+            MimoScheme::Fdm {
+                carrier_step_hz: 1e9,
+            },
+        ] {
+            let cfg = small_radar(100, 8, 2, 4, scheme);
+            let paths: Vec<Path> = (0..40)
+                .map(|i| {
+                    Path::far_field(
+                        1.0 + i as f64,
+                        -10.0 + 0.5 * i as f64,
+                        Complex::from_polar(1e-3, i as f64),
+                        Vec3::from_az_el(-1.0 + 0.05 * i as f64, 0.0),
+                    )
+                    .unwrap()
+                })
+                .collect();
+            let opts = SynthesisOptions {
+                fidelity: Fidelity::Exact,
+                out_of_band: OutOfBand::Reject,
+            };
+            let mut frame = vec![Complex32::new(0.0, 0.0); cfg.raw_shape().len()];
+            synthesize_raw_f32(&cfg, &paths, opts, &mut frame).unwrap();
+            add_thermal_noise_f32(&cfg, 3, 2, &mut frame).unwrap();
+            let mut stream = ChirpStream::new(&cfg, &paths, opts)
+                .unwrap()
+                .with_noise(3, 2);
+            let mut chirp = vec![Complex32::new(0.0, 0.0); stream.chirp_len()];
+            let mut streamed = Vec::new();
+            while let Some(i) = stream.next_chirp(&mut chirp).unwrap() {
+                assert_eq!(i, streamed.len() / chirp.len());
+                streamed.extend_from_slice(&chirp);
+            }
+            assert_eq!(streamed.len(), frame.len());
+            assert!(
+                streamed
+                    .iter()
+                    .zip(&frame)
+                    .all(|(a, b)| a.re.to_bits() == b.re.to_bits()
+                        && a.im.to_bits() == b.im.to_bits())
+            );
+            assert_eq!(stream.next_chirp(&mut chirp).unwrap(), None);
+            let mut short = vec![Complex32::new(0.0, 0.0); 3];
+            assert!(stream.next_chirp(&mut short).is_err());
+        }
+    }
+}

@@ -19,7 +19,7 @@ use crate::path::Path;
 use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept, screen_paths};
 
 /// Paths processed together (kept on the stack).
-const PATH_CHUNK: usize = 16;
+pub(crate) const PATH_CHUNK: usize = 16;
 /// Tones handed to the kernel per call.
 const TONE_CHUNK: usize = 32;
 
@@ -102,44 +102,55 @@ fn add_paths(
         return;
     }
     let shape = config.raw_shape();
+    for (chirp, chirp_data) in out
+        .chunks_exact_mut(shape.channels * shape.samples)
+        .enumerate()
+    {
+        add_chirp(config, effects, gain, paths, chirp, chirp_data);
+    }
+}
+
+/// Adds the contribution of `paths` (all kept) to the rows of one chirp,
+/// `out` = raw channels × samples. Shared by the frame and streaming APIs,
+/// so both add the same terms in the same order.
+pub(crate) fn add_chirp(
+    config: &RadarConfig,
+    effects: Effects,
+    gain: f64,
+    paths: &[Path],
+    chirp: usize,
+    out: &mut [Complex32],
+) {
+    let shape = config.raw_shape();
     let array = config.array();
     let num_tx = array.num_tx();
     let scheme = config.mimo();
     let mut tones =
         [QuadraticTone::from_turns(0.0, 0.0, 0.0, Complex32::new(0.0, 0.0)); TONE_CHUNK];
-    for (chirp, chirp_data) in out
-        .chunks_exact_mut(shape.channels * shape.samples)
-        .enumerate()
-    {
-        let (start, block) = chirp_times(config, chirp);
-        for (channel, row) in chirp_data.chunks_exact_mut(shape.samples).enumerate() {
-            // The transmitters feeding this row and the receiver it belongs to.
-            let (txs, rx) = row_sources(config, channel);
-            let mut count = 0;
-            for path in paths {
-                for m in txs.clone() {
-                    let code = scheme.code(m, chirp, num_tx);
-                    if code == Complex::new(0.0, 0.0) {
-                        continue;
-                    }
-                    let delta = path.half_path_offset_m(array, m, rx);
-                    let (p0, p1, p2) =
-                        quadratic_phase_turns(config, effects, path, m, delta, start, block);
-                    let a = path.amplitude_v * code * gain;
-                    tones[count] = QuadraticTone::from_turns(
-                        p0,
-                        p1,
-                        p2,
-                        Complex32::new(a.re as f32, a.im as f32),
-                    );
-                    count += 1;
-                    if count == TONE_CHUNK {
-                        accumulate_tones(&tones, row);
-                        count = 0;
-                    }
+    let (start, block) = chirp_times(config, chirp);
+    for (channel, row) in out.chunks_exact_mut(shape.samples).enumerate() {
+        // The transmitters feeding this row and the receiver it belongs to.
+        let (txs, rx) = row_sources(config, channel);
+        let mut count = 0;
+        for path in paths {
+            for m in txs.clone() {
+                let code = scheme.code(m, chirp, num_tx);
+                if code == Complex::new(0.0, 0.0) {
+                    continue;
+                }
+                let delta = path.half_path_offset_m(array, m, rx);
+                let (p0, p1, p2) =
+                    quadratic_phase_turns(config, effects, path, m, delta, start, block);
+                let a = path.amplitude_v * code * gain;
+                tones[count] =
+                    QuadraticTone::from_turns(p0, p1, p2, Complex32::new(a.re as f32, a.im as f32));
+                count += 1;
+                if count == TONE_CHUNK {
+                    accumulate_tones(&tones, row);
+                    count = 0;
                 }
             }
-            accumulate_tones(&tones[..count], row);
         }
+        accumulate_tones(&tones[..count], row);
     }
 }

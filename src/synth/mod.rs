@@ -17,7 +17,8 @@
 //! | NUFFT | `nufft` (`std`) | the cube as a batched 2-D type-1 non-uniform FFT (exponential-of-semicircle kernel), for paths without migration and coupling curvature |
 //!
 //! [`plan`] picks the fastest method that meets a tolerance and reports
-//! its choice and error bound.
+//! its choice and error bound; [`stream`] produces a frame chirp by chirp
+//! into caller buffers (firmware harnesses).
 
 pub mod direct;
 pub mod factored;
@@ -25,6 +26,7 @@ pub mod factored;
 pub mod nufft;
 mod phase;
 pub mod plan;
+pub mod stream;
 
 use core::ops::Range;
 

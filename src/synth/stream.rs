@@ -1,0 +1,166 @@
+//! Streaming synthesis: one chirp (raw channels × samples) at a time into a
+//! caller-provided buffer, no allocation — what a firmware test harness calls
+//! from its ADC-buffer callback.
+//!
+//! The paths are validated and the effects resolved once, when the stream is
+//! made; each chirp then goes through the direct method's row routine, so a
+//! streamed frame is **bit-identical** to
+//! [`synthesize_raw_f32`](super::synthesize_raw_f32) on the same input, and
+//! optional thermal noise is added per chirp from the same ChaCha8 stream
+//! layout as the frame API (so streamed noise equals the frame API's noise
+//! for the same seed and frame).
+
+use num_complex::Complex32;
+
+use super::direct::{PATH_CHUNK, add_chirp};
+use super::scaled_gain;
+use crate::config::RadarConfig;
+use crate::effects::Effects;
+use crate::error::{Error, buffer_len};
+use crate::noise::NoiseSource;
+use crate::path::Path;
+use crate::reference::{OutOfBand, SynthesisOptions, SynthesisReport, is_kept, screen_paths};
+
+/// A frame being streamed chirp by chirp.
+///
+/// # Examples
+/// ```
+/// use beatsim::{AntennaArray, Complex, FrontEnd, FrontEndSpec, MimoScheme, Path, RadarConfig, Vec3, Waveform, WaveformSpec};
+/// use beatsim::reference::SynthesisOptions;
+/// use beatsim::synth::stream::ChirpStream;
+/// use num_complex::Complex32;
+/// let w = Waveform::new(WaveformSpec::s2_table_2_1()).unwrap();
+/// let cfg = RadarConfig::new(w, AntennaArray::siso(), MimoScheme::Tdm,
+///     FrontEnd::new(FrontEndSpec::default()).unwrap()).unwrap();
+/// let paths = [Path::far_field(3.0, 0.5, Complex::new(1e-3, 0.0), Vec3::X).unwrap()];
+/// let mut stream = ChirpStream::new(&cfg, &paths, SynthesisOptions::default()).unwrap();
+/// let mut adc = [Complex32::new(0.0, 0.0); 256]; // one receiver × 256 samples
+/// while let Some(chirp) = stream.next_chirp(&mut adc).unwrap() {
+///     assert!(chirp < 32);
+/// }
+/// ```
+#[derive(Debug)]
+pub struct ChirpStream<'a> {
+    config: &'a RadarConfig,
+    paths: &'a [Path],
+    effects: Effects,
+    out_of_band: OutOfBand,
+    gain: f64,
+    multiplier: f32,
+    next: usize,
+    report: SynthesisReport,
+    noise: Option<(NoiseSource, f64)>,
+}
+
+impl<'a> ChirpStream<'a> {
+    /// Validates the paths and resolves the effects for the whole frame.
+    ///
+    /// # Errors
+    /// As [`synthesize_raw_f32`](super::synthesize_raw_f32).
+    pub fn new(
+        config: &'a RadarConfig,
+        paths: &'a [Path],
+        options: SynthesisOptions,
+    ) -> Result<Self, Error> {
+        let (effects, error_bound_rad) = options.fidelity.resolve(config, paths)?;
+        screen_paths(config, paths, options.out_of_band)?;
+        let skipped_paths = paths
+            .iter()
+            .filter(|p| !is_kept(config, p, options.out_of_band))
+            .count();
+        let (gain, multiplier) = scaled_gain(config, paths);
+        Ok(ChirpStream {
+            config,
+            paths,
+            effects,
+            out_of_band: options.out_of_band,
+            gain,
+            multiplier,
+            next: 0,
+            report: SynthesisReport {
+                effects,
+                error_bound_rad,
+                skipped_paths,
+            },
+            noise: None,
+        })
+    }
+
+    /// Adds the front end's thermal noise to every chirp, from the same
+    /// generator as [`add_thermal_noise_f32`](crate::noise::add_thermal_noise_f32)
+    /// with this seed and frame (streamed noise equals the frame API's).
+    pub fn with_noise(mut self, seed: u64, frame: u64) -> Self {
+        let variance = self
+            .config
+            .front_end()
+            .noise_variance_v2(self.config.waveform().sample_rate_hz());
+        self.noise = Some((NoiseSource::new(seed, frame), variance));
+        self
+    }
+
+    /// The report of the frame (effects, model bound, skipped paths).
+    pub fn report(&self) -> SynthesisReport {
+        self.report
+    }
+
+    /// Samples per chirp: raw channels × samples per channel.
+    pub fn chirp_len(&self) -> usize {
+        let s = self.config.raw_shape();
+        s.channels * s.samples
+    }
+
+    /// Chirps not yet produced.
+    pub fn remaining(&self) -> usize {
+        self.config.raw_shape().chirps - self.next
+    }
+
+    /// Writes the next chirp into `out` (overwritten) and returns its index,
+    /// or `None` after the last chirp of the frame.
+    ///
+    /// # Errors
+    /// [`Error::BufferSize`] when `out` is not [`chirp_len`](Self::chirp_len).
+    pub fn next_chirp(&mut self, out: &mut [Complex32]) -> Result<Option<usize>, Error> {
+        buffer_len("chirp buffer", self.chirp_len(), out.len())?;
+        if self.remaining() == 0 {
+            return Ok(None);
+        }
+        let chirp = self.next;
+        out.fill(Complex32::new(0.0, 0.0));
+        // The same path chunks, in the same order, as the frame API.
+        let mut chunk = [EMPTY; PATH_CHUNK];
+        let mut count = 0;
+        for path in self.paths {
+            if !is_kept(self.config, path, self.out_of_band) {
+                continue;
+            }
+            chunk[count] = *path;
+            count += 1;
+            if count == PATH_CHUNK {
+                add_chirp(self.config, self.effects, self.gain, &chunk, chirp, out);
+                count = 0;
+            }
+        }
+        add_chirp(
+            self.config,
+            self.effects,
+            self.gain,
+            &chunk[..count],
+            chirp,
+            out,
+        );
+        super::rescale(out, self.multiplier);
+        if let Some((source, variance)) = &mut self.noise {
+            source.add_complex_gaussian_f32(*variance, out)?;
+        }
+        self.next += 1;
+        Ok(Some(chirp))
+    }
+}
+
+const EMPTY: Path = Path {
+    range_m: 0.0,
+    range_rate_mps: 0.0,
+    amplitude_v: num_complex::Complex::new(0.0, 0.0),
+    direction: crate::geometry::Vec3::X,
+    geometry: crate::path::PathGeometry::FarField,
+};
