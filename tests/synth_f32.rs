@@ -331,3 +331,58 @@ mod streaming {
         }
     }
 }
+
+mod hybrid_method {
+    use super::*;
+    use beatsim::synth::plan::{self, Method};
+
+    /// Static paths through the NUFFT and moving ones factored: the sum
+    /// matches the exact reference within the larger of the two bounds.
+    #[test]
+    fn hybrid_meets_its_bound_on_a_mixed_scene() {
+        let cfg = small_radar(64, 32, 2, 4, MimoScheme::Tdm);
+        let paths: Vec<Path> = (0..300)
+            .map(|i| {
+                let v = if i % 5 == 0 {
+                    -8.0 + 0.1 * i as f64
+                } else {
+                    0.0
+                };
+                Path::far_field(
+                    0.7 + 0.14 * i as f64,
+                    v,
+                    Complex::from_polar(1e-3, 0.37 * i as f64),
+                    Vec3::from_az_el(-1.0 + 0.0067 * i as f64, 0.1),
+                )
+                .unwrap()
+            })
+            .collect();
+        for tolerance in [1e-3, 1e-6] {
+            let mut p = plan::plan(&cfg, &paths, tolerance).unwrap();
+            let hybrid = plan::candidates(&cfg, p.effects, &paths, tolerance - p.model_error_bound)
+                .into_iter()
+                .find(|c| matches!(c.method, Method::Hybrid { .. }))
+                .expect("a hybrid candidate for a mixed scene");
+            p.choice = hybrid;
+            let mut got = vec![Complex32::new(0.0, 0.0); cfg.raw_shape().len()];
+            plan::run(&cfg, &paths, p, OutOfBand::Reject, &mut got).unwrap();
+            let mut want = vec![Complex::new(0.0, 0.0); got.len()];
+            synthesize_raw(
+                &cfg,
+                &paths,
+                SynthesisOptions {
+                    fidelity: Fidelity::Exact,
+                    out_of_band: OutOfBand::Reject,
+                },
+                &mut want,
+            )
+            .unwrap();
+            let (rel, _) = errors(&got, &want);
+            assert!(
+                rel <= p.error_bound(),
+                "tolerance {tolerance}: rel {rel} > {}",
+                p.error_bound()
+            );
+        }
+    }
+}

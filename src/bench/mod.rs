@@ -314,9 +314,24 @@ pub fn measure(
                 s.variant
             );
         }
-        #[cfg(feature = "std")]
-        if let Method::Nufft { kernel, terms } = c.method {
-            row.note = std::format!("w {} terms {}", kernel.width, terms);
+        match c.method {
+            Method::Nufft { kernel, terms } => {
+                row.note = std::format!("w {} terms {}", kernel.width, terms)
+            }
+            Method::Hybrid {
+                kernel,
+                terms,
+                settings,
+            } => {
+                row.note = std::format!(
+                    "static: w {} terms {}; moving: reseed {} {:?}",
+                    kernel.width,
+                    terms,
+                    settings.reseed_chirps,
+                    settings.variant
+                )
+            }
+            _ => {}
         }
         rows.push(row);
     }

@@ -58,6 +58,17 @@ pub enum Method {
         /// Taylor terms of the per-channel offsets.
         terms: usize,
     },
+    /// The static paths through the NUFFT, the moving ones through the
+    /// factored method (`std` only).
+    #[cfg(feature = "std")]
+    Hybrid {
+        /// NUFFT spreading kernel.
+        kernel: super::nufft::Kernel,
+        /// NUFFT Taylor terms.
+        terms: usize,
+        /// Factored settings for the moving paths.
+        settings: factored::Settings,
+    },
 }
 
 impl Method {
@@ -72,6 +83,8 @@ impl Method {
             },
             #[cfg(feature = "std")]
             Method::Nufft { .. } => "nufft",
+            #[cfg(feature = "std")]
+            Method::Hybrid { .. } => "hybrid",
         }
     }
 }
@@ -98,87 +111,127 @@ pub fn candidates(
     effects: Effects,
     paths: &[Path],
     method_tolerance: f64,
-) -> heapless::Vec<Candidate, 4> {
+) -> heapless::Vec<Candidate, 5> {
     let shape = config.raw_shape();
-    let p = paths.len() as f64;
-    let path_samples = p * shape.len() as f64;
+    let cdm = if config.mimo().is_cdm() {
+        config.array().num_tx() as f64
+    } else {
+        1.0
+    };
     let mut out = heapless::Vec::new();
     let _ = out.push(Candidate {
         method: Method::Direct,
         error_bound: DIRECT_ERROR,
-        predicted_s: DIRECT_PER_PATH_SAMPLE
-            * path_samples
-            * if config.mimo().is_cdm() {
-                config.array().num_tx() as f64
-            } else {
-                1.0
-            },
+        predicted_s: DIRECT_PER_PATH_SAMPLE * (paths.len() * shape.len()) as f64 * cdm,
     });
     let analysis = Analysis::new(config, effects, paths);
-    if let Some((settings, bound)) =
-        factored::Settings::for_tolerance(config, &analysis, method_tolerance)
-    {
-        let per = match settings.variant {
-            Variant::Pairs => {
-                PAIRS_PER_PATH_SAMPLE
-                    * if config.mimo().is_cdm() {
-                        config.array().num_tx() as f64
-                    } else {
-                        1.0
-                    }
-            }
-            Variant::Taylor { order } => TAYLOR_PER_PATH_SAMPLE_TERM * order as f64,
-        };
-        let coefficients = p
-            * (shape.chirps * shape.channels) as f64
-            * if config.mimo().is_cdm() {
-                config.array().num_tx() as f64
-            } else {
-                1.0
-            };
-        let seeds = if analysis.rotates {
-            p * shape.samples as f64 * (shape.chirps as f64 / settings.reseed_chirps as f64 + 1.0)
-        } else {
-            p * shape.samples as f64
-        };
-        let pair_vectors = if settings.variant == Variant::Pairs {
-            p * shape.samples as f64 * config.array().virtual_channels() as f64
-        } else {
-            0.0
-        };
-        let _ = out.push(Candidate {
-            method: Method::Factored(settings),
-            error_bound: bound,
-            predicted_s: per * path_samples
-                + FACTORED_PER_COEFFICIENT * coefficients
-                + FACTORED_PER_SEED_SAMPLE * (seeds + pair_vectors),
-        });
+    if let Some(c) = factored_candidate(config, &analysis, paths.len(), method_tolerance) {
+        let _ = out.push(c);
     }
     #[cfg(feature = "std")]
-    if super::nufft::is_eligible(effects, paths) {
-        if let Some(kernel) = super::nufft::Kernel::for_tolerance(0.5 * method_tolerance) {
-            if let Some((terms, truncation)) =
-                super::nufft::terms_for(&analysis, shape.samples, 0.5 * method_tolerance)
-            {
-                let w = kernel.width as f64;
-                let channels = config.array().virtual_channels() as f64;
-                let grid = 4.0 * (shape.samples * shape.chirps) as f64
-                    / config
-                        .mimo()
-                        .virtual_interval_chirps(config.array().num_tx())
-                        as f64;
-                let log = libm::log2(grid.max(2.0));
-                let _ = out.push(Candidate {
-                    method: Method::Nufft { kernel, terms },
-                    error_bound: kernel.error_estimate() + truncation,
-                    predicted_s: NUFFT_PER_SPREAD_CELL * p * w * w * channels * terms as f64
-                        + NUFFT_PER_FFT_POINT_LOG * grid * channels * terms as f64 * log
-                        + NUFFT_PER_OUTPUT * shape.len() as f64,
-                });
+    {
+        if super::nufft::is_eligible(effects, paths) {
+            if let Some(c) = nufft_candidate(config, &analysis, paths.len(), method_tolerance) {
+                let _ = out.push(c);
+            }
+        } else {
+            // Static paths through the NUFFT, moving ones factored.
+            let (fixed, moving): (std::vec::Vec<Path>, std::vec::Vec<Path>) =
+                paths.iter().partition(|p| p.range_rate_mps == 0.0);
+            if !fixed.is_empty() {
+                let a_fixed = Analysis::new(config, effects, &fixed);
+                let a_moving = Analysis::new(config, effects, &moving);
+                if let (Some(n), Some(f)) = (
+                    nufft_candidate(config, &a_fixed, fixed.len(), method_tolerance),
+                    factored_candidate(config, &a_moving, moving.len(), method_tolerance),
+                ) {
+                    if let (Method::Nufft { kernel, terms }, Method::Factored(settings)) =
+                        (n.method, f.method)
+                    {
+                        let _ = out.push(Candidate {
+                            method: Method::Hybrid {
+                                kernel,
+                                terms,
+                                settings,
+                            },
+                            error_bound: n.error_bound.max(f.error_bound),
+                            predicted_s: n.predicted_s
+                                + f.predicted_s
+                                + NUFFT_PER_OUTPUT * shape.len() as f64,
+                        });
+                    }
+                }
             }
         }
     }
     out
+}
+
+/// The factored method for `count` paths with this analysis.
+fn factored_candidate(
+    config: &RadarConfig,
+    analysis: &Analysis,
+    count: usize,
+    method_tolerance: f64,
+) -> Option<Candidate> {
+    let shape = config.raw_shape();
+    let p = count as f64;
+    let cdm = if config.mimo().is_cdm() {
+        config.array().num_tx() as f64
+    } else {
+        1.0
+    };
+    let (settings, bound) = factored::Settings::for_tolerance(config, analysis, method_tolerance)?;
+    let per = match settings.variant {
+        Variant::Pairs => PAIRS_PER_PATH_SAMPLE * cdm,
+        Variant::Taylor { order } => TAYLOR_PER_PATH_SAMPLE_TERM * order as f64,
+    };
+    let coefficients = p * (shape.chirps * shape.channels) as f64 * cdm;
+    let seeds = if analysis.rotates {
+        p * shape.samples as f64 * (shape.chirps as f64 / settings.reseed_chirps as f64 + 1.0)
+    } else {
+        p * shape.samples as f64
+    };
+    let pair_vectors = if settings.variant == Variant::Pairs {
+        p * shape.samples as f64 * config.array().virtual_channels() as f64
+    } else {
+        0.0
+    };
+    Some(Candidate {
+        method: Method::Factored(settings),
+        error_bound: bound,
+        predicted_s: per * p * shape.len() as f64
+            + FACTORED_PER_COEFFICIENT * coefficients
+            + FACTORED_PER_SEED_SAMPLE * (seeds + pair_vectors),
+    })
+}
+
+/// The NUFFT method for `count` (eligible) paths with this analysis.
+#[cfg(feature = "std")]
+fn nufft_candidate(
+    config: &RadarConfig,
+    analysis: &Analysis,
+    count: usize,
+    method_tolerance: f64,
+) -> Option<Candidate> {
+    let shape = config.raw_shape();
+    let kernel = super::nufft::Kernel::for_tolerance(0.5 * method_tolerance)?;
+    let (terms, truncation) =
+        super::nufft::terms_for(analysis, shape.samples, 0.5 * method_tolerance)?;
+    let w = kernel.width as f64;
+    let channels = config.array().virtual_channels() as f64;
+    let grid = 4.0 * (shape.samples * shape.chirps) as f64
+        / config
+            .mimo()
+            .virtual_interval_chirps(config.array().num_tx()) as f64;
+    let log = libm::log2(grid.max(2.0));
+    Some(Candidate {
+        method: Method::Nufft { kernel, terms },
+        error_bound: kernel.error_estimate() + truncation,
+        predicted_s: NUFFT_PER_SPREAD_CELL * count as f64 * w * w * channels * terms as f64
+            + NUFFT_PER_FFT_POINT_LOG * grid * channels * terms as f64 * log
+            + NUFFT_PER_OUTPUT * shape.len() as f64,
+    })
 }
 
 /// The planner's decision.
@@ -294,6 +347,27 @@ pub fn run(
         #[cfg(feature = "std")]
         Method::Nufft { kernel, terms } => {
             super::nufft::Plan::new(config, kernel, terms)?.synthesize(paths, options, out)
+        }
+        #[cfg(feature = "std")]
+        Method::Hybrid {
+            kernel,
+            terms,
+            settings,
+        } => {
+            let (fixed, moving): (std::vec::Vec<Path>, std::vec::Vec<Path>) =
+                paths.iter().partition(|p| p.range_rate_mps == 0.0);
+            let report =
+                super::nufft::Plan::new(config, kernel, terms)?.synthesize(&fixed, options, out)?;
+            let mut rest = std::vec![num_complex::Complex32::new(0.0, 0.0); out.len()];
+            let moving_report =
+                factored::synthesize(config, &moving, options, settings, &mut rest)?;
+            for (o, r) in out.iter_mut().zip(&rest) {
+                *o += *r;
+            }
+            Ok(crate::reference::SynthesisReport {
+                skipped_paths: report.skipped_paths + moving_report.skipped_paths,
+                ..report
+            })
         }
     }
 }
