@@ -349,3 +349,154 @@ pub fn cpu_name() -> String {
         })
         .unwrap_or_else(|| String::from("unknown"))
 }
+
+/// The S1 eq 21 model of a TDM frame on a filled λ/2 ULA as a 3-D type-1
+/// NUFFT problem, for peers such as FINUFFT: the virtual cube is
+/// `F[k][j][v] = Σ_p c_p e^{j2π(x_p k + y_p j + z_p v)}` over fast-time
+/// sample `k`, virtual chirp `j` and virtual element `v = m·N_rx + n`, and
+/// raw cell `(chirp j·M + m, receiver n, sample k)` holds `F[k][j][v]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NufftProblem {
+    /// `(x, y, z)` per path, cycles per sample, per virtual chirp, per element.
+    pub points: Vec<[f64; 3]>,
+    /// Strength per path, V.
+    pub strengths: Vec<Complex<f64>>,
+    /// Output grid `(K, J, V)`.
+    pub modes: [usize; 3],
+    /// Transmitters and receivers (to map raw cells).
+    pub tx_rx: [usize; 2],
+}
+
+impl NufftProblem {
+    /// Builds the problem from paths under S1 eq 21 (every effect off).
+    ///
+    /// # Errors
+    /// [`Error::Inconsistent`] unless the scheme is TDM on a uniform λ/2
+    /// line of virtual elements.
+    pub fn s1_model(config: &RadarConfig, paths: &[Path]) -> Result<Self, Error> {
+        use crate::synth::phase_terms;
+        let array = config.array();
+        let (m_tx, n_rx) = (array.num_tx(), array.num_rx());
+        if config.mimo() != crate::mimo::MimoScheme::Tdm {
+            return Err(Error::Inconsistent {
+                what: "the NUFFT export needs TDM",
+            });
+        }
+        let v_len = array.virtual_channels();
+        let shape = config.raw_shape();
+        let gain = config.front_end().rx_voltage_gain();
+        let block = m_tx as f64 * config.waveform().chirp_interval_s();
+        let mut points = Vec::with_capacity(paths.len());
+        let mut strengths = Vec::with_capacity(paths.len());
+        for p in paths {
+            let (x, carrier0, carrier1, rest0) = phase_terms(config, Effects::NONE, p, 0, 0.0);
+            let z = if v_len > 1 {
+                let d1 = p.half_path_offset_m(array, 1 / n_rx, 1 % n_rx);
+                let (_, c1, _, _) = phase_terms(config, Effects::NONE, p, 1 / n_rx, d1);
+                crate::turns::frac(c1 - carrier0)
+            } else {
+                0.0
+            };
+            // Every element must follow the linear phase (a filled λ/2 line).
+            for v in 0..v_len {
+                let (m, n) = (v / n_rx, v % n_rx);
+                let d = p.half_path_offset_m(array, m, n);
+                let (_, cv, _, _) = phase_terms(config, Effects::NONE, p, m, d);
+                if libm::fabs(crate::turns::frac(cv - carrier0 - z * v as f64)) > 1e-9 {
+                    return Err(Error::Inconsistent {
+                        what: "the NUFFT export needs a filled uniform virtual line",
+                    });
+                }
+            }
+            points.push([x, carrier1 * block, z]);
+            let phase = core::f64::consts::TAU * (crate::turns::frac(carrier0) + rest0);
+            strengths.push(p.amplitude_v * gain * Complex::from_polar(1.0, phase));
+        }
+        Ok(NufftProblem {
+            points,
+            strengths,
+            modes: [shape.samples, shape.chirps / m_tx, v_len],
+            tx_rx: [m_tx, n_rx],
+        })
+    }
+
+    /// `F` at raw cell `index` by direct summation (f64).
+    pub fn evaluate(&self, index: usize) -> Complex<f64> {
+        let [k_len, _, _] = self.modes;
+        let [m_tx, n_rx] = self.tx_rx;
+        let (chirp, n, k) = (
+            index / (n_rx * k_len),
+            (index / k_len) % n_rx,
+            index % k_len,
+        );
+        let (j, m) = (chirp / m_tx, chirp % m_tx);
+        let v = m * n_rx + n;
+        self.points
+            .iter()
+            .zip(&self.strengths)
+            .map(|(pt, c)| {
+                let turns = crate::turns::frac(pt[0] * k as f64)
+                    + crate::turns::frac(pt[1] * j as f64)
+                    + crate::turns::frac(pt[2] * v as f64);
+                c * Complex::from_polar(1.0, core::f64::consts::TAU * turns)
+            })
+            .sum()
+    }
+
+    /// Writes the problem for `benches/peers/peers.py`: `meta.json`,
+    /// `points.f64` (P × 3), `strengths.c128` (P), and the reference cells
+    /// `ref_index.u64` and `ref_value.c128`.
+    ///
+    /// # Errors
+    /// [`Error::Inconsistent`] on an I/O failure.
+    pub fn export(
+        &self,
+        dir: &std::path::Path,
+        reference: &Reference,
+        tolerances: &[f64],
+    ) -> Result<(), Error> {
+        let io = |_| Error::Inconsistent {
+            what: "cannot write the NUFFT problem files",
+        };
+        std::fs::create_dir_all(dir).map_err(io)?;
+        let mut pts = Vec::new();
+        for p in &self.points {
+            for v in p {
+                pts.extend_from_slice(&v.to_le_bytes());
+            }
+        }
+        std::fs::write(dir.join("points.f64"), pts).map_err(io)?;
+        let c128 = |values: &[Complex<f64>]| {
+            let mut b = Vec::with_capacity(16 * values.len());
+            for c in values {
+                b.extend_from_slice(&c.re.to_le_bytes());
+                b.extend_from_slice(&c.im.to_le_bytes());
+            }
+            b
+        };
+        std::fs::write(dir.join("strengths.c128"), c128(&self.strengths)).map_err(io)?;
+        let indices: Vec<usize> = if reference.sampled() {
+            reference.indices.clone()
+        } else {
+            (0..reference.values.len()).collect()
+        };
+        let mut idx = Vec::with_capacity(8 * indices.len());
+        for i in &indices {
+            idx.extend_from_slice(&(*i as u64).to_le_bytes());
+        }
+        std::fs::write(dir.join("ref_index.u64"), idx).map_err(io)?;
+        std::fs::write(dir.join("ref_value.c128"), c128(&reference.values)).map_err(io)?;
+        let tol: Vec<String> = tolerances.iter().map(|t| std::format!("{t:e}")).collect();
+        let meta = std::format!(
+            "{{\"paths\":{},\"modes\":[{},{},{}],\"tx\":{},\"rx\":{},\"tolerances\":[{}]}}\n",
+            self.points.len(),
+            self.modes[0],
+            self.modes[1],
+            self.modes[2],
+            self.tx_rx[0],
+            self.tx_rx[1],
+            tol.join(",")
+        );
+        std::fs::write(dir.join("meta.json"), meta).map_err(io)
+    }
+}

@@ -113,7 +113,7 @@ impl ToRadians for f64 {
 /// 0.5 × 0.3 × 1.75 m ellipsoid 3.3 m ahead, torso approaching at 1 m/s,
 /// arms and legs swinging to ±2.5 m/s), the floor, the side walls at
 /// ±2.5 m and the back wall at 6 m (absorbers, 30 dB down) — over an
-/// azimuth field of view of ±60° and an elevation field of view of ±30°.
+/// azimuth field of view of ±30° and an elevation field of view of ±20°.
 /// Strength is Lambertian, `cos(incidence)/R²` times the material
 /// reflectivity. The paths are shuffled deterministically so that the first
 /// `P` of them are a representative subset.
@@ -129,8 +129,8 @@ pub fn s1_frame_paths() -> Result<Vec<Path>, Error> {
     for i_el in 0..SIDE {
         for i_az in 0..SIDE {
             // S1 eq 4: angles spread evenly over the field of view.
-            let az = 120.0 * (-0.5 + i_az as f64 / (SIDE - 1) as f64);
-            let el = 60.0 * (-0.5 + i_el as f64 / (SIDE - 1) as f64);
+            let az = 60.0 * (-0.5 + i_az as f64 / (SIDE - 1) as f64);
+            let el = 40.0 * (-0.5 + i_el as f64 / (SIDE - 1) as f64);
             let u = Vec3::from_az_el(az.to_radians_f64(), el.to_radians_f64());
             let (range, normal, reflectivity, speed) = first_hit(u, person, semi, radar_height);
             let incidence = libm::fabs(normal.dot(u)).max(0.05);

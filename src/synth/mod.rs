@@ -122,6 +122,20 @@ pub(crate) fn rescale(out: &mut [num_complex::Complex32], multiplier: f32) {
 
 pub(crate) use crate::turns::frac;
 
+/// Rate `q₀` (turns/sample at the chirp-time origin), carrier phase
+/// `c₀ + c₁t` coefficients and the constant rest `r₀` of a pair's phase
+/// (see the factored method); for exports and tests.
+pub(crate) fn phase_terms(
+    config: &RadarConfig,
+    effects: Effects,
+    path: &Path,
+    tx: usize,
+    delta: f64,
+) -> (f64, f64, f64, f64) {
+    let (q0, _, _, ph) = phase::rate_terms(config, effects, path, tx, delta);
+    (q0, ph.carrier0, ph.carrier1, ph.rest0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
