@@ -34,6 +34,37 @@ pub enum KernelError {
         /// Name of the parameter.
         parameter: &'static str,
     },
+    /// A window (a CFAR reference window or a peak-grouping neighbourhood)
+    /// is longer than the map along one axis.
+    WindowLargerThanMap {
+        /// Axis of the map (0 = slow, outer index; 1 = fast, contiguous).
+        axis: usize,
+        /// Length of the window along that axis, in cells.
+        window: usize,
+        /// Length of the map along that axis, in cells.
+        len: usize,
+    },
+    /// A CFAR window has no training (reference) cells.
+    NoTrainingCells,
+    /// A set-up parameter is outside its valid range (e.g. a false-alarm
+    /// probability outside (0, 1), an order-statistic rank outside 1..=N).
+    OutOfRange {
+        /// Name of the parameter.
+        parameter: &'static str,
+    },
+    /// An input sample is NaN, infinite or negative where a power or an
+    /// amplitude (finite, ≥ 0) is required.
+    InvalidSample {
+        /// Index of the first offending sample in the input slice.
+        index: usize,
+    },
+    /// A scratch buffer is shorter than the kernel needs.
+    BufferTooSmall {
+        /// Minimum length, in elements.
+        required: usize,
+        /// Length of the buffer given.
+        actual: usize,
+    },
 }
 
 impl fmt::Display for KernelError {
@@ -46,6 +77,21 @@ impl fmt::Display for KernelError {
             KernelError::NotFinite { parameter } => {
                 write!(f, "parameter `{parameter}` is NaN or infinite")
             }
+            KernelError::WindowLargerThanMap { axis, window, len } => write!(
+                f,
+                "window of {window} cells does not fit in the {len} cells of axis {axis}"
+            ),
+            KernelError::NoTrainingCells => write!(f, "the CFAR window has no training cells"),
+            KernelError::OutOfRange { parameter } => {
+                write!(f, "parameter `{parameter}` is out of range")
+            }
+            KernelError::InvalidSample { index } => {
+                write!(f, "input sample {index} is NaN, infinite or negative")
+            }
+            KernelError::BufferTooSmall { required, actual } => write!(
+                f,
+                "scratch buffer too small: need {required} elements, got {actual}"
+            ),
         }
     }
 }
@@ -76,6 +122,44 @@ mod tests {
             e.to_string(),
             "parameter `rate_turns_per_sample` is NaN or infinite"
         );
+    }
+
+    #[test]
+    fn display_of_the_cfar_errors() {
+        let cases = [
+            (
+                KernelError::WindowLargerThanMap {
+                    axis: 1,
+                    window: 23,
+                    len: 16,
+                },
+                "window of 23 cells does not fit in the 16 cells of axis 1",
+            ),
+            (
+                KernelError::NoTrainingCells,
+                "the CFAR window has no training cells",
+            ),
+            (
+                KernelError::OutOfRange {
+                    parameter: "false_alarm_probability",
+                },
+                "parameter `false_alarm_probability` is out of range",
+            ),
+            (
+                KernelError::InvalidSample { index: 7 },
+                "input sample 7 is NaN, infinite or negative",
+            ),
+            (
+                KernelError::BufferTooSmall {
+                    required: 10,
+                    actual: 3,
+                },
+                "scratch buffer too small: need 10 elements, got 3",
+            ),
+        ];
+        for (e, text) in cases {
+            assert_eq!(e.to_string(), text);
+        }
     }
 
     #[test]

@@ -48,6 +48,7 @@
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod cfar;
 mod coeffs;
 pub mod error;
 mod simd;

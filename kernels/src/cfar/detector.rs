@@ -1,0 +1,395 @@
+//! The configured detectors: [`Cfar2d`] on row-major maps and [`Cfar1d`] on
+//! profiles (a one-row map), with their three outputs.
+
+use super::detections::{Detection, Detections, is_local_peak};
+use super::engine::{Engine, Factor, Levels, Setup};
+use super::geometry::Axis;
+use super::summed_area::table_len;
+use super::threshold::{TrainingStatistic, check_probability};
+use super::{AxisWindow, CfarKind, EdgePolicy, InputLaw, MapShape};
+use crate::error::{KernelError, check_len};
+
+/// A 2-D CFAR detector: kind, window per axis, design false-alarm
+/// probability, input law, split axis (GO/SO) and optional peak grouping.
+/// Construction solves the interior threshold factor once.
+///
+/// See the [module docs](super) for conventions.
+///
+/// # Examples
+/// S2's detector (section 4.2): CA, one guard cell, ten training cells along
+/// range and five along Doppler (290 training cells), on a 32 × 256
+/// Doppler × range map with a cyclic Doppler axis.
+/// ```
+/// use beatsim_kernels::cfar::{AxisWindow, Cfar2d, CfarKind, Detections, EdgePolicy, MapShape};
+///
+/// let cfar = Cfar2d::new(
+///     CfarKind::CellAveraging,
+///     [AxisWindow::new(1, 5, EdgePolicy::Cyclic), AxisWindow::new(1, 10, EdgePolicy::Skip)],
+///     1e-4,
+/// )?;
+/// assert_eq!(cfar.training_cells(), 290);
+///
+/// let shape = MapShape::new(32, 256);
+/// let mut map = vec![1.0_f32; 32 * 256];
+/// map[7 * 256 + 100] = 1e4; // a 40 dB target at Doppler bin 7, range bin 100
+/// let mut scratch = vec![0.0_f64; cfar.scratch_len(shape)];
+/// let mut hits = Detections::<2, 16>::new();
+/// cfar.detect(&map, shape, &mut scratch, &mut hits)?;
+/// assert_eq!(hits.len(), 1);
+/// assert_eq!(hits[0].cell, [7, 100]);
+/// assert!((hits[0].snr_db - 40.0).abs() < 0.01);
+/// # Ok::<(), beatsim_kernels::KernelError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cfar2d {
+    kind: CfarKind,
+    windows: [AxisWindow; 2],
+    probability: f64,
+    law: InputLaw,
+    split_axis: usize,
+    peak: Option<[usize; 2]>,
+    full: Factor,
+}
+
+impl Cfar2d {
+    /// A detector of `kind` with `windows[a]` along axis `a`, designed for
+    /// `false_alarm_probability` on square-law inputs.
+    ///
+    /// # Errors
+    /// - [`KernelError::NotFinite`] / [`KernelError::OutOfRange`]
+    ///   (`false_alarm_probability`) unless the probability is in (0, 1).
+    /// - [`KernelError::NoTrainingCells`] if both axes have no training
+    ///   cells.
+    /// - [`KernelError::OutOfRange`] (`rank`) if an OS rank is 0 or above
+    ///   the number of training cells; (`window`) if the window's cell count
+    ///   overflows `usize`.
+    pub fn new(
+        kind: CfarKind,
+        windows: [AxisWindow; 2],
+        false_alarm_probability: f64,
+    ) -> Result<Self, KernelError> {
+        check_probability(false_alarm_probability)?;
+        let too_big = KernelError::OutOfRange {
+            parameter: "window",
+        };
+        let area = |a: usize, b: usize| {
+            a.checked_mul(2)?
+                .checked_add(1)?
+                .checked_mul(b.checked_mul(2)?.checked_add(1)?)
+        };
+        let outer = area(windows[0].reach(), windows[1].reach()).ok_or(too_big)?;
+        let guard = area(windows[0].guard, windows[1].guard).ok_or(too_big)?;
+        if windows[0].guard.checked_add(windows[0].train).is_none()
+            || windows[1].guard.checked_add(windows[1].train).is_none()
+        {
+            return Err(too_big);
+        }
+        let cells = outer - guard;
+        if cells == 0 {
+            return Err(KernelError::NoTrainingCells);
+        }
+        let statistic = match kind {
+            CfarKind::CellAveraging => TrainingStatistic::Mean { cells },
+            CfarKind::GreatestOf => TrainingStatistic::GreatestOf {
+                before: cells / 2,
+                after: cells / 2,
+            },
+            CfarKind::SmallestOf => TrainingStatistic::SmallestOf {
+                before: cells / 2,
+                after: cells / 2,
+            },
+            CfarKind::OrderStatistic { rank } => {
+                if rank == 0 || rank > cells {
+                    return Err(KernelError::OutOfRange { parameter: "rank" });
+                }
+                TrainingStatistic::OrderStatistic { cells, rank }
+            }
+        };
+        Ok(Self {
+            kind,
+            windows,
+            probability: false_alarm_probability,
+            law: InputLaw::SquareLaw,
+            split_axis: 1,
+            peak: None,
+            full: Factor::solve(statistic, false_alarm_probability),
+        })
+    }
+
+    /// The same detector for inputs of `law` (thresholds stay designed for
+    /// the same `P_fa`; linear inputs are squared internally).
+    pub fn with_input_law(mut self, law: InputLaw) -> Self {
+        self.law = law;
+        self
+    }
+
+    /// The same detector with GO/SO halves split along `axis` (0 or 1; 1 by
+    /// default). No effect on CA and OS.
+    ///
+    /// # Errors
+    /// [`KernelError::OutOfRange`] (`split_axis`) for an axis other than 0
+    /// or 1.
+    pub fn with_split_axis(mut self, axis: usize) -> Result<Self, KernelError> {
+        if axis > 1 {
+            return Err(KernelError::OutOfRange {
+                parameter: "split_axis",
+            });
+        }
+        self.split_axis = axis;
+        Ok(self)
+    }
+
+    /// The same detector keeping only detections that are the maximum of the
+    /// input over `±half[a]` cells along axis `a` (ties to the first cell in
+    /// raster order; the neighbourhood wraps on cyclic axes and is clipped
+    /// otherwise). `[0, 0]` turns grouping off.
+    pub fn with_peak_grouping(mut self, half: [usize; 2]) -> Self {
+        self.peak = (half != [0, 0]).then_some(half);
+        self
+    }
+
+    /// The detector kind.
+    pub fn kind(&self) -> CfarKind {
+        self.kind
+    }
+
+    /// The windows, per axis.
+    pub fn windows(&self) -> [AxisWindow; 2] {
+        self.windows
+    }
+
+    /// The input law.
+    pub fn input_law(&self) -> InputLaw {
+        self.law
+    }
+
+    /// The design false-alarm probability.
+    pub fn false_alarm_probability(&self) -> f64 {
+        self.probability
+    }
+
+    /// Training cells of the full (interior) window, `N`.
+    pub fn training_cells(&self) -> usize {
+        self.full.statistic.cells()
+    }
+
+    /// Threshold factor `T` of the full window (threshold = `T·Z`).
+    pub fn threshold_factor(&self) -> f64 {
+        self.full.factor
+    }
+
+    /// Length of the `f64` scratch slice the kernels need for a map of
+    /// `shape`: the summed-area table for CA, GO and SO,
+    /// `(n0 + 2p0 + 1)(n1 + 2p1 + 1)` with `p = guard + train` on cyclic
+    /// axes and 0 otherwise; `N` for OS. Saturates at `usize::MAX`.
+    pub fn scratch_len(&self, shape: MapShape) -> usize {
+        match self.kind {
+            CfarKind::OrderStatistic { .. } => self.training_cells(),
+            _ => {
+                let len = |w: AxisWindow, n: usize| {
+                    let pad = if w.edge == EdgePolicy::Cyclic {
+                        w.reach()
+                    } else {
+                        0
+                    };
+                    n.saturating_add(pad.saturating_mul(2)).saturating_add(1)
+                };
+                len(self.windows[0], shape.n0).saturating_mul(len(self.windows[1], shape.n1))
+            }
+        }
+    }
+
+    /// Validates the inputs and builds the engine.
+    pub(super) fn engine<'a>(
+        &self,
+        map: &'a [f32],
+        shape: MapShape,
+        scratch: &'a mut [f64],
+    ) -> Result<(Engine<'a>, [Axis; 2]), KernelError> {
+        check_len(shape.cells().unwrap_or(usize::MAX), map.len())?;
+        let lens = [shape.n0, shape.n1];
+        for a in 0..2 {
+            let windows = [
+                Some(self.windows[a].span()),
+                self.peak.map(|h| 2 * h[a] + 1),
+            ];
+            for window in windows.into_iter().flatten() {
+                if window > lens[a] {
+                    return Err(KernelError::WindowLargerThanMap {
+                        axis: a,
+                        window,
+                        len: lens[a],
+                    });
+                }
+            }
+        }
+        let axes = [
+            Axis::new(self.windows[0], shape.n0),
+            Axis::new(self.windows[1], shape.n1),
+        ];
+        let required = match self.kind {
+            CfarKind::OrderStatistic { .. } => self.training_cells(),
+            _ => table_len(&axes),
+        };
+        if scratch.len() < required {
+            return Err(KernelError::BufferTooSmall {
+                required,
+                actual: scratch.len(),
+            });
+        }
+        if let Some(index) = map.iter().position(|x| !(x.is_finite() && *x >= 0.0)) {
+            return Err(KernelError::InvalidSample { index });
+        }
+        let setup = Setup {
+            axes,
+            law: self.law,
+            kind: self.kind,
+            split_axis: self.split_axis,
+            probability: self.probability,
+            full: self.full,
+        };
+        Ok((Engine::new(map, setup, scratch), axes))
+    }
+
+    /// Scans the tested cells of a validated map and calls
+    /// `found(i0, i1, cut, levels)` for every detection (after peak
+    /// grouping), in raster order.
+    pub(super) fn scan(
+        &self,
+        map: &[f32],
+        (mut engine, axes): (Engine<'_>, [Axis; 2]),
+        mut found: impl FnMut(usize, usize, f64, Levels),
+    ) {
+        for i0 in axes[0].tested() {
+            for i1 in axes[1].tested() {
+                if let Some(levels) = engine.classify(i0, i1) {
+                    let peak = match self.peak {
+                        Some(half) => is_local_peak(map, &axes, half, i0, i1),
+                        None => true,
+                    };
+                    if peak {
+                        found(i0, i1, engine.cut(i0, i1), levels);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Detects on `map` (row-major, [`MapShape`]) into `out` (cleared first;
+    /// raster order; overflow counted in [`Detections::dropped`]).
+    ///
+    /// # Errors
+    /// - [`KernelError::LengthMismatch`] if `map.len() ≠ n0·n1`.
+    /// - [`KernelError::WindowLargerThanMap`] if the window (or the peak
+    ///   neighbourhood) is longer than the map along an axis.
+    /// - [`KernelError::BufferTooSmall`] if `scratch` is shorter than
+    ///   [`scratch_len`](Self::scratch_len).
+    /// - [`KernelError::InvalidSample`] for a NaN, infinite or negative
+    ///   sample (checked before any work).
+    ///
+    /// On error `out` is left empty.
+    ///
+    /// # Panics
+    /// Never on user input.
+    pub fn detect<const N: usize>(
+        &self,
+        map: &[f32],
+        shape: MapShape,
+        scratch: &mut [f64],
+        out: &mut Detections<2, N>,
+    ) -> Result<(), KernelError> {
+        out.clear();
+        let engine = self.engine(map, shape, scratch)?;
+        self.scan(map, engine, |i0, i1, cut, levels| {
+            out.push(Detection::new([i0, i1], cut, levels));
+        });
+        Ok(())
+    }
+
+    /// Writes `true` into `mask` at every detection (after peak grouping),
+    /// `false` elsewhere; returns the number of detections.
+    ///
+    /// # Errors
+    /// As [`detect`](Self::detect), and [`KernelError::LengthMismatch`] if
+    /// `mask.len() ≠ map.len()`. On error `mask` is unchanged.
+    ///
+    /// # Examples
+    /// ```
+    /// use beatsim_kernels::cfar::{AxisWindow, Cfar2d, CfarKind, EdgePolicy, MapShape};
+    ///
+    /// let w = AxisWindow::new(1, 2, EdgePolicy::Truncated);
+    /// let cfar = Cfar2d::new(CfarKind::GreatestOf, [w, w], 1e-3)?.with_peak_grouping([1, 1]);
+    /// let shape = MapShape::new(16, 16);
+    /// let mut map = [1.0_f32; 256];
+    /// map[5 * 16 + 5] = 1e4;
+    /// map[5 * 16 + 6] = 5e3; // a weaker neighbour, grouped away
+    /// let mut scratch = vec![0.0; cfar.scratch_len(shape)];
+    /// let mut mask = [false; 256];
+    /// assert_eq!(cfar.detect_mask(&map, shape, &mut scratch, &mut mask)?, 1);
+    /// assert!(mask[5 * 16 + 5]);
+    /// # Ok::<(), beatsim_kernels::KernelError>(())
+    /// ```
+    pub fn detect_mask(
+        &self,
+        map: &[f32],
+        shape: MapShape,
+        scratch: &mut [f64],
+        mask: &mut [bool],
+    ) -> Result<usize, KernelError> {
+        check_len(map.len(), mask.len())?;
+        let engine = self.engine(map, shape, scratch)?;
+        mask.fill(false);
+        let mut count = 0;
+        self.scan(map, engine, |i0, i1, _, _| {
+            mask[i0 * shape.n1 + i1] = true;
+            count += 1;
+        });
+        Ok(count)
+    }
+
+    /// Writes the threshold power `T·Z` of every tested cell into
+    /// `threshold` (NaN for cells a [`EdgePolicy::Skip`] axis does not
+    /// test); returns the number of tested cells. A cell is a detection
+    /// (before peak grouping) exactly where its power exceeds this value.
+    ///
+    /// OS selects the `k`-th value at every cell here (`O(N)` expected per
+    /// cell, unlike the counting decisions of [`detect`](Self::detect)).
+    ///
+    /// # Errors
+    /// As [`detect_mask`](Self::detect_mask). On error `threshold` is
+    /// unchanged.
+    ///
+    /// # Examples
+    /// ```
+    /// use beatsim_kernels::cfar::{AxisWindow, Cfar1d, CfarKind, EdgePolicy};
+    ///
+    /// let cfar = Cfar1d::new(CfarKind::CellAveraging, AxisWindow::new(0, 2, EdgePolicy::Skip), 0.5)?;
+    /// let mut scratch = [0.0_f64; 16];
+    /// assert!(cfar.scratch_len(6) <= scratch.len());
+    /// let mut thr = [0.0_f32; 6];
+    /// assert_eq!(cfar.threshold_map(&[1.0; 6], &mut scratch, &mut thr)?, 2);
+    /// assert!(thr[0].is_nan() && thr[5].is_nan());
+    /// // α = 4(0.5^(−1/4) − 1) on a mean of 1
+    /// assert!((thr[2] - 4.0 * (0.5_f32.powf(-0.25) - 1.0)).abs() < 1e-6);
+    /// # Ok::<(), beatsim_kernels::KernelError>(())
+    /// ```
+    pub fn threshold_map(
+        &self,
+        map: &[f32],
+        shape: MapShape,
+        scratch: &mut [f64],
+        threshold: &mut [f32],
+    ) -> Result<usize, KernelError> {
+        check_len(map.len(), threshold.len())?;
+        let (mut engine, axes) = self.engine(map, shape, scratch)?;
+        threshold.fill(f32::NAN);
+        let mut tested = 0;
+        for i0 in axes[0].tested() {
+            for i1 in axes[1].tested() {
+                threshold[i0 * shape.n1 + i1] = engine.levels(i0, i1).threshold as f32;
+                tested += 1;
+            }
+        }
+        Ok(tested)
+    }
+}

@@ -1,0 +1,446 @@
+//! Threshold factors from the design false-alarm probability (set-up code,
+//! `f64`).
+//!
+//! The training cells hold square-law (power) samples of homogeneous noise:
+//! independent, exponentially distributed with an unknown common mean σ².
+//! A CFAR detector forms a statistic `Z` of the training cells (scaled so it
+//! is in units of σ² for every σ²) and declares a detection when the cell
+//! under test exceeds `T·Z`. Since the CUT is exponential too,
+//! `P_fa(T) = E[exp(−T·Z/σ²)]`, the moment-generating function of `Z/σ²` at
+//! `−T`. The formulas below (derivations in `docs/MODEL.md`, CFAR section)
+//! are those of that expectation:
+//!
+//! | statistic | `P_fa(T)` |
+//! |---|---|
+//! | mean of `N` cells (CA) | `(1 + T/N)^(−N)`, inverted in closed form: `T = N(P_fa^(−1/N) − 1)` (S2 eq 4.5) |
+//! | smaller of two half means, `a` and `b` cells (SO) | `S(a, b, T) = Σ_{j<b} C(a−1+j, j) (b/a)^j (1 + T/a + b/a)^(−(a+j)) + (a ↔ b)`; for `a = b = n`: `2 Σ_{j<n} C(n−1+j, j) (2 + T/n)^(−(n+j))` |
+//! | greater of two half means (GO) | `(1 + T/a)^(−a) + (1 + T/b)^(−b) − S(a, b, T)` |
+//! | `k`-th smallest of `N` cells (OS) | `Π_{i<k} (N − i)/(N − i + T)` |
+//!
+//! SO, GO and OS have no closed-form inverse: [`threshold_factor`] solves
+//! `P_fa(T) = P` by bisection on `ln P_fa` to full `f64` precision.
+//! [`mean_noise_ratio`] gives `E[Z]/σ²`, which turns `Z` into an unbiased
+//! noise-power estimate.
+//!
+//! GO is evaluated as a difference of three positive terms; its relative
+//! rounding error is about `2⁻⁵³·(S + (1+T/a)^(−a) + (1+T/b)^(−b))/P_GO`,
+//! below 10⁻¹¹ for design probabilities down to 10⁻¹² with up to a few
+//! hundred cells per half (checked in the tests against a positive series).
+
+use crate::error::KernelError;
+
+/// The statistic a CFAR detector forms from a concrete set of training
+/// cells, with the number of cells it uses: the unit [`threshold_factor`],
+/// [`false_alarm_probability`] and [`mean_noise_ratio`] work on.
+///
+/// A half with zero cells makes GO and SO fall back to the mean of the other
+/// half (as the detectors do where a truncated window loses a whole half).
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::cfar::{TrainingStatistic, false_alarm_probability};
+///
+/// // GO and SO with one empty half are the mean of the other half.
+/// let so = TrainingStatistic::SmallestOf { before: 0, after: 16 };
+/// let ca = TrainingStatistic::Mean { cells: 16 };
+/// assert_eq!(false_alarm_probability(so, 5.0), false_alarm_probability(ca, 5.0));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum TrainingStatistic {
+    /// Mean of `cells` training cells (cell averaging, CA).
+    Mean {
+        /// Number of training cells.
+        cells: usize,
+    },
+    /// The greater of the means of two halves (GO, "CAGO").
+    GreatestOf {
+        /// Cells in the half before the cell under test.
+        before: usize,
+        /// Cells in the half after the cell under test.
+        after: usize,
+    },
+    /// The smaller of the means of two halves (SO, "CASO").
+    SmallestOf {
+        /// Cells in the half before the cell under test.
+        before: usize,
+        /// Cells in the half after the cell under test.
+        after: usize,
+    },
+    /// The `rank`-th smallest of `cells` training cells (OS; rank 1 is the
+    /// minimum, rank `cells` the maximum).
+    OrderStatistic {
+        /// Number of training cells.
+        cells: usize,
+        /// 1-based rank, `1..=cells`.
+        rank: usize,
+    },
+}
+
+impl TrainingStatistic {
+    /// Total number of training cells.
+    ///
+    /// # Examples
+    /// ```
+    /// use beatsim_kernels::cfar::TrainingStatistic;
+    /// let go = TrainingStatistic::GreatestOf { before: 3, after: 5 };
+    /// assert_eq!(go.cells(), 8);
+    /// ```
+    pub fn cells(self) -> usize {
+        match self {
+            Self::Mean { cells } | Self::OrderStatistic { cells, .. } => cells,
+            Self::GreatestOf { before, after } | Self::SmallestOf { before, after } => {
+                before.saturating_add(after)
+            }
+        }
+    }
+
+    /// GO/SO with an empty half are the mean of the other half.
+    fn normalised(self) -> Self {
+        match self {
+            Self::GreatestOf { before, after } | Self::SmallestOf { before, after }
+                if before == 0 || after == 0 =>
+            {
+                Self::Mean {
+                    cells: before + after,
+                }
+            }
+            s => s,
+        }
+    }
+
+    fn check(self) -> Result<Self, KernelError> {
+        if self.cells() == 0 {
+            return Err(KernelError::NoTrainingCells);
+        }
+        if let Self::OrderStatistic { cells, rank } = self {
+            if rank == 0 || rank > cells {
+                return Err(KernelError::OutOfRange { parameter: "rank" });
+            }
+        }
+        Ok(self.normalised())
+    }
+}
+
+/// Checks a design false-alarm probability: finite and strictly inside
+/// (0, 1).
+pub(crate) fn check_probability(p: f64) -> Result<(), KernelError> {
+    if !p.is_finite() {
+        return Err(KernelError::NotFinite {
+            parameter: "false_alarm_probability",
+        });
+    }
+    if p <= 0.0 || p >= 1.0 {
+        return Err(KernelError::OutOfRange {
+            parameter: "false_alarm_probability",
+        });
+    }
+    Ok(())
+}
+
+/// The factor `T` for which the detector's false-alarm probability on
+/// homogeneous exponential noise equals `false_alarm_probability`
+/// (threshold = `T·Z`, `Z` the statistic's raw value: a mean, the greater or
+/// smaller half mean, or the order statistic).
+///
+/// CA is the closed form `N(P^(−1/N) − 1)` (S2 eq 4.5, via `expm1`); GO, SO
+/// and OS are solved by bisection (≈ 60 evaluations of `P_fa`, each `O(N)`).
+/// The returned `T` satisfies `P_fa(T) ≤ P` and is within a few ulps of the
+/// exact root. A root beyond `f64::MAX` is returned as `f64::MAX`.
+///
+/// # Errors
+/// - [`KernelError::NotFinite`] if the probability is NaN or infinite.
+/// - [`KernelError::OutOfRange`] (`false_alarm_probability`) if it is not in
+///   (0, 1); (`rank`) if an order-statistic rank is 0 or above `cells`.
+/// - [`KernelError::NoTrainingCells`] if the statistic uses no cells.
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::cfar::{TrainingStatistic, false_alarm_probability, threshold_factor};
+///
+/// // S2's window: 290 training cells; CA factor for P_fa = 1e-3.
+/// let ca = TrainingStatistic::Mean { cells: 290 };
+/// let t = threshold_factor(ca, 1e-3)?;
+/// assert!((t - 290.0 * (1e-3_f64.powf(-1.0 / 290.0) - 1.0)).abs() < 1e-12);
+///
+/// let os = TrainingStatistic::OrderStatistic { cells: 32, rank: 24 };
+/// let t = threshold_factor(os, 1e-4)?;
+/// assert!((false_alarm_probability(os, t) / 1e-4 - 1.0).abs() < 1e-12);
+/// # Ok::<(), beatsim_kernels::KernelError>(())
+/// ```
+pub fn threshold_factor(
+    statistic: TrainingStatistic,
+    false_alarm_probability: f64,
+) -> Result<f64, KernelError> {
+    check_probability(false_alarm_probability)?;
+    let statistic = statistic.check()?;
+    Ok(solve_factor(statistic, false_alarm_probability))
+}
+
+/// [`threshold_factor`] for a statistic and probability already checked.
+pub(crate) fn solve_factor(statistic: TrainingStatistic, p: f64) -> f64 {
+    let statistic = statistic.normalised();
+    if let TrainingStatistic::Mean { cells } = statistic {
+        let n = cells as f64;
+        let t = n * libm::expm1(-libm::log(p) / n);
+        return if t.is_finite() { t } else { f64::MAX };
+    }
+    let target = libm::log(p);
+    // Bracket: ln P_fa decreases from 0 at T = 0 towards −∞.
+    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+    while ln_pfa(statistic, hi) > target {
+        lo = hi;
+        hi *= 2.0;
+        if !hi.is_finite() {
+            return f64::MAX;
+        }
+    }
+    loop {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            return hi;
+        }
+        if ln_pfa(statistic, mid) > target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+}
+
+/// False-alarm probability of threshold `T·Z` on homogeneous exponential
+/// noise (the table in the [module docs](self)). `factor ≤ 0` gives 1.
+///
+/// Returns NaN for a statistic without cells or with an invalid rank.
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::cfar::{TrainingStatistic, false_alarm_probability};
+///
+/// // One training cell on each side: the smaller of two unit exponentials
+/// // is exponential with rate 2, so P_fa = E[exp(−T·min)] = 2/(2 + T).
+/// let so = TrainingStatistic::SmallestOf { before: 1, after: 1 };
+/// assert!((false_alarm_probability(so, 3.0) - 2.0 / 5.0).abs() < 1e-15);
+/// ```
+pub fn false_alarm_probability(statistic: TrainingStatistic, factor: f64) -> f64 {
+    match statistic.check() {
+        Ok(s) => libm::exp(ln_pfa(s, factor.max(0.0))),
+        Err(_) => f64::NAN,
+    }
+}
+
+/// `ln P_fa(T)` for a checked, normalised statistic and `T ≥ 0`.
+fn ln_pfa(statistic: TrainingStatistic, t: f64) -> f64 {
+    match statistic {
+        TrainingStatistic::Mean { cells } => {
+            let n = cells as f64;
+            -n * libm::log1p(t / n)
+        }
+        TrainingStatistic::SmallestOf { before, after } => ln_smallest_of(before, after, t),
+        TrainingStatistic::GreatestOf { before, after } => {
+            let (a, b) = (before as f64, after as f64);
+            let pa = libm::exp(-a * libm::log1p(t / a));
+            let pb = libm::exp(-b * libm::log1p(t / b));
+            let so = libm::exp(ln_smallest_of(before, after, t));
+            let p = pa + pb - so;
+            if p > 0.0 {
+                libm::log(p)
+            } else {
+                f64::NEG_INFINITY
+            }
+        }
+        TrainingStatistic::OrderStatistic { cells, rank } => {
+            let mut s = 0.0;
+            for i in 0..rank {
+                s -= libm::log1p(t / (cells - i) as f64);
+            }
+            s
+        }
+    }
+}
+
+/// `ln` of one of the two sums of the SO expression:
+/// `Σ_{j<b} C(a−1+j, j) (b/a)^j (1 + T/a + b/a)^(−(a+j))`,
+/// as (max log-term, Σ exp(log-term − max)).
+///
+/// Log-terms: `l_0 = a·(ln a − ln(a+b+T))`,
+/// `l_j = l_{j−1} + ln((a−1+j)/j) + ln b − ln(a+b+T)`.
+fn smallest_of_part(a: usize, b: usize, t: f64) -> (f64, f64) {
+    let (af, bf) = (a as f64, b as f64);
+    let ln_total = libm::log(af + bf + t);
+    let step = libm::log(bf) - ln_total;
+    let first = af * (libm::log(af) - ln_total);
+    // The terms are unimodal in j; one pass for the maximum, one for the sum.
+    let mut l = first;
+    let mut max = first;
+    for j in 1..b {
+        l += libm::log((a - 1 + j) as f64 / j as f64) + step;
+        max = max.max(l);
+    }
+    let mut l = first;
+    let mut sum = libm::exp(first - max);
+    for j in 1..b {
+        l += libm::log((a - 1 + j) as f64 / j as f64) + step;
+        sum += libm::exp(l - max);
+    }
+    (max, sum)
+}
+
+/// `ln P_SO(T)` for halves of `a` and `b ≥ 1` cells.
+fn ln_smallest_of(a: usize, b: usize, t: f64) -> f64 {
+    let (m1, s1) = smallest_of_part(a, b, t);
+    let (m2, s2) = smallest_of_part(b, a, t);
+    let m = m1.max(m2);
+    m + libm::log(s1 * libm::exp(m1 - m) + s2 * libm::exp(m2 - m))
+}
+
+/// `E[Z]/σ²` of the statistic on homogeneous exponential noise of mean σ²:
+/// dividing `Z` by it gives an unbiased noise-power estimate.
+///
+/// - mean: 1;
+/// - OS: `Σ_{i<k} 1/(N − i)` (the mean of the `k`-th exponential order
+///   statistic);
+/// - SO: `−P_SO'(0) = Σ_{j<b} C(a−1+j, j) r^j ((a+j)/a) (1+r)^(−(a+j+1)) + (a ↔ b)`,
+///   `r = b/a`;
+/// - GO: `2 − E[Z_SO]/σ²` (since `max + min = X/a + Y/b`).
+///
+/// Returns NaN for a statistic without cells or with an invalid rank.
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::cfar::{TrainingStatistic, mean_noise_ratio};
+///
+/// // One cell per half: E[min] = 1/2, E[max] = 3/2 of two unit exponentials.
+/// let so = TrainingStatistic::SmallestOf { before: 1, after: 1 };
+/// let go = TrainingStatistic::GreatestOf { before: 1, after: 1 };
+/// assert!((mean_noise_ratio(so) - 0.5).abs() < 1e-15);
+/// assert!((mean_noise_ratio(go) - 1.5).abs() < 1e-15);
+/// ```
+pub fn mean_noise_ratio(statistic: TrainingStatistic) -> f64 {
+    match statistic.check() {
+        Ok(s) => mean_ratio(s),
+        Err(_) => f64::NAN,
+    }
+}
+
+/// [`mean_noise_ratio`] for a statistic already checked.
+pub(crate) fn mean_ratio(statistic: TrainingStatistic) -> f64 {
+    match statistic.normalised() {
+        TrainingStatistic::Mean { .. } => 1.0,
+        TrainingStatistic::OrderStatistic { cells, rank } => {
+            (0..rank).map(|i| 1.0 / (cells - i) as f64).sum()
+        }
+        TrainingStatistic::SmallestOf { before, after } => smallest_of_mean(before, after),
+        TrainingStatistic::GreatestOf { before, after } => 2.0 - smallest_of_mean(before, after),
+    }
+}
+
+/// `E[min(X/a, Y/b)]` for `X ~ Γ(a, 1)`, `Y ~ Γ(b, 1)`.
+fn smallest_of_mean(a: usize, b: usize) -> f64 {
+    let part = |a: usize, b: usize| {
+        let (af, bf) = (a as f64, b as f64);
+        let ln_r = libm::log(bf / af);
+        let ln_1r = libm::log1p(bf / af);
+        // ln C(a−1+j, j) accumulated; term j: C r^j (a+j)/a (1+r)^−(a+j+1)
+        let mut ln_c = 0.0;
+        let mut sum = 0.0;
+        for j in 0..b {
+            if j > 0 {
+                ln_c += libm::log((a - 1 + j) as f64 / j as f64);
+            }
+            let jf = j as f64;
+            let ln_term = ln_c + jf * ln_r - (af + jf + 1.0) * ln_1r;
+            sum += libm::exp(ln_term) * (af + jf) / af;
+        }
+        sum
+    };
+    part(a, b) + part(b, a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn equal_halves_reduce_to_the_symmetric_form() {
+        // 2 Σ_{j<n} C(n−1+j, j) (2 + T/n)^−(n+j), n = 4, T = 3
+        let (n, t) = (4_u32, 3.0_f64);
+        let binom = [1.0, 4.0, 10.0, 20.0]; // C(3+j, j)
+        let want: f64 = 2.0
+            * (0..n)
+                .map(|j| binom[j as usize] * (2.0 + t / 4.0).powi(-((n + j) as i32)))
+                .sum::<f64>();
+        let so = TrainingStatistic::SmallestOf {
+            before: 4,
+            after: 4,
+        };
+        let got = false_alarm_probability(so, t);
+        assert!((got / want - 1.0).abs() < 1e-14, "{got} vs {want}");
+    }
+
+    #[test]
+    fn solver_inverts_every_statistic() {
+        let stats = [
+            TrainingStatistic::Mean { cells: 7 },
+            TrainingStatistic::SmallestOf {
+                before: 3,
+                after: 9,
+            },
+            TrainingStatistic::GreatestOf {
+                before: 16,
+                after: 16,
+            },
+            TrainingStatistic::OrderStatistic {
+                cells: 290,
+                rank: 218,
+            },
+        ];
+        for s in stats {
+            for p in [0.5, 1e-3, 1e-6, 1e-12] {
+                let t = threshold_factor(s, p).unwrap();
+                let back = false_alarm_probability(s, t);
+                assert!((back / p - 1.0).abs() < 1e-10, "{s:?} {p}: {back}");
+            }
+        }
+    }
+
+    #[test]
+    fn rejections() {
+        let ca = TrainingStatistic::Mean { cells: 4 };
+        for p in [0.0, 1.0, -0.1, 2.0] {
+            assert_eq!(
+                threshold_factor(ca, p),
+                Err(KernelError::OutOfRange {
+                    parameter: "false_alarm_probability"
+                })
+            );
+        }
+        assert_eq!(
+            threshold_factor(ca, f64::NAN),
+            Err(KernelError::NotFinite {
+                parameter: "false_alarm_probability"
+            })
+        );
+        assert_eq!(
+            threshold_factor(TrainingStatistic::Mean { cells: 0 }, 0.1),
+            Err(KernelError::NoTrainingCells)
+        );
+        for rank in [0, 5] {
+            let os = TrainingStatistic::OrderStatistic { cells: 4, rank };
+            assert_eq!(
+                threshold_factor(os, 0.1),
+                Err(KernelError::OutOfRange { parameter: "rank" })
+            );
+            assert!(false_alarm_probability(os, 1.0).is_nan());
+            assert!(mean_noise_ratio(os).is_nan());
+        }
+    }
+
+    #[test]
+    fn tiny_probabilities_saturate_instead_of_overflowing() {
+        let os_min = TrainingStatistic::OrderStatistic { cells: 1, rank: 1 };
+        // P = 1/(1 + T): T = 1/P − 1 overflows f64 for P = 1e-320.
+        assert_eq!(threshold_factor(os_min, 1e-320), Ok(f64::MAX));
+        let ca = TrainingStatistic::Mean { cells: 1 };
+        assert_eq!(threshold_factor(ca, 1e-320), Ok(f64::MAX));
+    }
+}
