@@ -2,9 +2,8 @@
 //! profiles (a one-row map), with their three outputs.
 
 use super::detections::{Detection, Detections, is_local_peak};
-use super::engine::{Engine, Factor, Levels, Setup};
+use super::engine::{Engine, Factor, Levels, Setup, scratch_len};
 use super::geometry::Axis;
-use super::summed_area::table_len;
 use super::threshold::{TrainingStatistic, check_probability};
 use super::{AxisWindow, CfarKind, EdgePolicy, InputLaw, MapShape};
 use crate::error::{KernelError, check_len};
@@ -181,9 +180,24 @@ impl Cfar2d {
     /// Length of the `f64` scratch slice the kernels need for a map of
     /// `shape`: the summed-area table for CA, GO and SO,
     /// `(n0 + 2p0 + 1)(n1 + 2p1 + 1)` with `p = guard + train` on cyclic
-    /// axes and 0 otherwise; `N` for OS. Saturates at `usize::MAX`.
+    /// axes and 0 otherwise, or `N` for OS; plus, if an axis is truncated,
+    /// `2·s0·s1` for the factors of the clipped window shapes
+    /// (`s = 2(guard + train) + 1` on truncated axes, 1 otherwise). Saturates
+    /// at `usize::MAX`.
+    ///
+    /// # Examples
+    /// ```
+    /// use beatsim_kernels::cfar::{AxisWindow, Cfar2d, CfarKind, EdgePolicy, MapShape};
+    ///
+    /// let w = [AxisWindow::new(1, 5, EdgePolicy::Cyclic), AxisWindow::new(1, 10, EdgePolicy::Skip)];
+    /// let ca = Cfar2d::new(CfarKind::CellAveraging, w, 1e-4)?;
+    /// assert_eq!(ca.scratch_len(MapShape::new(32, 256)), (32 + 12 + 1) * (256 + 1));
+    /// let os = Cfar2d::new(CfarKind::OrderStatistic { rank: 218 }, w, 1e-4)?;
+    /// assert_eq!(os.scratch_len(MapShape::new(32, 256)), 290);
+    /// # Ok::<(), beatsim_kernels::KernelError>(())
+    /// ```
     pub fn scratch_len(&self, shape: MapShape) -> usize {
-        match self.kind {
+        let main = match self.kind {
             CfarKind::OrderStatistic { .. } => self.training_cells(),
             _ => {
                 let len = |w: AxisWindow, n: usize| {
@@ -196,7 +210,19 @@ impl Cfar2d {
                 };
                 len(self.windows[0], shape.n0).saturating_mul(len(self.windows[1], shape.n1))
             }
-        }
+        };
+        let shapes = |w: AxisWindow| {
+            if w.edge == EdgePolicy::Truncated {
+                w.span()
+            } else {
+                1
+            }
+        };
+        let edge = match shapes(self.windows[0]).saturating_mul(shapes(self.windows[1])) {
+            1 => 0,
+            s => s.saturating_mul(2),
+        };
+        main.saturating_add(edge)
     }
 
     /// Validates the inputs and builds the engine.
@@ -227,10 +253,7 @@ impl Cfar2d {
             Axis::new(self.windows[0], shape.n0),
             Axis::new(self.windows[1], shape.n1),
         ];
-        let required = match self.kind {
-            CfarKind::OrderStatistic { .. } => self.training_cells(),
-            _ => table_len(&axes),
-        };
+        let required = scratch_len(&axes, self.kind);
         if scratch.len() < required {
             return Err(KernelError::BufferTooSmall {
                 required,

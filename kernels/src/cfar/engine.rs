@@ -3,7 +3,7 @@
 //! windows) and the decision.
 
 use super::geometry::{Axis, Span};
-use super::summed_area::{SummedArea, power};
+use super::summed_area::{SummedArea, power, table_len};
 use super::threshold::{TrainingStatistic, mean_ratio, solve_factor};
 use super::{CfarKind, InputLaw};
 
@@ -36,33 +36,38 @@ impl Factor {
     }
 }
 
-/// Slots of the direct-mapped factor cache: truncated windows have at most
-/// `(2·reach0 + 1)(2·reach1 + 1)` distinct shapes, and a row-major scan
-/// revisits the `2·reach1 + 1` shapes of a row on every row.
-const CACHE_SLOTS: usize = 64;
-
-/// Direct-mapped cache of factors for edge windows (on the stack, 2.5 KiB).
-struct FactorCache {
-    slots: [Option<Factor>; CACHE_SLOTS],
+/// Factors of the clipped window shapes of truncated axes, solved at most
+/// once per run: `(factor, mean ratio)` per shape pair `(shape0, shape1)`,
+/// NaN until first needed, in the tail of the caller's scratch slice.
+struct EdgeFactors<'a> {
+    table: &'a mut [f64],
+    shapes1: usize,
 }
 
-impl FactorCache {
-    fn get(&mut self, statistic: TrainingStatistic, probability: f64) -> Factor {
-        let (tag, a, b) = match statistic {
-            TrainingStatistic::Mean { cells } => (1_u64, cells, 0),
-            TrainingStatistic::GreatestOf { before, after } => (2, before, after),
-            TrainingStatistic::SmallestOf { before, after } => (3, before, after),
-            TrainingStatistic::OrderStatistic { cells, rank } => (4, cells, rank),
-        };
-        let key = tag ^ (a as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ ((b as u64) << 20);
-        let slot = (key.wrapping_mul(0xbf58_476d_1ce4_e5b9) >> 58) as usize % CACHE_SLOTS;
-        match self.slots[slot] {
-            Some(f) if f.statistic == statistic => f,
-            _ => {
-                let f = Factor::solve(statistic, probability);
-                self.slots[slot] = Some(f);
-                f
-            }
+/// Entries of the edge-factor table for these axes (0 without truncated
+/// axes).
+pub(crate) fn edge_table_len(axes: &[Axis; 2]) -> usize {
+    if axes[0].shapes() * axes[1].shapes() == 1 {
+        0
+    } else {
+        2 * axes[0].shapes() * axes[1].shapes()
+    }
+}
+
+impl EdgeFactors<'_> {
+    /// The factor of a clipped window of shape `(shape0, shape1)` whose
+    /// training cells form `statistic`.
+    fn get(&mut self, shape: (usize, usize), statistic: TrainingStatistic, p: f64) -> Factor {
+        let at = 2 * (shape.0 * self.shapes1 + shape.1);
+        if self.table[at].is_nan() {
+            let f = Factor::solve(statistic, p);
+            self.table[at] = f.factor;
+            self.table[at + 1] = f.bias;
+        }
+        Factor {
+            statistic,
+            factor: self.table[at],
+            bias: self.table[at + 1],
         }
     }
 }
@@ -85,7 +90,7 @@ pub(crate) struct Engine<'a> {
     probability: f64,
     full: Factor,
     full_cells: usize,
-    cache: FactorCache,
+    edges: EdgeFactors<'a>,
     backing: Backing<'a>,
 }
 
@@ -100,12 +105,16 @@ pub(crate) struct Setup {
 }
 
 impl<'a> Engine<'a> {
-    /// An engine on a validated map; `scratch` holds at least the table (CA,
-    /// GO, SO) or `N` values (OS).
+    /// An engine on a validated map; `scratch` holds at least
+    /// [`scratch_len`] values.
     pub fn new(map: &'a [f32], setup: Setup, scratch: &'a mut [f64]) -> Self {
+        let (main, edge) = scratch_parts(&setup.axes, setup.kind);
+        let (head, tail) = scratch.split_at_mut(main);
+        let table = &mut tail[..edge];
+        table.fill(f64::NAN);
         let backing = match setup.kind {
-            CfarKind::OrderStatistic { .. } => Backing::Order(scratch),
-            _ => Backing::Sums(SummedArea::build(map, &setup.axes, setup.law, scratch)),
+            CfarKind::OrderStatistic { .. } => Backing::Order(head),
+            _ => Backing::Sums(SummedArea::build(map, &setup.axes, setup.law, head)),
         };
         Self {
             map,
@@ -116,8 +125,9 @@ impl<'a> Engine<'a> {
             probability: setup.probability,
             full_cells: setup.full.statistic.cells(),
             full: setup.full,
-            cache: FactorCache {
-                slots: [None; CACHE_SLOTS],
+            edges: EdgeFactors {
+                table,
+                shapes1: setup.axes[1].shapes(),
             },
             backing,
         }
@@ -129,18 +139,15 @@ impl<'a> Engine<'a> {
         power(self.law, self.map[i0 * self.axes[1].n + i1])
     }
 
-    /// The factor of `statistic`: the interior one, or from the cache.
+    /// The factor of cell `(i0, i1)` whose training cells form `statistic`:
+    /// the interior one, or that of its clipped shape.
     #[inline(always)]
-    fn factor(
-        full: &Factor,
-        cache: &mut FactorCache,
-        statistic: TrainingStatistic,
-        p: f64,
-    ) -> Factor {
-        if statistic == full.statistic {
-            *full
+    fn factor(&mut self, i0: usize, i1: usize, statistic: TrainingStatistic) -> Factor {
+        if statistic == self.full.statistic {
+            self.full
         } else {
-            cache.get(statistic, p)
+            let shape = (self.axes[0].shape(i0), self.axes[1].shape(i1));
+            self.edges.get(shape, statistic, self.probability)
         }
     }
 
@@ -158,7 +165,7 @@ impl<'a> Engine<'a> {
                 (TrainingStatistic::OrderStatistic { cells, rank }, *z)
             }
         };
-        let f = Self::factor(&self.full, &mut self.cache, statistic, self.probability);
+        let f = self.factor(i0, i1, statistic);
         Levels {
             threshold: f.factor * z,
             noise: z / f.bias,
@@ -174,7 +181,7 @@ impl<'a> Engine<'a> {
             let s1 = self.axes[1].span(i1);
             let (cells, rank) = self.order_shape(&s0, &s1);
             let statistic = TrainingStatistic::OrderStatistic { cells, rank };
-            let f = Self::factor(&self.full, &mut self.cache, statistic, self.probability);
+            let f = self.factor(i0, i1, statistic);
             let mut below = 0;
             for_each_segment(self.map, &self.axes, &s0, &s1, |seg| {
                 below += count_below(seg, self.law, f.factor, cut);
@@ -199,6 +206,26 @@ impl<'a> Engine<'a> {
         let scaled = (rank * cells + self.full_cells / 2) / self.full_cells;
         (cells, scaled.clamp(1, cells))
     }
+}
+
+/// `(main, edge)` scratch entries: the summed-area table (CA, GO, SO) or
+/// room for `N` values (OS), then the edge-factor table.
+pub(crate) fn scratch_parts(axes: &[Axis; 2], kind: CfarKind) -> (usize, usize) {
+    let main = match kind {
+        CfarKind::OrderStatistic { .. } => {
+            let area = |a: &Axis| 2 * a.reach + 1;
+            let guard = |a: &Axis| 2 * a.guard + 1;
+            area(&axes[0]) * area(&axes[1]) - guard(&axes[0]) * guard(&axes[1])
+        }
+        _ => table_len(axes),
+    };
+    (main, edge_table_len(axes))
+}
+
+/// Entries of scratch an engine needs.
+pub(crate) fn scratch_len(axes: &[Axis; 2], kind: CfarKind) -> usize {
+    let (main, edge) = scratch_parts(axes, kind);
+    main.saturating_add(edge)
 }
 
 /// The statistic and its raw value `Z` of a CA, GO or SO window.

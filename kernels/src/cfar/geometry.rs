@@ -99,6 +99,32 @@ impl Axis {
         }
     }
 
+    /// Number of distinct window shapes along the axis: `2·reach + 1` for a
+    /// truncated axis (unclipped, clipped by 1..=reach at the low end, at
+    /// the high end), 1 otherwise.
+    pub fn shapes(&self) -> usize {
+        if self.edge == EdgePolicy::Truncated {
+            2 * self.reach + 1
+        } else {
+            1
+        }
+    }
+
+    /// Window shape of cell `i`, in `0..shapes()`: 0 unclipped, `c` clipped
+    /// by `c` cells at the low end, `reach + c` at the high end (never both:
+    /// the window fits).
+    pub fn shape(&self, i: usize) -> usize {
+        if self.edge != EdgePolicy::Truncated {
+            0
+        } else if i < self.reach {
+            self.reach - i
+        } else if i + self.reach >= self.n {
+            self.reach + (i + self.reach + 1 - self.n)
+        } else {
+            0
+        }
+    }
+
     /// Map index of padded coordinate `p < padded_len()`.
     pub fn unpad(&self, p: usize) -> usize {
         if p < self.pad {
@@ -129,6 +155,10 @@ impl Axis {
 mod tests {
     use super::*;
 
+    extern crate std;
+    use std::vec;
+    use std::vec::Vec;
+
     #[test]
     fn cyclic_spans_and_pieces_wrap() {
         let ax = Axis::new(AxisWindow::new(1, 2, EdgePolicy::Cyclic), 8);
@@ -152,7 +182,10 @@ mod tests {
         let s = ax.span(7);
         assert_eq!((s.outer, s.guard, s.cut), ((4, 8), (6, 8), 7));
         assert_eq!(ax.pieces(4, 8), [4..8, 0..0]);
+        let shapes: Vec<usize> = (0..8).map(|i| ax.shape(i)).collect();
+        assert_eq!((ax.shapes(), shapes), (7, vec![3, 2, 1, 0, 0, 4, 5, 6]));
         let skip = Axis::new(AxisWindow::new(1, 2, EdgePolicy::Skip), 8);
         assert_eq!(skip.tested(), 3..5);
+        assert_eq!((skip.shapes(), skip.shape(0)), (1, 0));
     }
 }

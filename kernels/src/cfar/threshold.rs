@@ -18,7 +18,7 @@
 //! | `k`-th smallest of `N` cells (OS) | `Π_{i<k} (N − i)/(N − i + T)` |
 //!
 //! SO, GO and OS have no closed-form inverse: [`threshold_factor`] solves
-//! `P_fa(T) = P` by bisection on `ln P_fa` to full `f64` precision.
+//! `P_fa(T) = P` by Newton's method on `ln P_fa` to full `f64` precision.
 //! [`mean_noise_ratio`] gives `E[Z]/σ²`, which turns `Z` into an unbiased
 //! noise-power estimate.
 //!
@@ -143,9 +143,9 @@ pub(crate) fn check_probability(p: f64) -> Result<(), KernelError> {
 /// smaller half mean, or the order statistic).
 ///
 /// CA is the closed form `N(P^(−1/N) − 1)` (S2 eq 4.5, via `expm1`); GO, SO
-/// and OS are solved by bisection (≈ 60 evaluations of `P_fa`, each `O(N)`).
-/// The returned `T` satisfies `P_fa(T) ≤ P` and is within a few ulps of the
-/// exact root. A root beyond `f64::MAX` is returned as `f64::MAX`.
+/// and OS are solved by Newton's method on `ln P_fa` (4–7 evaluations of
+/// `P_fa` and its derivative, each `O(N)`), to within a few ulps of the
+/// root. A root beyond `f64::MAX` is returned as `f64::MAX`.
 ///
 /// # Errors
 /// - [`KernelError::NotFinite`] if the probability is NaN or infinite.
@@ -177,34 +177,38 @@ pub fn threshold_factor(
 }
 
 /// [`threshold_factor`] for a statistic and probability already checked.
+///
+/// `g(T) = ln P_fa(T) − ln P` is the cumulant-generating function of `−Z/σ²`
+/// minus a constant, hence convex and decreasing: a Newton step from any
+/// point lands at or left of the root, and from the left Newton climbs
+/// monotonically and quadratically to it. The first guess is the CA factor
+/// for the same number of cells; iteration stops when the step is below
+/// 4 ulps of `T` (typically 4–7 evaluations of `g` and `g'`).
 pub(crate) fn solve_factor(statistic: TrainingStatistic, p: f64) -> f64 {
     let statistic = statistic.normalised();
-    if let TrainingStatistic::Mean { cells } = statistic {
-        let n = cells as f64;
-        let t = n * libm::expm1(-libm::log(p) / n);
-        return if t.is_finite() { t } else { f64::MAX };
+    let n = statistic.cells() as f64;
+    let ca = n * libm::expm1(-libm::log(p) / n);
+    if !ca.is_finite() {
+        return f64::MAX;
+    }
+    if let TrainingStatistic::Mean { .. } = statistic {
+        return ca;
     }
     let target = libm::log(p);
-    // Bracket: ln P_fa decreases from 0 at T = 0 towards −∞.
-    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
-    while ln_pfa(statistic, hi) > target {
-        lo = hi;
-        hi *= 2.0;
-        if !hi.is_finite() {
+    let mut t = ca;
+    for _ in 0..200 {
+        let (ln_p, slope) = ln_pfa_and_slope(statistic, t);
+        let next = (t - (ln_p - target) / slope).max(0.0);
+        if !next.is_finite() {
             return f64::MAX;
         }
-    }
-    loop {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            return hi;
-        }
-        if ln_pfa(statistic, mid) > target {
-            lo = mid;
-        } else {
-            hi = mid;
+        let done = (next - t).abs() <= 4.0 * f64::EPSILON * next;
+        t = next;
+        if done {
+            break;
         }
     }
+    t
 }
 
 /// False-alarm probability of threshold `T·Z` on homogeneous exponential
@@ -223,74 +227,130 @@ pub(crate) fn solve_factor(statistic: TrainingStatistic, p: f64) -> f64 {
 /// ```
 pub fn false_alarm_probability(statistic: TrainingStatistic, factor: f64) -> f64 {
     match statistic.check() {
-        Ok(s) => libm::exp(ln_pfa(s, factor.max(0.0))),
+        Ok(s) => libm::exp(ln_pfa_and_slope(s, factor.max(0.0)).0),
         Err(_) => f64::NAN,
     }
 }
 
-/// `ln P_fa(T)` for a checked, normalised statistic and `T ≥ 0`.
-fn ln_pfa(statistic: TrainingStatistic, t: f64) -> f64 {
+/// `(ln P_fa(T), d ln P_fa/dT)` for a checked, normalised statistic and
+/// `T ≥ 0`.
+fn ln_pfa_and_slope(statistic: TrainingStatistic, t: f64) -> (f64, f64) {
     match statistic {
-        TrainingStatistic::Mean { cells } => {
-            let n = cells as f64;
-            -n * libm::log1p(t / n)
+        TrainingStatistic::Mean { cells } => ln_mean(cells, t),
+        TrainingStatistic::SmallestOf { before, after } => {
+            let so = LogSum::smallest_of(before, after, t);
+            (so.ln_value(), so.slope())
         }
-        TrainingStatistic::SmallestOf { before, after } => ln_smallest_of(before, after, t),
         TrainingStatistic::GreatestOf { before, after } => {
-            let (a, b) = (before as f64, after as f64);
-            let pa = libm::exp(-a * libm::log1p(t / a));
-            let pb = libm::exp(-b * libm::log1p(t / b));
-            let so = libm::exp(ln_smallest_of(before, after, t));
-            let p = pa + pb - so;
+            // P_GO = P_a + P_b − P_SO, and the same for the derivatives.
+            let (la, sa) = ln_mean(before, t);
+            let (lb, sb) = ln_mean(after, t);
+            let so = LogSum::smallest_of(before, after, t);
+            let (pa, pb) = (libm::exp(la), libm::exp(lb));
+            let p = pa + pb - so.value();
+            let dp = pa * sa + pb * sb - so.value() * so.slope();
             if p > 0.0 {
-                libm::log(p)
+                (libm::log(p), dp / p)
             } else {
-                f64::NEG_INFINITY
+                (f64::NEG_INFINITY, sa.min(sb))
             }
         }
         TrainingStatistic::OrderStatistic { cells, rank } => {
-            let mut s = 0.0;
+            let (mut ln_p, mut slope) = (0.0, 0.0);
             for i in 0..rank {
-                s -= libm::log1p(t / (cells - i) as f64);
+                let m = (cells - i) as f64;
+                ln_p -= libm::log1p(t / m);
+                slope -= 1.0 / (m + t);
             }
-            s
+            (ln_p, slope)
         }
     }
 }
 
-/// `ln` of one of the two sums of the SO expression:
-/// `Σ_{j<b} C(a−1+j, j) (b/a)^j (1 + T/a + b/a)^(−(a+j))`,
-/// as (max log-term, Σ exp(log-term − max)).
-///
-/// Log-terms: `l_0 = a·(ln a − ln(a+b+T))`,
-/// `l_j = l_{j−1} + ln((a−1+j)/j) + ln b − ln(a+b+T)`.
-fn smallest_of_part(a: usize, b: usize, t: f64) -> (f64, f64) {
-    let (af, bf) = (a as f64, b as f64);
-    let ln_total = libm::log(af + bf + t);
-    let step = libm::log(bf) - ln_total;
-    let first = af * (libm::log(af) - ln_total);
-    // The terms are unimodal in j; one pass for the maximum, one for the sum.
-    let mut l = first;
-    let mut max = first;
-    for j in 1..b {
-        l += libm::log((a - 1 + j) as f64 / j as f64) + step;
-        max = max.max(l);
-    }
-    let mut l = first;
-    let mut sum = libm::exp(first - max);
-    for j in 1..b {
-        l += libm::log((a - 1 + j) as f64 / j as f64) + step;
-        sum += libm::exp(l - max);
-    }
-    (max, sum)
+/// `(ln (1 + T/n)^(−n), −n/(n + T))`.
+fn ln_mean(cells: usize, t: f64) -> (f64, f64) {
+    let n = cells as f64;
+    (-n * libm::log1p(t / n), -n / (n + t))
 }
 
-/// `ln P_SO(T)` for halves of `a` and `b ≥ 1` cells.
-fn ln_smallest_of(a: usize, b: usize, t: f64) -> f64 {
-    let (m1, s1) = smallest_of_part(a, b, t);
-    let (m2, s2) = smallest_of_part(b, a, t);
-    let m = m1.max(m2);
-    m + libm::log(s1 * libm::exp(m1 - m) + s2 * libm::exp(m2 - m))
+/// A sum of positive terms `Σ exp(l_j)` held as `exp(max)·sum`, with the
+/// matching sum of `exp(l_j)·dl_j/dT`.
+#[derive(Debug, Clone, Copy)]
+struct LogSum {
+    max: f64,
+    sum: f64,
+    dsum: f64,
+}
+
+impl LogSum {
+    const EMPTY: Self = Self {
+        max: f64::NEG_INFINITY,
+        sum: 0.0,
+        dsum: 0.0,
+    };
+
+    /// Adds `exp(l)` with derivative factor `dl` (one `exp` per term).
+    fn add(&mut self, l: f64, dl: f64) {
+        if l > self.max {
+            let scale = libm::exp(self.max - l);
+            self.sum = self.sum * scale + 1.0;
+            self.dsum = self.dsum * scale + dl;
+            self.max = l;
+        } else {
+            let w = libm::exp(l - self.max);
+            self.sum += w;
+            self.dsum += w * dl;
+        }
+    }
+
+    fn merge(self, other: Self) -> Self {
+        let mut out = self;
+        if other.max > out.max {
+            return other.merge(self);
+        }
+        let w = libm::exp(other.max - out.max);
+        out.sum += other.sum * w;
+        out.dsum += other.dsum * w;
+        out
+    }
+
+    fn ln_value(&self) -> f64 {
+        self.max + libm::log(self.sum)
+    }
+
+    fn value(&self) -> f64 {
+        libm::exp(self.ln_value())
+    }
+
+    /// `d ln(Σ)/dT`.
+    fn slope(&self) -> f64 {
+        self.dsum / self.sum
+    }
+
+    /// One of the two sums of the SO expression,
+    /// `Σ_{j<b} C(a−1+j, j) (b/a)^j (1 + T/a + b/a)^(−(a+j))`: log-terms
+    /// `l_0 = a·(ln a − ln(a+b+T))`,
+    /// `l_j = l_{j−1} + ln((a−1+j)/j) + ln b − ln(a+b+T)`, and
+    /// `dl_j/dT = −(a+j)/(a+b+T)`.
+    fn smallest_of_part(a: usize, b: usize, t: f64) -> Self {
+        let (af, bf) = (a as f64, b as f64);
+        let total = af + bf + t;
+        let ln_total = libm::log(total);
+        let step = libm::log(bf) - ln_total;
+        let mut l = af * (libm::log(af) - ln_total);
+        let mut out = Self::EMPTY;
+        out.add(l, -af / total);
+        for j in 1..b {
+            l += libm::log((a - 1 + j) as f64 / j as f64) + step;
+            out.add(l, -((a + j) as f64) / total);
+        }
+        out
+    }
+
+    /// `P_SO(T)` for halves of `a ≥ 1` and `b ≥ 1` cells.
+    fn smallest_of(a: usize, b: usize, t: f64) -> Self {
+        Self::smallest_of_part(a, b, t).merge(Self::smallest_of_part(b, a, t))
+    }
 }
 
 /// `E[Z]/σ²` of the statistic on homogeneous exponential noise of mean σ²:
@@ -377,26 +437,66 @@ mod tests {
         assert!((got / want - 1.0).abs() < 1e-14, "{got} vs {want}");
     }
 
+    /// Bisection on `ln P_fa` to the last bit: slow and obviously right.
+    fn bisect(statistic: TrainingStatistic, p: f64) -> f64 {
+        let target = libm::log(p);
+        let ln_p = |t| ln_pfa_and_slope(statistic.normalised(), t).0;
+        let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+        while ln_p(hi) > target {
+            lo = hi;
+            hi *= 2.0;
+        }
+        loop {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                return hi;
+            }
+            if ln_p(mid) > target {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+    }
+
     #[test]
-    fn solver_inverts_every_statistic() {
+    fn newton_matches_bisection_for_every_statistic() {
         let stats = [
             TrainingStatistic::Mean { cells: 7 },
             TrainingStatistic::SmallestOf {
                 before: 3,
                 after: 9,
             },
+            TrainingStatistic::SmallestOf {
+                before: 1,
+                after: 1,
+            },
             TrainingStatistic::GreatestOf {
                 before: 16,
                 after: 16,
+            },
+            TrainingStatistic::GreatestOf {
+                before: 608,
+                after: 608,
             },
             TrainingStatistic::OrderStatistic {
                 cells: 290,
                 rank: 218,
             },
+            TrainingStatistic::OrderStatistic { cells: 5, rank: 1 },
+            TrainingStatistic::OrderStatistic { cells: 5, rank: 5 },
         ];
         for s in stats {
             for p in [0.5, 1e-3, 1e-6, 1e-12] {
                 let t = threshold_factor(s, p).unwrap();
+                let b = bisect(s, p);
+                // GO's P_a + P_b − P_SO cancels: ≈ 3·10⁻¹³ relative noise
+                // in ln P_fa at 1e-12 with 16 cells per half.
+                let tol = match s {
+                    TrainingStatistic::GreatestOf { .. } => 1e-11,
+                    _ => 1e-13,
+                };
+                assert!((t / b - 1.0).abs() < tol, "{s:?} {p}: {t} vs {b}");
                 let back = false_alarm_probability(s, t);
                 assert!((back / p - 1.0).abs() < 1e-10, "{s:?} {p}: {back}");
             }
