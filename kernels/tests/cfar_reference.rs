@@ -59,7 +59,7 @@ fn kinds(cells: usize) -> [CfarKind; 6] {
     ]
 }
 
-fn detector(cfg: &RefConfig) -> Cfar2d {
+fn detector(cfg: &RefConfig) -> Cfar2d<'static> {
     let mut d = Cfar2d::new(cfg.kind, cfg.windows, cfg.pfa)
         .unwrap()
         .with_input_law(cfg.law)
@@ -93,6 +93,21 @@ fn check(cfg: &RefConfig, map: &[f32], shape: MapShape) -> (usize, usize, usize)
             ),
         }
     }
+
+    // Edge factors solved beforehand give the same bits as solved per run.
+    let mut table = vec![0.0; cfar.edge_table_len()];
+    let solved = cfar.with_edge_factors(&mut table).unwrap();
+    let mut thr_solved = vec![0.0_f32; map.len()];
+    let mut small = vec![0.0; solved.scratch_len(shape)];
+    solved
+        .threshold_map(map, shape, &mut small, &mut thr_solved)
+        .unwrap();
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(
+        bits(&thr_solved),
+        bits(&thr),
+        "{cfg:?}: solved edge factors differ"
+    );
 
     let mut mask = vec![true; map.len()];
     let count = cfar
@@ -146,7 +161,7 @@ fn check(cfg: &RefConfig, map: &[f32], shape: MapShape) -> (usize, usize, usize)
 /// The 1-D detector gives exactly what the 2-D one gives on a one-row map.
 fn check_profile(
     cfg: &RefConfig,
-    two_d: &Cfar2d,
+    two_d: &Cfar2d<'_>,
     map: &[f32],
     thr: &[f32],
     mask: &[bool],
@@ -163,6 +178,10 @@ fn check_profile(
     let mut thr1 = vec![0.0_f32; map.len()];
     cfar.threshold_map(map, &mut scratch, &mut thr1).unwrap();
     let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&thr1), bits(thr));
+    let mut table = vec![0.0; cfar.edge_table_len()];
+    let solved = cfar.with_edge_factors(&mut table).unwrap();
+    solved.threshold_map(map, &mut scratch, &mut thr1).unwrap();
     assert_eq!(bits(&thr1), bits(thr));
     let mut mask1 = vec![false; map.len()];
     cfar.detect_mask(map, &mut scratch, &mut mask1).unwrap();

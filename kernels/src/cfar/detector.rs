@@ -2,9 +2,10 @@
 //! profiles (a one-row map), with their three outputs.
 
 use super::detections::{Detection, Detections, is_local_peak};
-use super::engine::{Engine, Factor, Levels, Setup, scratch_len};
+use super::engine::{Config, Engine, Levels, scratch_parts};
+use super::factors::{Counts, Rules, Scales, edge_table_len, solve_edge_table};
 use super::geometry::Axis;
-use super::threshold::{TrainingStatistic, check_probability};
+use super::threshold::check_probability;
 use super::{AxisWindow, CfarKind, EdgePolicy, InputLaw, MapShape};
 use crate::error::{KernelError, check_len};
 
@@ -40,17 +41,19 @@ use crate::error::{KernelError, check_len};
 /// # Ok::<(), beatsim_kernels::KernelError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Cfar2d {
+pub struct Cfar2d<'t> {
     kind: CfarKind,
     windows: [AxisWindow; 2],
     probability: f64,
     law: InputLaw,
     split_axis: usize,
     peak: Option<[usize; 2]>,
-    full: Factor,
+    cells: usize,
+    full: Scales,
+    edges: Option<&'t [f64]>,
 }
 
-impl Cfar2d {
+impl Cfar2d<'static> {
     /// A detector of `kind` with `windows[a]` along axis `a`, designed for
     /// `false_alarm_probability` on square-law inputs.
     ///
@@ -87,23 +90,23 @@ impl Cfar2d {
         if cells == 0 {
             return Err(KernelError::NoTrainingCells);
         }
-        let statistic = match kind {
-            CfarKind::CellAveraging => TrainingStatistic::Mean { cells },
-            CfarKind::GreatestOf => TrainingStatistic::GreatestOf {
-                before: cells / 2,
-                after: cells / 2,
-            },
-            CfarKind::SmallestOf => TrainingStatistic::SmallestOf {
-                before: cells / 2,
-                after: cells / 2,
-            },
-            CfarKind::OrderStatistic { rank } => {
-                if rank == 0 || rank > cells {
-                    return Err(KernelError::OutOfRange { parameter: "rank" });
-                }
-                TrainingStatistic::OrderStatistic { cells, rank }
+        if let CfarKind::OrderStatistic { rank } = kind {
+            if rank == 0 || rank > cells {
+                return Err(KernelError::OutOfRange { parameter: "rank" });
             }
+        }
+        let rules = Rules {
+            kind,
+            split_axis: 1,
+            cells,
         };
+        let full = rules.solve(
+            Counts {
+                all: cells,
+                before: cells / 2,
+            },
+            false_alarm_probability,
+        );
         Ok(Self {
             kind,
             windows,
@@ -111,8 +114,84 @@ impl Cfar2d {
             law: InputLaw::SquareLaw,
             split_axis: 1,
             peak: None,
-            full: Factor::solve(statistic, false_alarm_probability),
+            cells,
+            full,
+            edges: None,
         })
+    }
+}
+
+impl<'t> Cfar2d<'t> {
+    /// Entries of the edge-factor table of
+    /// [`with_edge_factors`](Self::with_edge_factors): `4·s0·s1` with
+    /// `s = 2(guard + train) + 1` on truncated axes and 1 otherwise; 0
+    /// without truncated axes.
+    pub fn edge_table_len(&self) -> usize {
+        edge_table_len(&self.windows)
+    }
+
+    /// The same detector with the threshold factors of every clipped window
+    /// shape of its truncated axes solved now, into `table`, and borrowed
+    /// from there by every later run.
+    ///
+    /// Without a table, each run solves the shapes it meets into its
+    /// scratch slice: a closed form per shape for CA, but `O(N)` Newton
+    /// iterations for GO, SO and OS, which on small maps can cost more than
+    /// the detection itself. Call this last: [`with_split_axis`](Self::with_split_axis)
+    /// drops the table (the input law and peak grouping keep it).
+    ///
+    /// # Errors
+    /// [`KernelError::BufferTooSmall`] if `table` is shorter than
+    /// [`edge_table_len`](Self::edge_table_len).
+    ///
+    /// # Examples
+    /// ```
+    /// use beatsim_kernels::cfar::{AxisWindow, Cfar2d, CfarKind, EdgePolicy, MapShape};
+    ///
+    /// let w = [AxisWindow::new(1, 5, EdgePolicy::Truncated), AxisWindow::new(1, 10, EdgePolicy::Truncated)];
+    /// let plain = Cfar2d::new(CfarKind::SmallestOf, w, 1e-4)?;
+    /// let mut table = vec![0.0; plain.edge_table_len()];
+    /// assert_eq!(table.len(), 4 * 13 * 23);
+    /// let cfar = plain.with_edge_factors(&mut table)?;
+    /// let shape = MapShape::new(32, 64);
+    /// assert_eq!(cfar.scratch_len(shape), plain.scratch_len(shape) - 4 * 13 * 23);
+    /// # Ok::<(), beatsim_kernels::KernelError>(())
+    /// ```
+    pub fn with_edge_factors<'u>(self, table: &'u mut [f64]) -> Result<Cfar2d<'u>, KernelError> {
+        let len = self.edge_table_len();
+        if table.len() < len {
+            return Err(KernelError::BufferTooSmall {
+                required: len,
+                actual: table.len(),
+            });
+        }
+        let table = &mut table[..len];
+        solve_edge_table(
+            &self.windows,
+            &self.rules(),
+            &self.full,
+            self.probability,
+            table,
+        );
+        Ok(Cfar2d {
+            kind: self.kind,
+            windows: self.windows,
+            probability: self.probability,
+            law: self.law,
+            split_axis: self.split_axis,
+            peak: self.peak,
+            cells: self.cells,
+            full: self.full,
+            edges: Some(table),
+        })
+    }
+
+    fn rules(&self) -> Rules {
+        Rules {
+            kind: self.kind,
+            split_axis: self.split_axis,
+            cells: self.cells,
+        }
     }
 
     /// The same detector for inputs of `law` (thresholds stay designed for
@@ -123,7 +202,7 @@ impl Cfar2d {
     }
 
     /// The same detector with GO/SO halves split along `axis` (0 or 1; 1 by
-    /// default). No effect on CA and OS.
+    /// default). No effect on CA and OS. Drops an edge-factor table.
     ///
     /// # Errors
     /// [`KernelError::OutOfRange`] (`split_axis`) for an axis other than 0
@@ -135,6 +214,7 @@ impl Cfar2d {
             });
         }
         self.split_axis = axis;
+        self.edges = None;
         Ok(self)
     }
 
@@ -169,7 +249,7 @@ impl Cfar2d {
 
     /// Training cells of the full (interior) window, `N`.
     pub fn training_cells(&self) -> usize {
-        self.full.statistic.cells()
+        self.cells
     }
 
     /// Threshold factor `T` of the full window (threshold = `T·Z`).
@@ -181,9 +261,9 @@ impl Cfar2d {
     /// `shape`: the summed-area table for CA, GO and SO,
     /// `(n0 + 2p0 + 1)(n1 + 2p1 + 1)` with `p = guard + train` on cyclic
     /// axes and 0 otherwise, or `N` for OS; plus, if an axis is truncated,
-    /// `2·s0·s1` for the factors of the clipped window shapes
-    /// (`s = 2(guard + train) + 1` on truncated axes, 1 otherwise). Saturates
-    /// at `usize::MAX`.
+    /// [`edge_table_len`](Self::edge_table_len) for the factors of the
+    /// clipped window shapes unless [`with_edge_factors`](Self::with_edge_factors)
+    /// solved them beforehand. Saturates at `usize::MAX`.
     ///
     /// # Examples
     /// ```
@@ -211,16 +291,10 @@ impl Cfar2d {
                 len(self.windows[0], shape.n0).saturating_mul(len(self.windows[1], shape.n1))
             }
         };
-        let shapes = |w: AxisWindow| {
-            if w.edge == EdgePolicy::Truncated {
-                w.span()
-            } else {
-                1
-            }
-        };
-        let edge = match shapes(self.windows[0]).saturating_mul(shapes(self.windows[1])) {
-            1 => 0,
-            s => s.saturating_mul(2),
+        let edge = if self.edges.is_some() {
+            0
+        } else {
+            self.edge_table_len()
         };
         main.saturating_add(edge)
     }
@@ -231,7 +305,10 @@ impl Cfar2d {
         map: &'a [f32],
         shape: MapShape,
         scratch: &'a mut [f64],
-    ) -> Result<(Engine<'a>, [Axis; 2]), KernelError> {
+    ) -> Result<(Engine<'a>, [Axis; 2]), KernelError>
+    where
+        't: 'a,
+    {
         check_len(shape.cells().unwrap_or(usize::MAX), map.len())?;
         let lens = [shape.n0, shape.n1];
         for a in 0..2 {
@@ -253,25 +330,31 @@ impl Cfar2d {
             Axis::new(self.windows[0], shape.n0),
             Axis::new(self.windows[1], shape.n1),
         ];
-        let required = scratch_len(&axes, self.kind);
+        let lazy = if self.edges.is_some() {
+            0
+        } else {
+            self.edge_table_len()
+        };
+        let (main, edge) = scratch_parts(&axes, &self.rules(), lazy);
+        let required = main + edge;
         if scratch.len() < required {
             return Err(KernelError::BufferTooSmall {
                 required,
                 actual: scratch.len(),
             });
         }
-        if let Some(index) = map.iter().position(|x| !(x.is_finite() && *x >= 0.0)) {
+        if let Some(index) = first_invalid(map) {
             return Err(KernelError::InvalidSample { index });
         }
-        let setup = Setup {
-            axes,
+        let config = Config {
             law: self.law,
-            kind: self.kind,
-            split_axis: self.split_axis,
-            probability: self.probability,
+            rules: self.rules(),
             full: self.full,
+            probability: self.probability,
+            solved: self.edges,
+            edge_len: self.edge_table_len(),
         };
-        Ok((Engine::new(map, setup, scratch), axes))
+        Ok((Engine::new(map, axes, config, scratch), axes))
     }
 
     /// Scans the tested cells of a validated map and calls
@@ -284,17 +367,15 @@ impl Cfar2d {
         mut found: impl FnMut(usize, usize, f64, Levels),
     ) {
         for i0 in axes[0].tested() {
-            for i1 in axes[1].tested() {
-                if let Some(levels) = engine.classify(i0, i1) {
-                    let peak = match self.peak {
-                        Some(half) => is_local_peak(map, &axes, half, i0, i1),
-                        None => true,
-                    };
-                    if peak {
-                        found(i0, i1, engine.cut(i0, i1), levels);
-                    }
+            engine.scan_row(i0, |i1, cut, levels| {
+                let peak = match self.peak {
+                    Some(half) => is_local_peak(map, &axes, half, i0, i1),
+                    None => true,
+                };
+                if peak {
+                    found(i0, i1, cut, levels);
                 }
-            }
+            });
         }
     }
 
@@ -408,11 +489,23 @@ impl Cfar2d {
         threshold.fill(f32::NAN);
         let mut tested = 0;
         for i0 in axes[0].tested() {
-            for i1 in axes[1].tested() {
-                threshold[i0 * shape.n1 + i1] = engine.levels(i0, i1).threshold as f32;
+            engine.threshold_row(i0, |i1, t| {
+                threshold[i0 * shape.n1 + i1] = t as f32;
                 tested += 1;
-            }
+            });
         }
         Ok(tested)
     }
+}
+
+/// Index of the first sample that is NaN, infinite or negative. Chunks are
+/// checked without branches (so the compiler vectorises the scan); only a
+/// failing chunk is searched.
+fn first_invalid(map: &[f32]) -> Option<usize> {
+    const CHUNK: usize = 256;
+    let valid = |x: f32| (0.0..=f32::MAX).contains(&x); // false for NaN
+    map.chunks(CHUNK).enumerate().find_map(|(c, chunk)| {
+        let ok = chunk.iter().fold(true, |ok, &x| ok & valid(x));
+        (!ok).then(|| c * CHUNK + chunk.iter().position(|&x| !valid(x)).unwrap_or(0))
+    })
 }

@@ -1,75 +1,28 @@
-//! Per-cell evaluation: the training statistic of one cell under test, its
-//! threshold factor (interior factor, or a cached one for truncated edge
-//! windows) and the decision.
+//! The per-row scans: thresholds of CA, GO and SO windows from the
+//! summed-area table (no division on the decision path), OS decisions by
+//! counting, and the full levels (with the noise estimate) of detections.
 
+use super::factors::{Rules, Scales, edge_index, load, store};
 use super::geometry::{Axis, Span};
 use super::summed_area::{SummedArea, power, table_len};
-use super::threshold::{TrainingStatistic, mean_ratio, solve_factor};
 use super::{CfarKind, InputLaw};
 
 /// Threshold and noise estimate of one cell, in input power units.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Levels {
-    /// `T·Z`: the CUT is a detection if its power exceeds this.
+    /// The CUT is a detection if its power exceeds this.
     pub threshold: f64,
     /// `Z / E[Z/σ²]`: unbiased noise power estimate in homogeneous noise.
     pub noise: f64,
 }
 
-/// A statistic with its threshold factor and mean ratio.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Factor {
-    pub statistic: TrainingStatistic,
-    pub factor: f64,
-    pub bias: f64,
-}
-
-impl Factor {
-    /// Solves the factor of a checked statistic (set-up cost: closed form for
-    /// a mean, bisection otherwise).
-    pub fn solve(statistic: TrainingStatistic, probability: f64) -> Self {
-        Self {
-            statistic,
-            factor: solve_factor(statistic, probability),
-            bias: mean_ratio(statistic),
-        }
-    }
-}
-
-/// Factors of the clipped window shapes of truncated axes, solved at most
-/// once per run: `(factor, mean ratio)` per shape pair `(shape0, shape1)`,
-/// NaN until first needed, in the tail of the caller's scratch slice.
-struct EdgeFactors<'a> {
-    table: &'a mut [f64],
-    shapes1: usize,
-}
-
-/// Entries of the edge-factor table for these axes (0 without truncated
-/// axes).
-pub(crate) fn edge_table_len(axes: &[Axis; 2]) -> usize {
-    if axes[0].shapes() * axes[1].shapes() == 1 {
-        0
-    } else {
-        2 * axes[0].shapes() * axes[1].shapes()
-    }
-}
-
-impl EdgeFactors<'_> {
-    /// The factor of a clipped window of shape `(shape0, shape1)` whose
-    /// training cells form `statistic`.
-    fn get(&mut self, shape: (usize, usize), statistic: TrainingStatistic, p: f64) -> Factor {
-        let at = 2 * (shape.0 * self.shapes1 + shape.1);
-        if self.table[at].is_nan() {
-            let f = Factor::solve(statistic, p);
-            self.table[at] = f.factor;
-            self.table[at + 1] = f.bias;
-        }
-        Factor {
-            statistic,
-            factor: self.table[at],
-            bias: self.table[at + 1],
-        }
-    }
+/// Scales of the clipped window shapes of truncated axes.
+enum EdgeScales<'a> {
+    /// Solved beforehand (borrowed from the detector).
+    Solved(&'a [f64]),
+    /// Solved when first needed, in the tail of the scratch slice (NaN
+    /// until then).
+    Lazy(&'a mut [f64]),
 }
 
 /// What the engine sums or selects from.
@@ -80,55 +33,77 @@ enum Backing<'a> {
     Order(&'a mut [f64]),
 }
 
-/// Evaluates cells of one map with one detector configuration.
+/// `(main, edge)` scratch entries: the summed-area table (CA, GO, SO) or
+/// room for `N` values (OS), then the edge table unless it was solved
+/// beforehand.
+pub(crate) fn scratch_parts(axes: &[Axis; 2], rules: &Rules, edge: usize) -> (usize, usize) {
+    let main = match rules.kind {
+        CfarKind::OrderStatistic { .. } => rules.cells,
+        _ => table_len(axes),
+    };
+    (main, edge)
+}
+
+/// Evaluates the cells of one map with one detector configuration.
 pub(crate) struct Engine<'a> {
     map: &'a [f32],
     axes: [Axis; 2],
     law: InputLaw,
-    kind: CfarKind,
-    split_axis: usize,
+    rules: Rules,
+    full: Scales,
     probability: f64,
-    full: Factor,
-    full_cells: usize,
-    edges: EdgeFactors<'a>,
+    edges: EdgeScales<'a>,
     backing: Backing<'a>,
 }
 
-/// Parameters of an engine besides the map and scratch.
-pub(crate) struct Setup {
-    pub axes: [Axis; 2],
+/// The parts of a detector an engine needs.
+pub(crate) struct Config<'t> {
     pub law: InputLaw,
-    pub kind: CfarKind,
-    pub split_axis: usize,
+    pub rules: Rules,
+    pub full: Scales,
     pub probability: f64,
-    pub full: Factor,
+    /// The edge table solved beforehand, if any.
+    pub solved: Option<&'t [f64]>,
+    /// Entries of the edge table.
+    pub edge_len: usize,
 }
 
 impl<'a> Engine<'a> {
-    /// An engine on a validated map; `scratch` holds at least
-    /// [`scratch_len`] values.
-    pub fn new(map: &'a [f32], setup: Setup, scratch: &'a mut [f64]) -> Self {
-        let (main, edge) = scratch_parts(&setup.axes, setup.kind);
+    /// An engine on a validated map; `scratch` holds at least the
+    /// [`scratch_parts`] entries.
+    pub fn new(
+        map: &'a [f32],
+        axes: [Axis; 2],
+        config: Config<'a>,
+        scratch: &'a mut [f64],
+    ) -> Self {
+        let lazy = if config.solved.is_some() {
+            0
+        } else {
+            config.edge_len
+        };
+        let (main, edge) = scratch_parts(&axes, &config.rules, lazy);
         let (head, tail) = scratch.split_at_mut(main);
-        let table = &mut tail[..edge];
-        table.fill(f64::NAN);
-        let backing = match setup.kind {
+        let edges = match config.solved {
+            Some(table) => EdgeScales::Solved(table),
+            None => {
+                let table = &mut tail[..edge];
+                table.fill(f64::NAN);
+                EdgeScales::Lazy(table)
+            }
+        };
+        let backing = match config.rules.kind {
             CfarKind::OrderStatistic { .. } => Backing::Order(head),
-            _ => Backing::Sums(SummedArea::build(map, &setup.axes, setup.law, head)),
+            _ => Backing::Sums(SummedArea::build(map, &axes, config.law, head)),
         };
         Self {
             map,
-            axes: setup.axes,
-            law: setup.law,
-            kind: setup.kind,
-            split_axis: setup.split_axis,
-            probability: setup.probability,
-            full_cells: setup.full.statistic.cells(),
-            full: setup.full,
-            edges: EdgeFactors {
-                table,
-                shapes1: setup.axes[1].shapes(),
-            },
+            axes,
+            law: config.law,
+            rules: config.rules,
+            full: config.full,
+            probability: config.probability,
+            edges,
             backing,
         }
     }
@@ -139,113 +114,131 @@ impl<'a> Engine<'a> {
         power(self.law, self.map[i0 * self.axes[1].n + i1])
     }
 
-    /// The factor of cell `(i0, i1)` whose training cells form `statistic`:
-    /// the interior one, or that of its clipped shape.
+    /// The scales of a clipped window shape (not the full one).
+    #[inline(never)]
+    fn edge_scales(&mut self, shape0: usize, shape1: usize, s0: &Span, s1: &Span) -> Scales {
+        let at = edge_index(self.axes[1].shapes(), shape0, shape1);
+        match &mut self.edges {
+            EdgeScales::Solved(table) => load(table, at),
+            EdgeScales::Lazy(table) => {
+                if table[at].is_nan() {
+                    let counts = self.rules.counts(s0, s1);
+                    let scales = if counts.all == self.rules.cells {
+                        self.full
+                    } else {
+                        self.rules.solve(counts, self.probability)
+                    };
+                    store(table, at, scales);
+                }
+                load(table, at)
+            }
+        }
+    }
+
+    /// The scales of cell `(i0, i1)`'s window.
     #[inline(always)]
-    fn factor(&mut self, i0: usize, i1: usize, statistic: TrainingStatistic) -> Factor {
-        if statistic == self.full.statistic {
+    fn scales(&mut self, shape0: usize, i1: usize, s0: &Span, s1: &Span) -> Scales {
+        let shape1 = self.axes[1].shape(i1);
+        if shape0 == 0 && shape1 == 0 {
             self.full
         } else {
-            let shape = (self.axes[0].shape(i0), self.axes[1].shape(i1));
-            self.edges.get(shape, statistic, self.probability)
+            self.edge_scales(shape0, shape1, s0, s1)
         }
     }
 
-    /// Threshold and noise estimate of cell `(i0, i1)` (a tested cell).
-    pub fn levels(&mut self, i0: usize, i1: usize) -> Levels {
+    /// Calls `found(i1, cut, levels)` for every detection in row `i0`.
+    pub fn scan_row(&mut self, i0: usize, mut found: impl FnMut(usize, f64, Levels)) {
         let s0 = self.axes[0].span(i0);
-        let s1 = self.axes[1].span(i1);
-        let (cells, rank) = self.order_shape(&s0, &s1);
-        let (statistic, z) = match &mut self.backing {
-            Backing::Sums(sat) => sums_statistic(sat, self.kind, self.split_axis, &s0, &s1),
-            Backing::Order(buf) => {
-                let n = gather(self.map, &self.axes, self.law, &s0, &s1, buf);
-                debug_assert_eq!(n, cells);
-                let (_, z, _) = buf[..n].select_nth_unstable_by(rank - 1, f64::total_cmp);
-                (TrainingStatistic::OrderStatistic { cells, rank }, *z)
-            }
-        };
-        let f = self.factor(i0, i1, statistic);
-        Levels {
-            threshold: f.factor * z,
-            noise: z / f.bias,
-        }
-    }
-
-    /// `Some(levels)` if cell `(i0, i1)` (a tested cell) is a detection.
-    pub fn classify(&mut self, i0: usize, i1: usize) -> Option<Levels> {
-        let cut = self.cut(i0, i1);
-        if let Backing::Order(_) = self.backing {
-            // Decide by counting; select the k-th value only for detections.
-            let s0 = self.axes[0].span(i0);
+        let shape0 = self.axes[0].shape(i0);
+        for i1 in self.axes[1].tested() {
             let s1 = self.axes[1].span(i1);
-            let (cells, rank) = self.order_shape(&s0, &s1);
-            let statistic = TrainingStatistic::OrderStatistic { cells, rank };
-            let f = self.factor(i0, i1, statistic);
-            let mut below = 0;
-            for_each_segment(self.map, &self.axes, &s0, &s1, |seg| {
-                below += count_below(seg, self.law, f.factor, cut);
-            });
-            if below < rank {
-                return None;
+            let scales = self.scales(shape0, i1, &s0, &s1);
+            let cut = self.cut(i0, i1);
+            let hit = match &self.backing {
+                Backing::Sums(sat) => cut > sums_threshold(sat, &self.rules, &scales, &s0, &s1),
+                Backing::Order(_) => {
+                    // `T·v_(k) < CUT` ⟺ at least k cells with `T·v < CUT`
+                    // (rounding a product with T > 0 is monotone).
+                    let rank = self.rules.order_rank(self.rules.counts(&s0, &s1).all);
+                    let mut below = 0;
+                    for_each_segment(self.map, &self.axes, &s0, &s1, |seg| {
+                        below += count_below(seg, self.law, scales.factor, cut);
+                    });
+                    below >= rank
+                }
+            };
+            if hit {
+                found(i1, cut, self.levels(&s0, &s1, &scales));
             }
         }
-        let levels = self.levels(i0, i1);
-        (cut > levels.threshold).then_some(levels)
     }
 
-    /// Training cells and (scaled) rank of an OS window.
-    fn order_shape(&self, s0: &Span, s1: &Span) -> (usize, usize) {
-        let cells = s0.outer_len() * s1.outer_len() - s0.guard_len() * s1.guard_len();
-        let CfarKind::OrderStatistic { rank } = self.kind else {
-            return (cells, 1);
+    /// Calls `out(i1, threshold)` for every tested cell of row `i0`.
+    pub fn threshold_row(&mut self, i0: usize, mut out: impl FnMut(usize, f64)) {
+        let s0 = self.axes[0].span(i0);
+        let shape0 = self.axes[0].shape(i0);
+        for i1 in self.axes[1].tested() {
+            let s1 = self.axes[1].span(i1);
+            let scales = self.scales(shape0, i1, &s0, &s1);
+            let threshold = match &self.backing {
+                Backing::Sums(sat) => sums_threshold(sat, &self.rules, &scales, &s0, &s1),
+                Backing::Order(_) => self.levels(&s0, &s1, &scales).threshold,
+            };
+            out(i1, threshold);
+        }
+    }
+
+    /// Threshold and noise estimate of a window (the threshold exactly as
+    /// the scans compute it).
+    fn levels(&mut self, s0: &Span, s1: &Span, scales: &Scales) -> Levels {
+        let counts = self.rules.counts(s0, s1);
+        let (threshold, z) = match &mut self.backing {
+            Backing::Sums(sat) => {
+                let threshold = sums_threshold(sat, &self.rules, scales, s0, s1);
+                let z = match self.rules.kind {
+                    CfarKind::CellAveraging => annulus_sum(sat, s0, s1) / counts.all as f64,
+                    _ => {
+                        let (b, a) = half_sums(sat, self.rules.split_axis, s0, s1);
+                        let (nb, na) = (counts.before as f64, counts.after() as f64);
+                        if counts.before == 0 || counts.after() == 0 {
+                            (b + a) / counts.all as f64
+                        } else if self.rules.kind == CfarKind::GreatestOf {
+                            (b / nb).max(a / na)
+                        } else {
+                            (b / nb).min(a / na)
+                        }
+                    }
+                };
+                (threshold, z)
+            }
+            Backing::Order(buf) => {
+                let n = gather(self.map, &self.axes, self.law, s0, s1, buf);
+                let rank = self.rules.order_rank(n);
+                let (_, z, _) = buf[..n].select_nth_unstable_by(rank - 1, f64::total_cmp);
+                (scales.factor * *z, *z)
+            }
         };
-        if cells == self.full_cells {
-            return (cells, rank);
+        Levels {
+            threshold,
+            noise: z / scales.bias,
         }
-        let scaled = (rank * cells + self.full_cells / 2) / self.full_cells;
-        (cells, scaled.clamp(1, cells))
     }
 }
 
-/// `(main, edge)` scratch entries: the summed-area table (CA, GO, SO) or
-/// room for `N` values (OS), then the edge-factor table.
-pub(crate) fn scratch_parts(axes: &[Axis; 2], kind: CfarKind) -> (usize, usize) {
-    let main = match kind {
-        CfarKind::OrderStatistic { .. } => {
-            let area = |a: &Axis| 2 * a.reach + 1;
-            let guard = |a: &Axis| 2 * a.guard + 1;
-            area(&axes[0]) * area(&axes[1]) - guard(&axes[0]) * guard(&axes[1])
-        }
-        _ => table_len(axes),
-    };
-    (main, edge_table_len(axes))
-}
-
-/// Entries of scratch an engine needs.
-pub(crate) fn scratch_len(axes: &[Axis; 2], kind: CfarKind) -> usize {
-    let (main, edge) = scratch_parts(axes, kind);
-    main.saturating_add(edge)
-}
-
-/// The statistic and its raw value `Z` of a CA, GO or SO window.
+/// Sum over the training cells of a window: outer rectangle minus guard
+/// rectangle, clamped at 0 (rounding can leave −10⁻¹⁶-sized residues
+/// where a window is all zeros).
 #[inline(always)]
-fn sums_statistic(
-    sat: &SummedArea<'_>,
-    kind: CfarKind,
-    split_axis: usize,
-    s0: &Span,
-    s1: &Span,
-) -> (TrainingStatistic, f64) {
-    if kind == CfarKind::CellAveraging {
-        let sum = sat.rect(s0.outer, s1.outer) - sat.rect(s0.guard, s1.guard);
-        let cells = s0.outer_len() * s1.outer_len() - s0.guard_len() * s1.guard_len();
-        return (
-            TrainingStatistic::Mean { cells },
-            sum.max(0.0) / cells as f64,
-        );
-    }
-    // Lexicographic halves along the split axis `s` (other axis `o`).
+fn annulus_sum(sat: &SummedArea<'_>, s0: &Span, s1: &Span) -> f64 {
+    (sat.rect(s0.outer, s1.outer) - sat.rect(s0.guard, s1.guard)).max(0.0)
+}
+
+/// Sums over the halves before and after the CUT in lexicographic order
+/// along the split axis `s` (other axis `o`): before = rows of `s` before
+/// the CUT (minus their guard part) plus the CUT's row of `s` before the
+/// guard along `o`; after symmetric. Clamped at 0.
+#[inline(always)]
+fn half_sums(sat: &SummedArea<'_>, split_axis: usize, s0: &Span, s1: &Span) -> (f64, f64) {
     let (s, o) = if split_axis == 0 { (s0, s1) } else { (s1, s0) };
     let rect = |a: (usize, usize), b: (usize, usize)| {
         if split_axis == 0 {
@@ -254,41 +247,33 @@ fn sums_statistic(
             sat.rect(b, a)
         }
     };
-    let c = s.cut;
-    let before = rect((s.outer.0, c), o.outer) - rect((s.guard.0, c), o.guard)
-        + rect((c, c + 1), (o.outer.0, o.guard.0));
-    let after = rect((c + 1, s.outer.1), o.outer) - rect((c + 1, s.guard.1), o.guard)
-        + rect((c, c + 1), (o.guard.1, o.outer.1));
-    let n_before =
-        (c - s.outer.0) * o.outer_len() - (c - s.guard.0) * o.guard_len() + (o.guard.0 - o.outer.0);
-    let n_after = (s.outer.1 - c - 1) * o.outer_len() - (s.guard.1 - c - 1) * o.guard_len()
-        + (o.outer.1 - o.guard.1);
-    let (before, after) = (before.max(0.0), after.max(0.0));
-    if n_before == 0 || n_after == 0 {
-        let cells = n_before + n_after;
-        return (
-            TrainingStatistic::Mean { cells },
-            (before + after) / cells as f64,
-        );
-    }
-    let (mb, ma) = (before / n_before as f64, after / n_after as f64);
-    let (lo, hi) = (n_before.min(n_after), n_before.max(n_after));
-    if kind == CfarKind::GreatestOf {
-        (
-            TrainingStatistic::GreatestOf {
-                before: lo,
-                after: hi,
-            },
-            mb.max(ma),
-        )
-    } else {
-        (
-            TrainingStatistic::SmallestOf {
-                before: lo,
-                after: hi,
-            },
-            mb.min(ma),
-        )
+    let k = s.cut;
+    let before = rect((s.outer.0, k), o.outer) - rect((s.guard.0, k), o.guard)
+        + rect((k, k + 1), (o.outer.0, o.guard.0));
+    let after = rect((k + 1, s.outer.1), o.outer) - rect((k + 1, s.guard.1), o.guard)
+        + rect((k, k + 1), (o.guard.1, o.outer.1));
+    (before.max(0.0), after.max(0.0))
+}
+
+/// Threshold of a CA, GO or SO window (see [`Scales`]).
+#[inline(always)]
+fn sums_threshold(
+    sat: &SummedArea<'_>,
+    rules: &Rules,
+    scales: &Scales,
+    s0: &Span,
+    s1: &Span,
+) -> f64 {
+    match rules.kind {
+        CfarKind::GreatestOf => {
+            let (b, a) = half_sums(sat, rules.split_axis, s0, s1);
+            (scales.before * b).max(scales.after * a)
+        }
+        CfarKind::SmallestOf => {
+            let (b, a) = half_sums(sat, rules.split_axis, s0, s1);
+            (scales.before * b).min(scales.after * a)
+        }
+        _ => scales.before * annulus_sum(sat, s0, s1),
     }
 }
 

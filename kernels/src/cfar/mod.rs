@@ -96,6 +96,7 @@
 mod detections;
 mod detector;
 mod engine;
+mod factors;
 mod geometry;
 mod profile;
 mod summed_area;

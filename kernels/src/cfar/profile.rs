@@ -28,8 +28,8 @@ const NO_WINDOW: AxisWindow = AxisWindow::new(0, 0, EdgePolicy::Truncated);
 /// # Ok::<(), beatsim_kernels::KernelError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Cfar1d {
-    inner: Cfar2d,
+pub struct Cfar1d<'t> {
+    inner: Cfar2d<'t>,
 }
 
 /// A 1-D error with the axis of a one-row map renamed to the profile's.
@@ -44,7 +44,7 @@ fn profile_error(e: KernelError) -> KernelError {
     }
 }
 
-impl Cfar1d {
+impl Cfar1d<'static> {
     /// A detector of `kind` with `window`, designed for
     /// `false_alarm_probability` on square-law inputs.
     ///
@@ -58,6 +58,27 @@ impl Cfar1d {
     ) -> Result<Self, KernelError> {
         let inner = Cfar2d::new(kind, [NO_WINDOW, window], false_alarm_probability)?;
         Ok(Self { inner })
+    }
+}
+
+impl<'t> Cfar1d<'t> {
+    /// Entries of the edge-factor table: `2(2(guard + train) + 1)` for a
+    /// truncated window, else 0.
+    pub fn edge_table_len(&self) -> usize {
+        self.inner.edge_table_len()
+    }
+
+    /// The same detector with the factors of every clipped window shape
+    /// solved now into `table` and borrowed by later runs (see
+    /// [`Cfar2d::with_edge_factors`]).
+    ///
+    /// # Errors
+    /// [`KernelError::BufferTooSmall`] if `table` is shorter than
+    /// [`edge_table_len`](Self::edge_table_len).
+    pub fn with_edge_factors<'u>(self, table: &'u mut [f64]) -> Result<Cfar1d<'u>, KernelError> {
+        Ok(Cfar1d {
+            inner: self.inner.with_edge_factors(table)?,
+        })
     }
 
     /// The same detector for inputs of `law`.
@@ -108,7 +129,8 @@ impl Cfar1d {
 
     /// Length of the `f64` scratch slice for a profile of `len` cells:
     /// `2(len + 2p + 1)` (`p = guard + train` if cyclic, else 0) for CA, GO
-    /// and SO, `N` for OS.
+    /// and SO, `N` for OS, plus [`edge_table_len`](Self::edge_table_len)
+    /// unless the edge factors were solved beforehand.
     pub fn scratch_len(&self, len: usize) -> usize {
         self.inner.scratch_len(MapShape::new(1, len))
     }

@@ -273,8 +273,8 @@ fn ln_mean(cells: usize, t: f64) -> (f64, f64) {
     (-n * libm::log1p(t / n), -n / (n + t))
 }
 
-/// A sum of positive terms `Σ exp(l_j)` held as `exp(max)·sum`, with the
-/// matching sum of `exp(l_j)·dl_j/dT`.
+/// A sum of positive terms held as `exp(max)·sum`, with the matching sum
+/// of `term·d ln(term)/dT` in `dsum` (same scale).
 #[derive(Debug, Clone, Copy)]
 struct LogSum {
     max: f64,
@@ -283,26 +283,6 @@ struct LogSum {
 }
 
 impl LogSum {
-    const EMPTY: Self = Self {
-        max: f64::NEG_INFINITY,
-        sum: 0.0,
-        dsum: 0.0,
-    };
-
-    /// Adds `exp(l)` with derivative factor `dl` (one `exp` per term).
-    fn add(&mut self, l: f64, dl: f64) {
-        if l > self.max {
-            let scale = libm::exp(self.max - l);
-            self.sum = self.sum * scale + 1.0;
-            self.dsum = self.dsum * scale + dl;
-            self.max = l;
-        } else {
-            let w = libm::exp(l - self.max);
-            self.sum += w;
-            self.dsum += w * dl;
-        }
-    }
-
     fn merge(self, other: Self) -> Self {
         let mut out = self;
         if other.max > out.max {
@@ -328,23 +308,36 @@ impl LogSum {
     }
 
     /// One of the two sums of the SO expression,
-    /// `Σ_{j<b} C(a−1+j, j) (b/a)^j (1 + T/a + b/a)^(−(a+j))`: log-terms
-    /// `l_0 = a·(ln a − ln(a+b+T))`,
-    /// `l_j = l_{j−1} + ln((a−1+j)/j) + ln b − ln(a+b+T)`, and
-    /// `dl_j/dT = −(a+j)/(a+b+T)`.
+    /// `Σ_{j<b} C(a−1+j, j) (b/a)^j (1 + T/a + b/a)^(−(a+j))`, whose terms
+    /// obey `τ_0 = (a/(a+b+T))^a`, `τ_j = τ_{j−1}·((a−1+j)/j)·b/(a+b+T)` and
+    /// `d ln τ_j/dT = −(a+j)/(a+b+T)`. Summed relative to `τ_0` (one `exp`
+    /// and `log` per call, a division and three products per term), rescaled
+    /// by 10⁻²⁰⁰ whenever the partial sum passes 10²⁰⁰; every term is at most
+    /// 1, since each is part of a probability.
     fn smallest_of_part(a: usize, b: usize, t: f64) -> Self {
+        const BIG: f64 = 1e200;
+        const LN_BIG: f64 = 460.517_018_598_809_1; // ln 10²⁰⁰
         let (af, bf) = (a as f64, b as f64);
         let total = af + bf + t;
-        let ln_total = libm::log(total);
-        let step = libm::log(bf) - ln_total;
-        let mut l = af * (libm::log(af) - ln_total);
-        let mut out = Self::EMPTY;
-        out.add(l, -af / total);
+        let q = bf / total;
+        let (mut tau, mut sum, mut weighted) = (1.0_f64, 1.0_f64, af);
+        let mut shift = af * (libm::log(af) - libm::log(total));
         for j in 1..b {
-            l += libm::log((a - 1 + j) as f64 / j as f64) + step;
-            out.add(l, -((a + j) as f64) / total);
+            tau *= (a - 1 + j) as f64 / j as f64 * q;
+            sum += tau;
+            weighted += (a + j) as f64 * tau;
+            if sum > BIG {
+                tau /= BIG;
+                sum /= BIG;
+                weighted /= BIG;
+                shift += LN_BIG;
+            }
         }
-        out
+        Self {
+            max: shift,
+            sum,
+            dsum: -weighted / total,
+        }
     }
 
     /// `P_SO(T)` for halves of `a ≥ 1` and `b ≥ 1` cells.
