@@ -15,9 +15,13 @@
 //! cells sharing `m` training cells have
 //! `P(both)/p² = ((1 + a)²/(1 + 2a))^m ≤ e^{m a²}`, `a = T/N`, which with
 //! `N = 72` gives `VIF − 1 ≤ 289·p·(e^{T²/N} − 1) ≈ 0.28` at `p = 10⁻³`.
-//! [`variance_inflation_experiment`] measures it for every kind and policy
-//! over 8192 maps (`cargo test --release -- --ignored`): the largest seen is
-//! 1.08 at `p = 10⁻²`, 1.03 at 10⁻³ (see `docs/PERFORMANCE.md`). The
+//! (Decisions of neighbours are also *negatively* correlated: an alarm's
+//! CUT sits in its neighbours' training cells and raises their thresholds.)
+//! [`variance_inflation_experiment`] measures the inflation for every kind
+//! and policy, 2-D over 8192 maps and 1-D over 7372 batches of 64 profiles
+//! (`cargo test --release --test cfar_false_alarm -- --ignored`): the
+//! largest seen is 1.16 (1-D SO at `p = 10⁻²`; 2-D CA and GO are near 0.85
+//! there), and at most 1.13 at 10⁻³ (table in `docs/PERFORMANCE.md`). The
 //! assertion allows `VIF = 1.5` and four standard deviations:
 //! `|A − n·p| ≤ 4·√(1.5·n·p(1 − p))`. For a correct detector a fixed seed
 //! passes this with probability ≈ 1 − 6·10⁻⁵ per assertion; a factor off
@@ -29,7 +33,7 @@ use beatsim_kernels::cfar::{AxisWindow, Cfar1d, Cfar2d, CfarKind, EdgePolicy, Ma
 use cfar_common::{SplitMix64, noise_map};
 
 const POLICIES: [EdgePolicy; 3] = [EdgePolicy::Cyclic, EdgePolicy::Truncated, EdgePolicy::Skip];
-/// Variance inflation allowed for correlated decisions (measured ≤ 1.08).
+/// Variance inflation allowed for correlated decisions (measured ≤ 1.16).
 const VIF_ALLOWED: f64 = 1.5;
 /// Standard deviations allowed.
 const SIGMAS: f64 = 4.0;
@@ -217,15 +221,31 @@ fn one_d_false_alarm_rates_match_the_design() {
     }
 }
 
-/// The variance inflation of the alarm count per map, measured over 8192
-/// independent 48 × 48 maps for every kind and policy (justifies
+/// Sample variance of `counts` over its binomial variance for `cells`
+/// tested cells per count, with its approximate standard error.
+fn inflation(counts: &[usize], cells: usize, p: f64) -> (f64, f64) {
+    let m = counts.len() as f64;
+    let mean = counts.iter().sum::<usize>() as f64 / m;
+    let var = counts
+        .iter()
+        .map(|&c| (c as f64 - mean).powi(2))
+        .sum::<f64>()
+        / (m - 1.0);
+    let vif = var / (cells as f64 * p * (1.0 - p));
+    // relative standard error of a variance estimate ≈ √(2/m)
+    (vif, vif * (2.0 / m).sqrt())
+}
+
+/// The variance inflation of the alarm count, measured over 8192
+/// independent 48 × 48 maps (2-D) and 7372 batches of 64 independent
+/// profiles (1-D) for every kind and policy at 10⁻² and 10⁻³ (justifies
 /// [`VIF_ALLOWED`]; ≈ 40 s in release).
 #[test]
 #[ignore = "slow experiment: cargo test --release --test cfar_false_alarm -- --ignored"]
 fn variance_inflation_experiment() {
-    let maps = 8192;
+    let batches = 8192;
     let mut rng = SplitMix64(0x5eed_0f1f);
-    let data = noise_map(&mut rng, maps * SHAPE.n0 * SHAPE.n1);
+    let data = noise_map(&mut rng, batches * SHAPE.n0 * SHAPE.n1);
     let mut worst = 0.0_f64;
     for p in [1e-2, 1e-3] {
         for edge in POLICIES {
@@ -235,21 +255,40 @@ fn variance_inflation_experiment() {
                 let cfar = plain.with_edge_factors(&mut table).unwrap();
                 let mut scratch = vec![0.0; cfar.scratch_len(SHAPE)];
                 let mut mask = vec![false; SHAPE.n0 * SHAPE.n1];
-                let (mut s, mut s2, mut tested) = (0.0, 0.0, 0);
-                for map in data.chunks_exact(SHAPE.n0 * SHAPE.n1) {
-                    let c = count_2d(&cfar, map, &mut scratch, &mut mask);
-                    s += c.alarms as f64;
-                    s2 += (c.alarms * c.alarms) as f64;
-                    tested = c.tested;
-                }
-                let m = maps as f64;
-                let var = (s2 - s * s / m) / (m - 1.0);
-                let vif = var / (tested as f64 * p * (1.0 - p));
-                // relative standard error of a variance estimate ≈ √(2/m)
-                println!(
-                    "p = {p:.0e} {kind:?} {edge:?}: VIF = {vif:.3} (± {:.3})",
-                    vif * (2.0 / m).sqrt()
-                );
+                let mut tested = 0;
+                let counts: Vec<usize> = data
+                    .chunks_exact(SHAPE.n0 * SHAPE.n1)
+                    .map(|map| {
+                        let c = count_2d(&cfar, map, &mut scratch, &mut mask);
+                        tested = c.tested;
+                        c.alarms
+                    })
+                    .collect();
+                let (vif, se) = inflation(&counts, tested, p);
+                println!("2-D p = {p:.0e} {kind:?} {edge:?}: VIF = {vif:.3} (± {se:.3})");
+                worst = worst.max(vif);
+            }
+            let window = AxisWindow::new(WINDOW_1D.0, WINDOW_1D.1, edge);
+            for kind in kinds(2 * WINDOW_1D.1) {
+                let plain = Cfar1d::new(kind, window, p).unwrap();
+                let mut table = vec![0.0; plain.edge_table_len()];
+                let cfar = plain.with_edge_factors(&mut table).unwrap();
+                let mut scratch = vec![0.0; cfar.scratch_len(PROFILE)];
+                let mut mask = vec![false; PROFILE];
+                let mut tested = 0;
+                let counts: Vec<usize> = data
+                    .chunks_exact(64 * PROFILE)
+                    .map(|batch| {
+                        let mut c = Counts::default();
+                        for profile in batch.chunks_exact(PROFILE) {
+                            c.add(count_1d(&cfar, profile, &mut scratch, &mut mask));
+                        }
+                        tested = c.tested;
+                        c.alarms
+                    })
+                    .collect();
+                let (vif, se) = inflation(&counts, tested, p);
+                println!("1-D p = {p:.0e} {kind:?} {edge:?}: VIF = {vif:.3} (± {se:.3})");
                 worst = worst.max(vif);
             }
         }

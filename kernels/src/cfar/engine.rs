@@ -239,19 +239,23 @@ fn annulus_sum(sat: &SummedArea<'_>, s0: &Span, s1: &Span) -> f64 {
 /// guard along `o`; after symmetric. Clamped at 0.
 #[inline(always)]
 fn half_sums(sat: &SummedArea<'_>, split_axis: usize, s0: &Span, s1: &Span) -> (f64, f64) {
-    let (s, o) = if split_axis == 0 { (s0, s1) } else { (s1, s0) };
-    let rect = |a: (usize, usize), b: (usize, usize)| {
-        if split_axis == 0 {
-            sat.rect(a, b)
-        } else {
-            sat.rect(b, a)
-        }
+    let (before, after) = if split_axis == 0 {
+        let k = s0.cut;
+        (
+            sat.rect((s0.outer.0, k), s1.outer) - sat.rect((s0.guard.0, k), s1.guard)
+                + sat.rect((k, k + 1), (s1.outer.0, s1.guard.0)),
+            sat.rect((k + 1, s0.outer.1), s1.outer) - sat.rect((k + 1, s0.guard.1), s1.guard)
+                + sat.rect((k, k + 1), (s1.guard.1, s1.outer.1)),
+        )
+    } else {
+        let k = s1.cut;
+        (
+            sat.rect(s0.outer, (s1.outer.0, k)) - sat.rect(s0.guard, (s1.guard.0, k))
+                + sat.rect((s0.outer.0, s0.guard.0), (k, k + 1)),
+            sat.rect(s0.outer, (k + 1, s1.outer.1)) - sat.rect(s0.guard, (k + 1, s1.guard.1))
+                + sat.rect((s0.guard.1, s0.outer.1), (k, k + 1)),
+        )
     };
-    let k = s.cut;
-    let before = rect((s.outer.0, k), o.outer) - rect((s.guard.0, k), o.guard)
-        + rect((k, k + 1), (o.outer.0, o.guard.0));
-    let after = rect((k + 1, s.outer.1), o.outer) - rect((k + 1, s.guard.1), o.guard)
-        + rect((k, k + 1), (o.guard.1, o.outer.1));
     (before.max(0.0), after.max(0.0))
 }
 
@@ -289,39 +293,37 @@ fn for_each_segment(
     mut f: impl FnMut(&[f32]),
 ) {
     let n1 = axes[1].n;
+    // Column runs: whole window width, and left and right of the guard.
+    let whole = axes[1].pieces(s1.outer.0, s1.outer.1);
+    let [l0, l1] = axes[1].pieces(s1.outer.0, s1.guard.0);
+    let [r0, r1] = axes[1].pieces(s1.guard.1, s1.outer.1);
+    let sides = [l0, l1, r0, r1];
     for v0 in s0.outer.0..s0.outer.1 {
         let row = &map[axes[0].unpad(v0) * n1..][..n1];
-        if (s0.guard.0..s0.guard.1).contains(&v0) {
-            for r in axes[1].pieces(s1.outer.0, s1.guard.0) {
-                f(&row[r]);
-            }
-            for r in axes[1].pieces(s1.guard.1, s1.outer.1) {
-                f(&row[r]);
-            }
+        let runs: &[core::ops::Range<usize>] = if (s0.guard.0..s0.guard.1).contains(&v0) {
+            &sides
         } else {
-            for r in axes[1].pieces(s1.outer.0, s1.outer.1) {
-                f(&row[r]);
-            }
+            &whole
+        };
+        for r in runs {
+            f(&row[r.clone()]);
         }
     }
 }
 
-/// Number of cells of `seg` with `factor·power < cut` (branch-free, so the
-/// compiler vectorises it).
+/// Number of cells of `seg` with `factor·power < cut`: branch-free, and
+/// with a wrapping sum (it cannot overflow) so that it vectorises even with
+/// overflow checks on.
 #[inline(always)]
 fn count_below(seg: &[f32], law: InputLaw, factor: f64, cut: f64) -> usize {
     match law {
-        InputLaw::SquareLaw => seg
-            .iter()
-            .map(|&x| usize::from(factor * f64::from(x) < cut))
-            .sum(),
-        InputLaw::Linear => seg
-            .iter()
-            .map(|&x| {
-                let x = f64::from(x);
-                usize::from(factor * (x * x) < cut)
-            })
-            .sum(),
+        InputLaw::SquareLaw => seg.iter().fold(0_usize, |n, &x| {
+            n.wrapping_add(usize::from(factor * f64::from(x) < cut))
+        }),
+        InputLaw::Linear => seg.iter().fold(0_usize, |n, &x| {
+            let x = f64::from(x);
+            n.wrapping_add(usize::from(factor * (x * x) < cut))
+        }),
     }
 }
 

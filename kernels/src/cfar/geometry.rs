@@ -34,11 +34,13 @@ pub(crate) struct Span {
 
 impl Span {
     /// Cells in the outer extent.
+    #[inline]
     pub fn outer_len(&self) -> usize {
         self.outer.1 - self.outer.0
     }
 
     /// Cells in the guard extent (including the CUT).
+    #[inline]
     pub fn guard_len(&self) -> usize {
         self.guard.1 - self.guard.0
     }
@@ -68,6 +70,7 @@ impl Axis {
     }
 
     /// The indices that are tested.
+    #[inline]
     pub fn tested(&self) -> Range<usize> {
         match self.edge {
             EdgePolicy::Skip => self.reach..self.n - self.reach,
@@ -76,6 +79,7 @@ impl Axis {
     }
 
     /// Window extents of cell `i` (clipped to the map unless cyclic).
+    #[inline]
     pub fn span(&self, i: usize) -> Span {
         if self.edge == EdgePolicy::Cyclic {
             let p = i + self.pad;
@@ -102,6 +106,7 @@ impl Axis {
     /// Number of distinct window shapes along the axis: `2·reach + 1` for a
     /// truncated axis (unclipped, clipped by 1..=reach at the low end, at
     /// the high end), 1 otherwise.
+    #[inline]
     pub fn shapes(&self) -> usize {
         if self.edge == EdgePolicy::Truncated {
             2 * self.reach + 1
@@ -113,6 +118,7 @@ impl Axis {
     /// Window shape of cell `i`, in `0..shapes()`: 0 unclipped, `c` clipped
     /// by `c` cells at the low end, `reach + c` at the high end (never both:
     /// the window fits).
+    #[inline]
     pub fn shape(&self, i: usize) -> usize {
         if self.edge != EdgePolicy::Truncated {
             0
@@ -126,6 +132,7 @@ impl Axis {
     }
 
     /// Map index of padded coordinate `p < padded_len()`.
+    #[inline]
     pub fn unpad(&self, p: usize) -> usize {
         if p < self.pad {
             p + self.n - self.pad
@@ -138,6 +145,7 @@ impl Axis {
 
     /// The map-index ranges covered by the padded range `lo..hi` (length at
     /// most `n`): one range, or two where a cyclic range wraps.
+    #[inline]
     pub fn pieces(&self, lo: usize, hi: usize) -> [Range<usize>; 2] {
         if lo >= hi {
             return [0..0, 0..0];

@@ -206,12 +206,14 @@ impl AxisWindow {
 
     /// Cells from the CUT to the far end of the window on one side,
     /// `guard + train` (saturating).
+    #[inline]
     pub const fn reach(&self) -> usize {
         self.guard.saturating_add(self.train)
     }
 
     /// Length of the whole window along the axis, `2·reach + 1`
     /// (saturating).
+    #[inline]
     pub const fn span(&self) -> usize {
         self.reach().saturating_mul(2).saturating_add(1)
     }
