@@ -3,7 +3,8 @@
 //! t = 2, 4, 8, 16), the summed-area kernel against a naive nested-loop
 //! reference (direct `f64` sums over each window) in the same run, in
 //! tested cells per second. Prints the median-based figures and ratios at
-//! the end.
+//! the end, and the medians of GO, SO and OS (rank ⌈3N/4⌉) on the same map
+//! and windows: OS costs `O(N)` per cell.
 //!
 //! `cargo bench -p beatsim-kernels --bench cfar`
 
@@ -132,6 +133,24 @@ fn main() {
         }
         group.finish();
     }
+
+    {
+        let mut group = c.benchmark_group("cfar_os_2d_256x128");
+        group.throughput(Throughput::Elements(CELLS as u64));
+        for &t in &TRAINING[..3] {
+            let d = other_kind(CfarKind::OrderStatistic { rank: 0 }, t);
+            let mut table = vec![0.0; d.edge_table_len()];
+            let d = d.with_edge_factors(&mut table).unwrap();
+            let mut s = vec![0.0; d.scratch_len(SHAPE)];
+            group.bench_function(BenchmarkId::new("count", t), |b| {
+                b.iter(|| {
+                    d.detect_mask(black_box(&map), SHAPE, &mut s, black_box(&mut mask))
+                        .unwrap()
+                })
+            });
+        }
+        group.finish();
+    }
     c.final_summary();
 
     println!("2-D CA-CFAR, 256 x 128 cells, guard 1, axis 0 cyclic, axis 1 truncated (medians):");
@@ -153,4 +172,51 @@ fn main() {
             slow / fast
         );
     }
+    println!(
+        "GO, SO and OS (rank ceil(3N/4)), same map and windows, edge factors solved beforehand:"
+    );
+    println!("training  GO                   SO                   OS");
+    for &t in &TRAINING {
+        let mut line = format!("{t:2} x {t:<2}");
+        for kind in [
+            CfarKind::GreatestOf,
+            CfarKind::SmallestOf,
+            CfarKind::OrderStatistic { rank: 0 },
+        ] {
+            let d = other_kind(kind, t);
+            let mut table = vec![0.0; d.edge_table_len()];
+            let d = d.with_edge_factors(&mut table).unwrap();
+            let mut s = vec![0.0; d.scratch_len(SHAPE)];
+            let runs = if matches!(kind, CfarKind::OrderStatistic { .. }) {
+                5
+            } else {
+                51
+            };
+            let sec = median_seconds(runs, || {
+                d.detect_mask(black_box(&map), SHAPE, &mut s, black_box(&mut mask))
+                    .unwrap();
+            });
+            line += &format!(
+                "  {:8.3} ms {:6.1} Mc/s",
+                sec * 1e3,
+                CELLS as f64 / sec / 1e6
+            );
+        }
+        println!("{line}");
+    }
+}
+
+/// A GO, SO or OS detector with the benchmark's windows (an OS rank of 0
+/// stands for ⌈3N/4⌉).
+fn other_kind(kind: CfarKind, train: usize) -> Cfar2d<'static> {
+    let cells = Cfar2d::new(CfarKind::CellAveraging, windows(train), PFA)
+        .unwrap()
+        .training_cells();
+    let kind = match kind {
+        CfarKind::OrderStatistic { .. } => CfarKind::OrderStatistic {
+            rank: (3 * cells).div_ceil(4),
+        },
+        k => k,
+    };
+    Cfar2d::new(kind, windows(train), PFA).unwrap()
 }

@@ -11,7 +11,9 @@ use crate::error::{KernelError, check_len};
 
 /// A 2-D CFAR detector: kind, window per axis, design false-alarm
 /// probability, input law, split axis (GO/SO) and optional peak grouping.
-/// Construction solves the interior threshold factor once.
+/// Construction solves the interior threshold factor once; `'t` is the
+/// lifetime of an optional table of edge-window factors
+/// ([`with_edge_factors`](Self::with_edge_factors); `'static` without one).
 ///
 /// See the [module docs](super) for conventions.
 ///
@@ -336,7 +338,7 @@ impl<'t> Cfar2d<'t> {
             self.edge_table_len()
         };
         let (main, edge) = scratch_parts(&axes, &self.rules(), lazy);
-        let required = main + edge;
+        let required = main.saturating_add(edge);
         if scratch.len() < required {
             return Err(KernelError::BufferTooSmall {
                 required,
@@ -454,7 +456,8 @@ impl<'t> Cfar2d<'t> {
     /// Writes the threshold power `T·Z` of every tested cell into
     /// `threshold` (NaN for cells a [`EdgePolicy::Skip`] axis does not
     /// test); returns the number of tested cells. A cell is a detection
-    /// (before peak grouping) exactly where its power exceeds this value.
+    /// (before peak grouping) exactly where its power exceeds this value
+    /// before its rounding to `f32`.
     ///
     /// OS selects the `k`-th value at every cell here (`O(N)` expected per
     /// cell, unlike the counting decisions of [`detect`](Self::detect)).

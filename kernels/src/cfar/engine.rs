@@ -5,6 +5,8 @@
 use super::factors::{Rules, Scales, edge_index, load, store};
 use super::geometry::{Axis, Span};
 use super::summed_area::{SummedArea, power, table_len};
+use core::ops::Range;
+
 use super::{CfarKind, InputLaw};
 
 /// Threshold and noise estimate of one cell, in input power units.
@@ -146,46 +148,164 @@ impl<'a> Engine<'a> {
         }
     }
 
-    /// Calls `found(i1, cut, levels)` for every detection in row `i0`.
+    /// Calls `found(i1, cut, levels)` for every detection in row `i0`, in
+    /// index order.
     pub fn scan_row(&mut self, i0: usize, mut found: impl FnMut(usize, f64, Levels)) {
         let s0 = self.axes[0].span(i0);
         let shape0 = self.axes[0].shape(i0);
-        for i1 in self.axes[1].tested() {
+        let tested = self.axes[1].tested();
+        let Some((run, scales, cells)) = self.cell_averaging_run(&s0, shape0) else {
+            self.scan_cells(i0, &s0, shape0, tested, &mut found);
+            return;
+        };
+        self.prepare_edge_shapes(&s0, shape0);
+        if let Backing::Sums(sat) = &self.backing {
+            let cuts = &self.map[i0 * self.axes[1].n..];
+            let mut hit = |i1: usize, sum: f64, threshold: f64, scales: &Scales, cells: usize| {
+                let cut = power(self.law, cuts[i1]);
+                if cut > threshold {
+                    let noise = sum / cells as f64 / scales.bias;
+                    found(i1, cut, Levels { threshold, noise });
+                }
+            };
+            let edge = EdgeRun::new(sat, &self.rules, &self.edges, &self.axes, &s0, shape0);
+            for i1 in tested.start..run.start {
+                let (sum, sc, n) = edge.cell(i1);
+                hit(i1, sum, sc.before * sum, &sc, n);
+            }
+            annulus_run(
+                sat,
+                &s0,
+                &self.axes[1],
+                run.clone(),
+                scales.before,
+                |j, sum, threshold| {
+                    hit(run.start + j, sum, threshold, &scales, cells);
+                },
+            );
+            for i1 in run.end..tested.end {
+                let (sum, sc, n) = edge.cell(i1);
+                hit(i1, sum, sc.before * sum, &sc, n);
+            }
+        }
+    }
+
+    /// [`scan_row`](Self::scan_row) for the cells `range` of row `i0`, one
+    /// by one.
+    fn scan_cells(
+        &mut self,
+        i0: usize,
+        s0: &Span,
+        shape0: usize,
+        range: Range<usize>,
+        found: &mut impl FnMut(usize, f64, Levels),
+    ) {
+        for i1 in range {
             let s1 = self.axes[1].span(i1);
-            let scales = self.scales(shape0, i1, &s0, &s1);
+            let scales = self.scales(shape0, i1, s0, &s1);
             let cut = self.cut(i0, i1);
             let hit = match &self.backing {
-                Backing::Sums(sat) => cut > sums_threshold(sat, &self.rules, &scales, &s0, &s1),
+                Backing::Sums(sat) => cut > sums_threshold(sat, &self.rules, &scales, s0, &s1),
                 Backing::Order(_) => {
                     // `T·v_(k) < CUT` ⟺ at least k cells with `T·v < CUT`
                     // (rounding a product with T > 0 is monotone).
-                    let rank = self.rules.order_rank(self.rules.counts(&s0, &s1).all);
+                    let rank = self.rules.order_rank(self.rules.counts(s0, &s1).all);
                     let mut below = 0;
-                    for_each_segment(self.map, &self.axes, &s0, &s1, |seg| {
+                    for_each_segment(self.map, &self.axes, s0, &s1, |seg| {
                         below += count_below(seg, self.law, scales.factor, cut);
                     });
                     below >= rank
                 }
             };
             if hit {
-                found(i1, cut, self.levels(&s0, &s1, &scales));
+                found(i1, cut, self.levels(s0, &s1, &scales));
             }
         }
     }
 
-    /// Calls `out(i1, threshold)` for every tested cell of row `i0`.
+    /// Calls `out(i1, threshold)` for every tested cell of row `i0`, in
+    /// index order.
     pub fn threshold_row(&mut self, i0: usize, mut out: impl FnMut(usize, f64)) {
         let s0 = self.axes[0].span(i0);
         let shape0 = self.axes[0].shape(i0);
-        for i1 in self.axes[1].tested() {
+        let tested = self.axes[1].tested();
+        let Some((run, scales, _)) = self.cell_averaging_run(&s0, shape0) else {
+            self.threshold_cells(&s0, shape0, tested, &mut out);
+            return;
+        };
+        self.prepare_edge_shapes(&s0, shape0);
+        if let Backing::Sums(sat) = &self.backing {
+            let edge = EdgeRun::new(sat, &self.rules, &self.edges, &self.axes, &s0, shape0);
+            for i1 in tested.start..run.start {
+                let (sum, sc, _) = edge.cell(i1);
+                out(i1, sc.before * sum);
+            }
+            annulus_run(
+                sat,
+                &s0,
+                &self.axes[1],
+                run.clone(),
+                scales.before,
+                |j, _, threshold| out(run.start + j, threshold),
+            );
+            for i1 in run.end..tested.end {
+                let (sum, sc, _) = edge.cell(i1);
+                out(i1, sc.before * sum);
+            }
+        }
+    }
+
+    /// [`threshold_row`](Self::threshold_row) for the cells `range`, one by
+    /// one.
+    fn threshold_cells(
+        &mut self,
+        s0: &Span,
+        shape0: usize,
+        range: Range<usize>,
+        out: &mut impl FnMut(usize, f64),
+    ) {
+        for i1 in range {
             let s1 = self.axes[1].span(i1);
-            let scales = self.scales(shape0, i1, &s0, &s1);
+            let scales = self.scales(shape0, i1, s0, &s1);
             let threshold = match &self.backing {
-                Backing::Sums(sat) => sums_threshold(sat, &self.rules, &scales, &s0, &s1),
-                Backing::Order(_) => self.levels(&s0, &s1, &scales).threshold,
+                Backing::Sums(sat) => sums_threshold(sat, &self.rules, &scales, s0, &s1),
+                Backing::Order(_) => self.levels(s0, &s1, &scales).threshold,
             };
             out(i1, threshold);
         }
+    }
+
+    /// Makes sure the scales of every clipped shape of this row are in the
+    /// edge table (solving the missing ones of a lazy table).
+    fn prepare_edge_shapes(&mut self, s0: &Span, shape0: usize) {
+        if let EdgeScales::Lazy(_) = self.edges {
+            let (tested, unclipped) = (self.axes[1].tested(), self.axes[1].unclipped());
+            for i1 in tested.start..unclipped.start {
+                let s1 = self.axes[1].span(i1);
+                self.scales(shape0, i1, s0, &s1);
+            }
+            for i1 in unclipped.end..tested.end {
+                let s1 = self.axes[1].span(i1);
+                self.scales(shape0, i1, s0, &s1);
+            }
+        }
+    }
+
+    /// For CA, the cells of the row with axis-0 span `s0` whose axis-1
+    /// window is unclipped, with their common scales and training-cell
+    /// count.
+    fn cell_averaging_run(
+        &mut self,
+        s0: &Span,
+        shape0: usize,
+    ) -> Option<(Range<usize>, Scales, usize)> {
+        if self.rules.kind != CfarKind::CellAveraging {
+            return None;
+        }
+        let run = self.axes[1].unclipped();
+        let s1 = self.axes[1].span(run.start);
+        let scales = self.scales(shape0, run.start, s0, &s1);
+        Some((run, scales, self.rules.counts(s0, &s1).all))
     }
 
     /// Threshold and noise estimate of a window (the threshold exactly as
@@ -222,6 +342,96 @@ impl<'a> Engine<'a> {
             threshold,
             noise: z / scales.bias,
         }
+    }
+}
+
+/// CA cells of one row whose axis-1 window is clipped: their sums from
+/// the four table rows of the row's span, and their scales from the edge
+/// table (every shape of the row solved beforehand).
+struct EdgeRun<'e> {
+    table: &'e [f64],
+    /// Table rows `outer.1`, `outer.0`, `guard.1`, `guard.0` of the row's
+    /// axis-0 span.
+    rows: [&'e [f64]; 4],
+    ax1: Axis,
+    shape0: usize,
+    rules: Rules,
+    s0: Span,
+}
+
+impl<'e> EdgeRun<'e> {
+    fn new(
+        sat: &'e SummedArea<'_>,
+        rules: &Rules,
+        edges: &'e EdgeScales<'_>,
+        axes: &[Axis; 2],
+        s0: &Span,
+        shape0: usize,
+    ) -> Self {
+        let table: &[f64] = match edges {
+            EdgeScales::Solved(t) => t,
+            EdgeScales::Lazy(t) => t,
+        };
+        Self {
+            table,
+            rows: [s0.outer.1, s0.outer.0, s0.guard.1, s0.guard.0].map(|r| sat.row(r)),
+            ax1: axes[1],
+            shape0,
+            rules: *rules,
+            s0: *s0,
+        }
+    }
+
+    /// `(sum, scales, cells)` of clipped cell `i1`: the operations of
+    /// [`annulus_sum`] in the same order.
+    #[inline(always)]
+    fn cell(&self, i1: usize) -> (f64, Scales, usize) {
+        let s1 = self.ax1.span(i1);
+        let [ob, ot, gb, gt] = self.rows;
+        let outer = (ob[s1.outer.1] - ot[s1.outer.1]) - (ob[s1.outer.0] - ot[s1.outer.0]);
+        let guard = (gb[s1.guard.1] - gt[s1.guard.1]) - (gb[s1.guard.0] - gt[s1.guard.0]);
+        let sum = (outer - guard).max(0.0);
+        let at = edge_index(self.ax1.shapes(), self.shape0, self.ax1.shape(i1));
+        (
+            sum,
+            load(self.table, at),
+            self.rules.counts(&self.s0, &s1).all,
+        )
+    }
+}
+
+/// [`annulus_sum`] and `scale·sum` for the cells `run` of one row whose
+/// axis-1 window is unclipped: the same operations in the same order, on
+/// table rows sliced once, so the loop has no per-cell span logic or bounds
+/// checks. Calls `f(j, sum, threshold)` for cell `run.start + j`.
+#[inline(always)]
+fn annulus_run(
+    sat: &SummedArea<'_>,
+    s0: &Span,
+    ax1: &Axis,
+    run: Range<usize>,
+    scale: f64,
+    mut f: impl FnMut(usize, f64, f64),
+) {
+    let n = run.len();
+    // padded column of cell i1 is q = i1 + pad; outer (q − r, q + r + 1),
+    // guard (q − g, q + g + 1)
+    let q = run.start + ax1.pad;
+    let (r, g) = (ax1.reach, ax1.guard);
+    fn cols(row: &[f64], from: usize, n: usize) -> &[f64] {
+        &row[from..][..n]
+    }
+    let (ob, ot) = (sat.row(s0.outer.1), sat.row(s0.outer.0));
+    let (gb, gt) = (sat.row(s0.guard.1), sat.row(s0.guard.0));
+    let (ob1, ot1) = (cols(ob, q + r + 1, n), cols(ot, q + r + 1, n));
+    let (ob0, ot0) = (cols(ob, q - r, n), cols(ot, q - r, n));
+    let (gb1, gt1) = (cols(gb, q + g + 1, n), cols(gt, q + g + 1, n));
+    let (gb0, gt0) = (cols(gb, q - g, n), cols(gt, q - g, n));
+    for j in 0..n {
+        let outer = (ob1[j] - ot1[j]) - (ob0[j] - ot0[j]);
+        let guard = (gb1[j] - gt1[j]) - (gb0[j] - gt0[j]);
+        let sum = (outer - guard).max(0.0);
+        f(j, sum, scale * sum);
     }
 }
 

@@ -100,7 +100,10 @@ impl Rules {
         if cells == self.cells {
             rank
         } else {
-            ((rank * cells + self.cells / 2) / self.cells).clamp(1, cells)
+            // in u128: rank·cells can exceed usize for absurd windows
+            let scaled =
+                (rank as u128 * cells as u128 + self.cells as u128 / 2) / self.cells as u128;
+            (scaled as usize).clamp(1, cells)
         }
     }
 
@@ -141,7 +144,7 @@ pub(crate) fn edge_table_len(windows: &[AxisWindow; 2]) -> usize {
     let shapes = windows.map(|w| Axis::new(w, w.span()).shapes());
     match shapes[0] * shapes[1] {
         1 => 0,
-        s => SCALE_ENTRIES * s,
+        s => s.saturating_mul(SCALE_ENTRIES),
     }
 }
 

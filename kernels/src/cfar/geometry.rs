@@ -78,6 +78,16 @@ impl Axis {
         }
     }
 
+    /// The tested indices whose window is not clipped (all of them on a
+    /// cyclic axis).
+    #[inline]
+    pub fn unclipped(&self) -> Range<usize> {
+        match self.edge {
+            EdgePolicy::Cyclic => 0..self.n,
+            EdgePolicy::Truncated | EdgePolicy::Skip => self.reach..self.n - self.reach,
+        }
+    }
+
     /// Window extents of cell `i` (clipped to the map unless cyclic).
     #[inline]
     pub fn span(&self, i: usize) -> Span {

@@ -10,7 +10,7 @@
 //! | [`CellAveraging`](CfarKind::CellAveraging) (CA) | mean of the `N` training cells (S2 eq 4.4) | `O(1)`: summed-area table |
 //! | [`GreatestOf`](CfarKind::GreatestOf) (GO, CAGO) | the greater of the two half means | `O(1)` |
 //! | [`SmallestOf`](CfarKind::SmallestOf) (SO, CASO) | the smaller of the two half means | `O(1)` |
-//! | [`OrderStatistic`](CfarKind::OrderStatistic) (OS) | the `k`-th smallest training cell (S3) | `O(N)` (see below) |
+//! | [`OrderStatistic`](CfarKind::OrderStatistic) (OS) | the `k`-th smallest training cell (S3, after Ludloff) | `O(N)` (see below) |
 //!
 //! # Windows and axes
 //! A map is row-major, `map[i0·n1 + i1]` ([`MapShape`]): axis 0 is the slow
@@ -37,17 +37,24 @@
 //!   `T` is solved for the cells they actually have (GO/SO for the actual
 //!   half sizes, falling back to the mean of the remaining half when one is
 //!   empty; OS with the rank scaled to `round(k·N_edge/N)`, at least 1), so
-//!   the design `P_fa` holds at every cell.
+//!   the design `P_fa` holds at every cell. A truncated axis of reach `r`
+//!   has `2r + 1` window shapes; their factors are solved once per run into
+//!   the scratch slice, or once for good into a caller-owned table with
+//!   [`Cfar2d::with_edge_factors`] (worth it for GO, SO and OS, whose
+//!   factors need an `O(N)` Newton solve each). In 2-D a GO/SO half at a
+//!   truncated edge can shrink to the few cells of the CUT's own row: `P_fa`
+//!   stays exact, but that half's mean, and a noise estimate taken from it,
+//!   spreads more.
 //! - [`EdgePolicy::Skip`]: cells whose window does not fit are not tested
 //!   (no detection; NaN in a threshold map).
 //!
 //! # Threshold factors and inputs
 //! `T` makes `P(CUT > T·Z) = P_fa` exactly when the cells hold square-law
 //! samples (powers `|x|²`) of homogeneous complex Gaussian noise, i.e.
-//! independent exponentials ([`threshold`](self::threshold) and
-//! `docs/MODEL.md`). [`InputLaw::Linear`] inputs (envelopes `|x|`) are
-//! squared internally (exactly, in `f64`) before anything else, so the same
-//! `T` and `P_fa` apply and every reported level is a power.
+//! independent exponentials ([`threshold`] and
+//! `docs/MODEL.md`, section 10). [`InputLaw::Linear`] inputs (envelopes
+//! `|x|`) are squared internally (exactly, in `f64`) before anything else,
+//! so the same `T` and `P_fa` apply and every reported level is a power.
 //!
 //! # Outputs
 //! - [`Cfar2d::detect`] fills a fixed-capacity [`Detections`] list (cells in
@@ -57,37 +64,45 @@
 //! - [`Cfar2d::threshold_map`] writes the threshold power per cell.
 //! - Optional peak grouping ([`Cfar2d::with_peak_grouping`]) keeps only
 //!   detections that are local maxima of the input over a neighbourhood.
-//! - [`AxisScale`] maps cell indices to physical coordinates.
+//! - [`AxisScale`] maps cell indices to physical coordinates (linear axes
+//!   and unshifted FFT bins); the core crate builds them from its waveform.
 //!
 //! The noise estimate is `Z / E[Z/σ²]` ([`mean_noise_ratio`]): the training
 //! mean for CA, and for GO, SO and OS the statistic scaled to be unbiased in
 //! homogeneous noise, so SNR estimates are comparable across kinds. The SNR
 //! estimate is `10·log10(CUT/noise)`, i.e. (signal + noise)/noise.
 //!
-//! # Numerics
+//! # Cost and numerics
 //! CA, GO and SO sum the training cells with a summed-area table of `f64`
-//! in a caller-provided scratch slice ([`Cfar2d::scratch_len`]: one entry
-//! per cell of the map padded by the window on cyclic axes, plus one row and
-//! column). Each window sum is a combination of table entries, each a sum
-//! of up to `P0·P1` non-negative terms, so its absolute error is below about
-//! `4(P0 + P1)·2⁻⁵³·Σ(map)`: for a 256 × 128 map of unit noise and S2's
-//! window, a relative error of about 10⁻¹¹ of the training sum, and still
-//! below 10⁻⁵ with a target 10¹⁰ times the noise power on the map. Sums and
-//! thresholds are `f64` (on a Cortex-M4F `f64` is emulated in software:
-//! roughly 10–20× slower than `f32`, but exact enough that results do not
-//! depend on where a strong target sits). Reported levels are rounded to
-//! `f32`.
+//! in the caller's scratch slice ([`Cfar2d::scratch_len`]: one entry per
+//! cell of the map padded by the window on cyclic axes, plus one row and
+//! column): building it costs two additions per padded cell, and each
+//! window sum is a fixed combination of 8 (CA) or 24 (GO, SO) table
+//! entries, whatever the window size. The threshold is `(T/N)·Σ` (or the
+//! greater/smaller of `(T/n_half)·Σ_half`), so the decision needs no
+//! division; the noise estimate is computed for detections only.
+//!
+//! Each table entry is a sum of up to `P0·P1` non-negative terms (padded
+//! lengths `P0`, `P1`), so a window sum has an absolute error below about
+//! `4(P0 + P1)·2⁻⁵³·Σ(map)`: relative to S2's 290-cell training sum on a
+//! 256 × 128 map of unit noise, about 2·10⁻¹¹, and at most 2·10⁻⁵ with a
+//! target 10¹⁰ times the noise power on the map (1·10⁻⁶ measured; a table
+//! in `f32` would be off by several hundred percent there). On a Cortex-M4F
+//! `f64` is emulated in software, roughly 10–20× slower than `f32`, in
+//! exchange for results that do not depend on where a strong target sits.
+//! Reported levels are rounded to `f32`.
 //!
 //! OS decides each cell by counting the training cells `v` with
-//! `T·v < CUT` (`O(N)`, a branch-free loop the compiler vectorises), which
-//! is equivalent to `CUT > T·v_(k)` because rounding a product with a
-//! positive factor is monotone; the `k`-th value itself is selected
-//! (`O(N)` expected, in the scratch slice) only for detected cells and for
-//! threshold maps.
+//! `T·v < CUT` (`O(N)` per cell, a branch-free loop the compiler
+//! vectorises; no explicit SIMD), which is equivalent to `CUT > T·v_(k)`
+//! because rounding a product with a positive factor is monotone; the
+//! `k`-th value itself is selected (`select_nth_unstable`, `O(N)` expected,
+//! in the scratch slice) only for detected cells and for threshold maps.
+//! Measured figures are in `docs/PERFORMANCE.md`.
 //!
 //! # NaN and invalid input
-//! Inputs must be finite and non-negative (powers or envelopes): every
-//! kernel scans the map first and returns
+//! Inputs must be finite and non-negative (powers or envelopes; `−0.0` is a
+//! zero): every kernel scans the map first and returns
 //! [`KernelError::InvalidSample`](crate::KernelError::InvalidSample) with
 //! the first offending index before writing any output. An all-zero
 //! training window gives a zero threshold (any positive CUT is detected,

@@ -56,6 +56,12 @@ impl<'a> SummedArea<'a> {
         }
     }
 
+    /// Row `r` of the table (`P1 + 1` entries).
+    #[inline(always)]
+    pub fn row(&self, r: usize) -> &[f64] {
+        &self.table[r * self.width..][..self.width]
+    }
+
     /// Sum over padded rows `r.0..r.1` and columns `c.0..c.1` (0 if either
     /// range is empty).
     #[inline(always)]
