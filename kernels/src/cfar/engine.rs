@@ -2,11 +2,13 @@
 //! summed-area table (no division on the decision path), OS decisions by
 //! counting, and the full levels (with the noise estimate) of detections.
 
-use super::factors::{Rules, Scales, edge_index, load, store};
-use super::geometry::{Axis, Span};
-use super::summed_area::{SummedArea, power, table_len};
 use core::ops::Range;
 
+use super::factors::{Rules, Scales, edge_index, load, store};
+use super::geometry::{Axis, Span};
+use super::order::{count_below, for_each_segment, gather};
+use super::summed_area::{SummedArea, power, table_len};
+use super::sums::{EdgeRun, annulus_run, annulus_sum, half_sums, sums_threshold};
 use super::{CfarKind, InputLaw};
 
 /// Threshold and noise estimate of one cell, in input power units.
@@ -25,6 +27,16 @@ enum EdgeScales<'a> {
     /// Solved when first needed, in the tail of the scratch slice (NaN
     /// until then).
     Lazy(&'a mut [f64]),
+}
+
+impl EdgeScales<'_> {
+    /// The table (entries of unsolved shapes of a lazy table are NaN).
+    fn table(&self) -> &[f64] {
+        match self {
+            EdgeScales::Solved(t) => t,
+            EdgeScales::Lazy(t) => t,
+        }
+    }
 }
 
 /// What the engine sums or selects from.
@@ -168,7 +180,14 @@ impl<'a> Engine<'a> {
                     found(i1, cut, Levels { threshold, noise });
                 }
             };
-            let edge = EdgeRun::new(sat, &self.rules, &self.edges, &self.axes, &s0, shape0);
+            let edge = EdgeRun::new(
+                sat,
+                &self.rules,
+                self.edges.table(),
+                &self.axes,
+                &s0,
+                shape0,
+            );
             for i1 in tested.start..run.start {
                 let (sum, sc, n) = edge.cell(i1);
                 hit(i1, sum, sc.before * sum, &sc, n);
@@ -235,7 +254,14 @@ impl<'a> Engine<'a> {
         };
         self.prepare_edge_shapes(&s0, shape0);
         if let Backing::Sums(sat) = &self.backing {
-            let edge = EdgeRun::new(sat, &self.rules, &self.edges, &self.axes, &s0, shape0);
+            let edge = EdgeRun::new(
+                sat,
+                &self.rules,
+                self.edges.table(),
+                &self.axes,
+                &s0,
+                shape0,
+            );
             for i1 in tested.start..run.start {
                 let (sum, sc, _) = edge.cell(i1);
                 out(i1, sc.before * sum);
@@ -343,215 +369,4 @@ impl<'a> Engine<'a> {
             noise: z / scales.bias,
         }
     }
-}
-
-/// CA cells of one row whose axis-1 window is clipped: their sums from
-/// the four table rows of the row's span, and their scales from the edge
-/// table (every shape of the row solved beforehand).
-struct EdgeRun<'e> {
-    table: &'e [f64],
-    /// Table rows `outer.1`, `outer.0`, `guard.1`, `guard.0` of the row's
-    /// axis-0 span.
-    rows: [&'e [f64]; 4],
-    ax1: Axis,
-    shape0: usize,
-    rules: Rules,
-    s0: Span,
-}
-
-impl<'e> EdgeRun<'e> {
-    fn new(
-        sat: &'e SummedArea<'_>,
-        rules: &Rules,
-        edges: &'e EdgeScales<'_>,
-        axes: &[Axis; 2],
-        s0: &Span,
-        shape0: usize,
-    ) -> Self {
-        let table: &[f64] = match edges {
-            EdgeScales::Solved(t) => t,
-            EdgeScales::Lazy(t) => t,
-        };
-        Self {
-            table,
-            rows: [s0.outer.1, s0.outer.0, s0.guard.1, s0.guard.0].map(|r| sat.row(r)),
-            ax1: axes[1],
-            shape0,
-            rules: *rules,
-            s0: *s0,
-        }
-    }
-
-    /// `(sum, scales, cells)` of clipped cell `i1`: the operations of
-    /// [`annulus_sum`] in the same order.
-    #[inline(always)]
-    fn cell(&self, i1: usize) -> (f64, Scales, usize) {
-        let s1 = self.ax1.span(i1);
-        let [ob, ot, gb, gt] = self.rows;
-        let outer = (ob[s1.outer.1] - ot[s1.outer.1]) - (ob[s1.outer.0] - ot[s1.outer.0]);
-        let guard = (gb[s1.guard.1] - gt[s1.guard.1]) - (gb[s1.guard.0] - gt[s1.guard.0]);
-        let sum = (outer - guard).max(0.0);
-        let at = edge_index(self.ax1.shapes(), self.shape0, self.ax1.shape(i1));
-        (
-            sum,
-            load(self.table, at),
-            self.rules.counts(&self.s0, &s1).all,
-        )
-    }
-}
-
-/// [`annulus_sum`] and `scale·sum` for the cells `run` of one row whose
-/// axis-1 window is unclipped: the same operations in the same order, on
-/// table rows sliced once, so the loop has no per-cell span logic or bounds
-/// checks. Calls `f(j, sum, threshold)` for cell `run.start + j`.
-#[inline(always)]
-fn annulus_run(
-    sat: &SummedArea<'_>,
-    s0: &Span,
-    ax1: &Axis,
-    run: Range<usize>,
-    scale: f64,
-    mut f: impl FnMut(usize, f64, f64),
-) {
-    let n = run.len();
-    // padded column of cell i1 is q = i1 + pad; outer (q − r, q + r + 1),
-    // guard (q − g, q + g + 1)
-    let q = run.start + ax1.pad;
-    let (r, g) = (ax1.reach, ax1.guard);
-    fn cols(row: &[f64], from: usize, n: usize) -> &[f64] {
-        &row[from..][..n]
-    }
-    let (ob, ot) = (sat.row(s0.outer.1), sat.row(s0.outer.0));
-    let (gb, gt) = (sat.row(s0.guard.1), sat.row(s0.guard.0));
-    let (ob1, ot1) = (cols(ob, q + r + 1, n), cols(ot, q + r + 1, n));
-    let (ob0, ot0) = (cols(ob, q - r, n), cols(ot, q - r, n));
-    let (gb1, gt1) = (cols(gb, q + g + 1, n), cols(gt, q + g + 1, n));
-    let (gb0, gt0) = (cols(gb, q - g, n), cols(gt, q - g, n));
-    for j in 0..n {
-        let outer = (ob1[j] - ot1[j]) - (ob0[j] - ot0[j]);
-        let guard = (gb1[j] - gt1[j]) - (gb0[j] - gt0[j]);
-        let sum = (outer - guard).max(0.0);
-        f(j, sum, scale * sum);
-    }
-}
-
-/// Sum over the training cells of a window: outer rectangle minus guard
-/// rectangle, clamped at 0 (rounding can leave −10⁻¹⁶-sized residues
-/// where a window is all zeros).
-#[inline(always)]
-fn annulus_sum(sat: &SummedArea<'_>, s0: &Span, s1: &Span) -> f64 {
-    (sat.rect(s0.outer, s1.outer) - sat.rect(s0.guard, s1.guard)).max(0.0)
-}
-
-/// Sums over the halves before and after the CUT in lexicographic order
-/// along the split axis `s` (other axis `o`): before = rows of `s` before
-/// the CUT (minus their guard part) plus the CUT's row of `s` before the
-/// guard along `o`; after symmetric. Clamped at 0.
-#[inline(always)]
-fn half_sums(sat: &SummedArea<'_>, split_axis: usize, s0: &Span, s1: &Span) -> (f64, f64) {
-    let (before, after) = if split_axis == 0 {
-        let k = s0.cut;
-        (
-            sat.rect((s0.outer.0, k), s1.outer) - sat.rect((s0.guard.0, k), s1.guard)
-                + sat.rect((k, k + 1), (s1.outer.0, s1.guard.0)),
-            sat.rect((k + 1, s0.outer.1), s1.outer) - sat.rect((k + 1, s0.guard.1), s1.guard)
-                + sat.rect((k, k + 1), (s1.guard.1, s1.outer.1)),
-        )
-    } else {
-        let k = s1.cut;
-        (
-            sat.rect(s0.outer, (s1.outer.0, k)) - sat.rect(s0.guard, (s1.guard.0, k))
-                + sat.rect((s0.outer.0, s0.guard.0), (k, k + 1)),
-            sat.rect(s0.outer, (k + 1, s1.outer.1)) - sat.rect(s0.guard, (k + 1, s1.guard.1))
-                + sat.rect((s0.guard.1, s0.outer.1), (k, k + 1)),
-        )
-    };
-    (before.max(0.0), after.max(0.0))
-}
-
-/// Threshold of a CA, GO or SO window (see [`Scales`]).
-#[inline(always)]
-fn sums_threshold(
-    sat: &SummedArea<'_>,
-    rules: &Rules,
-    scales: &Scales,
-    s0: &Span,
-    s1: &Span,
-) -> f64 {
-    match rules.kind {
-        CfarKind::GreatestOf => {
-            let (b, a) = half_sums(sat, rules.split_axis, s0, s1);
-            (scales.before * b).max(scales.after * a)
-        }
-        CfarKind::SmallestOf => {
-            let (b, a) = half_sums(sat, rules.split_axis, s0, s1);
-            (scales.before * b).min(scales.after * a)
-        }
-        _ => scales.before * annulus_sum(sat, s0, s1),
-    }
-}
-
-/// Calls `f` with every contiguous run of training cells of a window
-/// (rows of the window outside the guard rows whole, guard rows without the
-/// guard columns; cyclic runs split where they wrap).
-#[inline(always)]
-fn for_each_segment(
-    map: &[f32],
-    axes: &[Axis; 2],
-    s0: &Span,
-    s1: &Span,
-    mut f: impl FnMut(&[f32]),
-) {
-    let n1 = axes[1].n;
-    // Column runs: whole window width, and left and right of the guard.
-    let whole = axes[1].pieces(s1.outer.0, s1.outer.1);
-    let [l0, l1] = axes[1].pieces(s1.outer.0, s1.guard.0);
-    let [r0, r1] = axes[1].pieces(s1.guard.1, s1.outer.1);
-    let sides = [l0, l1, r0, r1];
-    for v0 in s0.outer.0..s0.outer.1 {
-        let row = &map[axes[0].unpad(v0) * n1..][..n1];
-        let runs: &[core::ops::Range<usize>] = if (s0.guard.0..s0.guard.1).contains(&v0) {
-            &sides
-        } else {
-            &whole
-        };
-        for r in runs {
-            f(&row[r.clone()]);
-        }
-    }
-}
-
-/// Number of cells of `seg` with `factor·power < cut`: branch-free, and
-/// with a wrapping sum (it cannot overflow) so that it vectorises even with
-/// overflow checks on.
-#[inline(always)]
-fn count_below(seg: &[f32], law: InputLaw, factor: f64, cut: f64) -> usize {
-    match law {
-        InputLaw::SquareLaw => seg.iter().fold(0_usize, |n, &x| {
-            n.wrapping_add(usize::from(factor * f64::from(x) < cut))
-        }),
-        InputLaw::Linear => seg.iter().fold(0_usize, |n, &x| {
-            let x = f64::from(x);
-            n.wrapping_add(usize::from(factor * (x * x) < cut))
-        }),
-    }
-}
-
-/// Copies the window's training powers into `buf`; returns their number.
-fn gather(
-    map: &[f32],
-    axes: &[Axis; 2],
-    law: InputLaw,
-    s0: &Span,
-    s1: &Span,
-    buf: &mut [f64],
-) -> usize {
-    let mut n = 0;
-    for_each_segment(map, axes, s0, s1, |seg| {
-        for (b, &x) in buf[n..n + seg.len()].iter_mut().zip(seg) {
-            *b = power(law, x);
-        }
-        n += seg.len();
-    });
-    n
 }

@@ -113,8 +113,10 @@ mod detector;
 mod engine;
 mod factors;
 mod geometry;
+mod order;
 mod profile;
 mod summed_area;
+mod sums;
 pub mod threshold;
 
 pub use detections::{AxisScale, Detection, Detections};
