@@ -204,6 +204,34 @@ fn main() {
         }
         println!("{line}");
     }
+    println!("S2's window (guard 1; 5 Doppler, 10 range training cells), both axes truncated:");
+    println!("kind  edge factors per run   solved beforehand");
+    let s2 = [
+        AxisWindow::new(1, 5, EdgePolicy::Truncated),
+        AxisWindow::new(1, 10, EdgePolicy::Truncated),
+    ];
+    for (name, kind) in [
+        ("CA", CfarKind::CellAveraging),
+        ("SO", CfarKind::SmallestOf),
+        ("OS", CfarKind::OrderStatistic { rank: 218 }),
+    ] {
+        let lazy = Cfar2d::new(kind, s2, PFA).unwrap();
+        let mut table = vec![0.0; lazy.edge_table_len()];
+        let solved = lazy.with_edge_factors(&mut table).unwrap();
+        let mut s = vec![0.0; lazy.scratch_len(SHAPE)];
+        let mut time = |d: &Cfar2d<'_>| {
+            median_seconds(9, || {
+                d.detect_mask(black_box(&map), SHAPE, &mut s, black_box(&mut mask))
+                    .unwrap();
+            })
+        };
+        let (t_lazy, t_solved) = (time(&lazy), time(&solved));
+        println!(
+            "{name}    {:8.3} ms            {:8.3} ms",
+            t_lazy * 1e3,
+            t_solved * 1e3
+        );
+    }
 }
 
 /// A GO, SO or OS detector with the benchmark's windows (an OS rank of 0

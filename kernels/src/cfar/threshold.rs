@@ -196,17 +196,22 @@ pub(crate) fn solve_factor(statistic: TrainingStatistic, p: f64) -> f64 {
     }
     let target = libm::log(p);
     let mut t = ca;
-    for _ in 0..200 {
+    let mut last_step = f64::INFINITY;
+    for _ in 0..100 {
         let (ln_p, slope) = ln_pfa_and_slope(statistic, t);
         let next = (t - (ln_p - target) / slope).max(0.0);
         if !next.is_finite() {
             return f64::MAX;
         }
-        let done = (next - t).abs() <= 4.0 * f64::EPSILON * next;
+        let step = (next - t).abs();
         t = next;
-        if done {
+        // Converged to the last bits, or down to the rounding noise of
+        // ln P_fa (≈ 10⁻¹³ relative for sums of hundreds of terms), where
+        // the steps stop shrinking quadratically.
+        if step <= 4.0 * f64::EPSILON * t || (step <= 1e-10 * t && step > 0.5 * last_step) {
             break;
         }
+        last_step = step;
     }
     t
 }
@@ -387,26 +392,11 @@ pub(crate) fn mean_ratio(statistic: TrainingStatistic) -> f64 {
     }
 }
 
-/// `E[min(X/a, Y/b)]` for `X ~ Γ(a, 1)`, `Y ~ Γ(b, 1)`.
+/// `E[min(X/a, Y/b)]` for `X ~ Γ(a, 1)`, `Y ~ Γ(b, 1)`: `−P_SO'(0)`, from
+/// the same term recurrence as `P_SO` (whose value at `T = 0` is 1).
 fn smallest_of_mean(a: usize, b: usize) -> f64 {
-    let part = |a: usize, b: usize| {
-        let (af, bf) = (a as f64, b as f64);
-        let ln_r = libm::log(bf / af);
-        let ln_1r = libm::log1p(bf / af);
-        // ln C(a−1+j, j) accumulated; term j: C r^j (a+j)/a (1+r)^−(a+j+1)
-        let mut ln_c = 0.0;
-        let mut sum = 0.0;
-        for j in 0..b {
-            if j > 0 {
-                ln_c += libm::log((a - 1 + j) as f64 / j as f64);
-            }
-            let jf = j as f64;
-            let ln_term = ln_c + jf * ln_r - (af + jf + 1.0) * ln_1r;
-            sum += libm::exp(ln_term) * (af + jf) / af;
-        }
-        sum
-    };
-    part(a, b) + part(b, a)
+    let so = LogSum::smallest_of(a, b, 0.0);
+    -so.value() * so.slope()
 }
 
 #[cfg(test)]
