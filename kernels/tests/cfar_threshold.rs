@@ -191,6 +191,26 @@ fn greatest_of_difference_form_agrees_with_the_positive_series() {
         );
         assert!(rel < 1e-10, "{half} cells, p = {p}: series gives {series}");
     }
+    // small and unequal halves at tiny probabilities, where P_a + P_b − P_SO
+    // would cancel by up to five digits (the kernels switch to the series)
+    for (a, b, p) in [
+        (3, 9, 1e-10),
+        (1, 20, 1e-12),
+        (2, 2, 1e-12),
+        (5, 60, 1e-8),
+        (1, 1, 1e-9),
+    ] {
+        let go = TrainingStatistic::GreatestOf {
+            before: a,
+            after: b,
+        };
+        let t = threshold_factor(go, p).unwrap();
+        let series = greatest_of_series(a, b, t);
+        assert!(
+            (series / p - 1.0).abs() < 1e-10,
+            "{a}+{b} cells, p = {p}: series gives {series}"
+        );
+    }
     // unequal halves
     let go = TrainingStatistic::GreatestOf {
         before: 3,

@@ -22,10 +22,12 @@
 //! [`mean_noise_ratio`] gives `E[Z]/σ²`, which turns `Z` into an unbiased
 //! noise-power estimate.
 //!
-//! GO is evaluated as a difference of three positive terms; its relative
-//! rounding error is about `2⁻⁵³·(S + (1+T/a)^(−a) + (1+T/b)^(−b))/P_GO`,
-//! below 10⁻¹¹ for design probabilities down to 10⁻¹² with up to a few
-//! hundred cells per half (checked in the tests against a positive series).
+//! GO is evaluated as the difference `P_a + P_b − S` where that loses at
+//! most three digits (relative rounding error below about 10⁻¹², e.g.
+//! 5·10⁻¹² at `P_fa = 10⁻¹²` with 16 cells per half), and otherwise (small
+//! or very unequal halves at tiny probabilities) as the positive series
+//! `Σ_{j≥b} C(a−1+j, j) (b/a)^j (1 + T/a + b/a)^(−(a+j)) + (a ↔ b)`, which
+//! has no cancellation.
 
 use crate::error::KernelError;
 
@@ -185,23 +187,28 @@ pub fn threshold_factor(
 /// for the same number of cells; iteration stops when the step is below
 /// 4 ulps of `T` (typically 4–7 evaluations of `g` and `g'`).
 pub(crate) fn solve_factor(statistic: TrainingStatistic, p: f64) -> f64 {
+    newton(statistic, p).0
+}
+
+/// [`solve_factor`] with the number of Newton steps taken.
+fn newton(statistic: TrainingStatistic, p: f64) -> (f64, usize) {
     let statistic = statistic.normalised();
     let n = statistic.cells() as f64;
     let ca = n * libm::expm1(-libm::log(p) / n);
     if !ca.is_finite() {
-        return f64::MAX;
+        return (f64::MAX, 0);
     }
     if let TrainingStatistic::Mean { .. } = statistic {
-        return ca;
+        return (ca, 0);
     }
     let target = libm::log(p);
     let mut t = ca;
     let mut last_step = f64::INFINITY;
-    for _ in 0..100 {
+    for steps in 1..=100 {
         let (ln_p, slope) = ln_pfa_and_slope(statistic, t);
         let next = (t - (ln_p - target) / slope).max(0.0);
         if !next.is_finite() {
-            return f64::MAX;
+            return (f64::MAX, steps);
         }
         let step = (next - t).abs();
         t = next;
@@ -209,11 +216,11 @@ pub(crate) fn solve_factor(statistic: TrainingStatistic, p: f64) -> f64 {
         // ln P_fa (≈ 10⁻¹³ relative for sums of hundreds of terms), where
         // the steps stop shrinking quadratically.
         if step <= 4.0 * f64::EPSILON * t || (step <= 1e-10 * t && step > 0.5 * last_step) {
-            break;
+            return (t, steps);
         }
         last_step = step;
     }
-    t
+    (t, 100)
 }
 
 /// False-alarm probability of threshold `T·Z` on homogeneous exponential
@@ -253,11 +260,13 @@ fn ln_pfa_and_slope(statistic: TrainingStatistic, t: f64) -> (f64, f64) {
             let so = LogSum::smallest_of(before, after, t);
             let (pa, pb) = (libm::exp(la), libm::exp(lb));
             let p = pa + pb - so.value();
-            let dp = pa * sa + pb * sb - so.value() * so.slope();
-            if p > 0.0 {
+            if p > 1e-3 * (pa + pb) {
+                // the difference loses at most three digits
+                let dp = pa * sa + pb * sb - so.value() * so.slope();
                 (libm::log(p), dp / p)
             } else {
-                (f64::NEG_INFINITY, sa.min(sb))
+                let go = LogSum::greatest_of(before, after, t);
+                (go.ln_value(), go.slope())
             }
         }
         TrainingStatistic::OrderStatistic { cells, rank } => {
@@ -343,6 +352,54 @@ impl LogSum {
             sum,
             dsum: -weighted / total,
         }
+    }
+
+    /// One of the two sums of the positive series of GO,
+    /// `E[e^{−T·X/a}·1{X/a ≥ Y/b}] = Σ_{j≥b} C(a−1+j, j) (b/a)^j (1 + T/a + b/a)^(−(a+j))`
+    /// (from `P(Y ≤ y) = e^{−y} Σ_{j≥b} y^j/j!`): the terms of
+    /// [`smallest_of_part`](Self::smallest_of_part) from `j = b` on. The
+    /// first term's log needs `ln C(a−1+b, b)` (`b` logarithms); the tail
+    /// stops when its geometric bound falls below 10⁻¹⁸ of the sum.
+    fn greatest_of_part(a: usize, b: usize, t: f64) -> Self {
+        const BIG: f64 = 1e200;
+        const LN_BIG: f64 = 460.517_018_598_809_1; // ln 10²⁰⁰
+        let (af, bf) = (a as f64, b as f64);
+        let total = af + bf + t;
+        let q = bf / total;
+        let ln_binom: f64 = (1..=b)
+            .map(|i| libm::log((a - 1 + i) as f64 / i as f64))
+            .sum();
+        let mut shift =
+            ln_binom + bf * libm::log(bf) + af * libm::log(af) - (af + bf) * libm::log(total);
+        let (mut tau, mut sum, mut weighted) = (1.0_f64, 1.0_f64, af + bf);
+        let mut j = b;
+        while j < usize::MAX / 2 {
+            j += 1;
+            let ratio = (a - 1 + j) as f64 / j as f64 * q;
+            tau *= ratio;
+            sum += tau;
+            weighted += (a + j) as f64 * tau;
+            if ratio < 1.0 && tau * ratio / (1.0 - ratio) < 1e-18 * sum {
+                break;
+            }
+            if sum > BIG {
+                tau /= BIG;
+                sum /= BIG;
+                weighted /= BIG;
+                shift += LN_BIG;
+            }
+        }
+        Self {
+            max: shift,
+            sum,
+            dsum: -weighted / total,
+        }
+    }
+
+    /// `P_GO(T)` as a positive series, for halves of `a ≥ 1` and `b ≥ 1`
+    /// cells.
+    fn greatest_of(a: usize, b: usize, t: f64) -> Self {
+        Self::greatest_of_part(a, b, t).merge(Self::greatest_of_part(b, a, t))
     }
 
     /// `P_SO(T)` for halves of `a ≥ 1` and `b ≥ 1` cells.
@@ -484,6 +541,48 @@ mod tests {
                 assert!((back / p - 1.0).abs() < 1e-10, "{s:?} {p}: {back}");
             }
         }
+    }
+
+    /// Newton needs a handful of steps for every statistic, including
+    /// unequal halves, whose `ln P_fa` is noisy at the 10⁻¹³ level (a
+    /// stopping rule at 4 ulps alone ran those to the iteration cap).
+    #[test]
+    fn newton_takes_few_steps() {
+        let mut worst = 0;
+        for (a, b) in [
+            (1, 1),
+            (3, 9),
+            (16, 16),
+            (100, 145),
+            (3, 140),
+            (60, 130),
+            (600, 608),
+        ] {
+            for p in [0.3, 1e-3, 1e-6, 1e-10] {
+                let stats = [
+                    TrainingStatistic::SmallestOf {
+                        before: a,
+                        after: b,
+                    },
+                    TrainingStatistic::GreatestOf {
+                        before: a,
+                        after: b,
+                    },
+                    TrainingStatistic::OrderStatistic {
+                        cells: a + b,
+                        rank: (3 * (a + b)).div_ceil(4),
+                    },
+                ];
+                for s in stats {
+                    let (t, steps) = newton(s, p);
+                    let back = libm::exp(ln_pfa_and_slope(s, t).0);
+                    assert!((back / p - 1.0).abs() < 1e-9, "{s:?} {p}: {back}");
+                    worst = worst.max(steps);
+                    assert!(steps <= 12, "{s:?} at {p}: {steps} Newton steps");
+                }
+            }
+        }
+        assert!(worst >= 3, "the test must exercise the iteration");
     }
 
     #[test]
