@@ -67,6 +67,22 @@ impl Cfar2d<'static> {
     /// - [`KernelError::OutOfRange`] (`rank`) if an OS rank is 0 or above
     ///   the number of training cells; (`window`) if the window's cell count
     ///   overflows `usize`.
+    ///
+    /// # Examples
+    /// ```
+    /// use beatsim_kernels::KernelError;
+    /// use beatsim_kernels::cfar::{AxisWindow, Cfar2d, CfarKind, EdgePolicy};
+    ///
+    /// let w = AxisWindow::new(1, 3, EdgePolicy::Cyclic);
+    /// let os = Cfar2d::new(CfarKind::OrderStatistic { rank: 54 }, [w, w], 1e-3)?;
+    /// assert_eq!(os.training_cells(), 9 * 9 - 3 * 3);
+    /// assert!(os.threshold_factor() > 0.0);
+    /// assert_eq!(
+    ///     Cfar2d::new(CfarKind::CellAveraging, [w, w], 0.0),
+    ///     Err(KernelError::OutOfRange { parameter: "false_alarm_probability" })
+    /// );
+    /// # Ok::<(), KernelError>(())
+    /// ```
     pub fn new(
         kind: CfarKind,
         windows: [AxisWindow; 2],
@@ -198,6 +214,23 @@ impl<'t> Cfar2d<'t> {
 
     /// The same detector for inputs of `law` (thresholds stay designed for
     /// the same `P_fa`; linear inputs are squared internally).
+    ///
+    /// # Examples
+    /// ```
+    /// use beatsim_kernels::cfar::{AxisWindow, Cfar2d, CfarKind, EdgePolicy, InputLaw, MapShape};
+    ///
+    /// let w = AxisWindow::new(1, 2, EdgePolicy::Cyclic);
+    /// let square = Cfar2d::new(CfarKind::CellAveraging, [w, w], 1e-3)?;
+    /// let linear = square.with_input_law(InputLaw::Linear);
+    /// let shape = MapShape::new(8, 8);
+    /// let envelope = [2.0_f32; 64];
+    /// let (mut a, mut b) = ([0.0_f32; 64], [0.0_f32; 64]);
+    /// let mut scratch = vec![0.0; square.scratch_len(shape)];
+    /// linear.threshold_map(&envelope, shape, &mut scratch, &mut a)?;
+    /// square.threshold_map(&[4.0; 64], shape, &mut scratch, &mut b)?;
+    /// assert_eq!(a, b); // thresholds are powers either way
+    /// # Ok::<(), beatsim_kernels::KernelError>(())
+    /// ```
     pub fn with_input_law(mut self, law: InputLaw) -> Self {
         self.law = law;
         self
@@ -209,6 +242,22 @@ impl<'t> Cfar2d<'t> {
     /// # Errors
     /// [`KernelError::OutOfRange`] (`split_axis`) for an axis other than 0
     /// or 1.
+    ///
+    /// # Examples
+    /// ```
+    /// use beatsim_kernels::cfar::{AxisWindow, Cfar2d, CfarKind, EdgePolicy, MapShape};
+    ///
+    /// // A clutter edge along axis 0: rows 0..8 at power 1, rows 8..16 at 100.
+    /// let shape = MapShape::new(16, 16);
+    /// let map: Vec<f32> = (0..256).map(|i| if i / 16 < 8 { 1.0 } else { 100.0 }).collect();
+    /// let w = AxisWindow::new(1, 3, EdgePolicy::Truncated);
+    /// let go = Cfar2d::new(CfarKind::GreatestOf, [w, w], 1e-3)?.with_split_axis(0)?;
+    /// let mut scratch = vec![0.0; go.scratch_len(shape)];
+    /// let mut mask = [false; 256];
+    /// // GO takes the clutter side's mean: no false alarms along the edge.
+    /// assert_eq!(go.detect_mask(&map, shape, &mut scratch, &mut mask)?, 0);
+    /// # Ok::<(), beatsim_kernels::KernelError>(())
+    /// ```
     pub fn with_split_axis(mut self, axis: usize) -> Result<Self, KernelError> {
         if axis > 1 {
             return Err(KernelError::OutOfRange {
@@ -397,6 +446,25 @@ impl<'t> Cfar2d<'t> {
     ///
     /// # Panics
     /// Never on user input.
+    ///
+    /// # Examples
+    /// ```
+    /// use beatsim_kernels::cfar::{AxisWindow, Cfar2d, CfarKind, Detections, EdgePolicy, MapShape};
+    ///
+    /// let w = AxisWindow::new(1, 4, EdgePolicy::Truncated);
+    /// let cfar = Cfar2d::new(CfarKind::SmallestOf, [w, w], 1e-4)?;
+    /// let shape = MapShape::new(24, 24);
+    /// let mut map = vec![1.0_f32; 24 * 24];
+    /// map[3 * 24 + 4] = 500.0;
+    /// map[20 * 24 + 11] = 80.0;
+    /// let mut scratch = vec![0.0; cfar.scratch_len(shape)];
+    /// let mut hits = Detections::<2, 4>::new();
+    /// cfar.detect(&map, shape, &mut scratch, &mut hits)?;
+    /// let cells: Vec<[usize; 2]> = hits.iter().map(|d| d.cell).collect();
+    /// assert_eq!(cells, [[3, 4], [20, 11]]);
+    /// assert!(hits.iter().all(|d| d.cut_power > d.threshold_power));
+    /// # Ok::<(), beatsim_kernels::KernelError>(())
+    /// ```
     pub fn detect<const N: usize>(
         &self,
         map: &[f32],
