@@ -48,7 +48,7 @@ const NUFFT_PER_OUTPUT: f64 = 3e-9;
 pub enum Method {
     /// Every path and row through the tone kernel ([`direct`](super::direct)).
     Direct,
-    /// Shared fast-time vectors and matrix products ([`factored`](super::factored)).
+    /// Shared fast-time vectors and matrix products ([`factored`]).
     Factored(factored::Settings),
     /// Batched 2-D non-uniform FFT ([`nufft`](super::nufft), `std` only).
     #[cfg(feature = "std")]

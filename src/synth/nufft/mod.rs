@@ -5,7 +5,7 @@
 //! migration of moving paths) nor the within-chirp curvature (coupling of
 //! moving paths), the phase of path `p` in virtual channel `d` at fast-time
 //! sample `k` and slow-time index `j` is
-//! `θ_pd + x_p·k + y_p·j + ε_pd·k` ([`phase`](super::phase) polynomials):
+//! `θ_pd + x_p·k + y_p·j + ε_pd·k` (the exact per-pair phase polynomials):
 //! every path is a point `(x_p, y_p)` of a 2-D non-uniform FFT whose
 //! strengths are the per-channel constants, and the small per-channel rate
 //! offsets `ε` (aperture delay, FDM carriers) are Taylor terms in
