@@ -7,8 +7,12 @@
 //!
 //! - [`maps`]: range, Doppler and angle FFTs, non-coherent integration,
 //!   magnitude/power/dB maps, range/velocity/angle axes.
+//! - [`microdoppler`]: products over sequences of frames: continuous
+//!   time-Doppler, range-time, Doppler-time spectrogram, range-Doppler
+//!   maps per CPI, with time axes.
 
 pub mod maps;
+pub mod microdoppler;
 
 pub use beatsim_kernels::fft::FftPlan;
 pub use beatsim_kernels::window::{Symmetry, Window, WindowMetrics};
