@@ -4,7 +4,7 @@
 //! Input is a run of frames, `[frame][chirp][channel][sample]`, described
 //! by a [`FrameLayout`] (decoded virtual cubes or raw cubes of a
 //! [`RadarConfig`](crate::RadarConfig)). Every function writes into caller
-//! buffers and takes caller [`FftPlan`](crate::processing::FftPlan)s, so
+//! buffers and takes caller [`FftPlan`]s, so
 //! nothing here allocates; with `alloc`, [`TimeDopplerMap`],
 //! [`RangeTimeMap`], [`Spectrogram`] and [`RangeDopplerSequence`] do the
 //! whole chain and carry their axes.
@@ -29,24 +29,24 @@
 mod layout;
 #[cfg(feature = "alloc")]
 mod owned;
+#[cfg(feature = "alloc")]
+mod owned_range;
 mod range_time;
 mod sliding;
+mod slow_time;
 mod time_doppler;
 
-pub use layout::{
-    CONTINUITY_TOLERANCE, FrameLayout, Placement, RangeBins, RangeSelection, SlidingWindow,
-    TimeAxis,
-};
+pub use layout::{CONTINUITY_TOLERANCE, FrameLayout, RangeBins, RangeSelection};
 #[cfg(feature = "alloc")]
-pub use owned::{
-    CpiOptions, RangeDopplerSequence, RangeTimeMap, RangeTimeOptions, Spectrogram,
-    SpectrogramOptions, TimeDopplerMap, TimeDopplerOptions,
-};
+pub use owned::{Spectrogram, SpectrogramOptions, TimeDopplerMap, TimeDopplerOptions};
+#[cfg(feature = "alloc")]
+pub use owned_range::{CpiOptions, RangeDopplerSequence, RangeTimeMap, RangeTimeOptions};
 pub use range_time::{RangeTimeSpec, TimeRangeAxes, range_time, range_time_axes};
 pub use sliding::{
     CpiAxes, CpiSpec, CpiWork, SpectrogramSpec, SpectrogramWork, doppler_time, doppler_time_axes,
     range_doppler_sequence, range_doppler_sequence_axes,
 };
+pub use slow_time::{Placement, SlidingWindow, TimeAxis};
 pub use time_doppler::{
     TimeDopplerPick, TimeDopplerSpec, TimeDopplerWork, TimeVelocityAxes, time_doppler,
     time_doppler_axes, time_doppler_frame,

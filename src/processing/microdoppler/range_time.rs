@@ -3,7 +3,8 @@
 use beatsim_kernels::fft::FftPlan;
 use num_complex::Complex32;
 
-use super::layout::{FrameLayout, TimeAxis};
+use super::layout::FrameLayout;
+use super::slow_time::TimeAxis;
 use super::{check_plan, range_row};
 use crate::error::{Error, buffer_len, nonzero};
 use crate::processing::maps::LinearAxis;

@@ -4,7 +4,8 @@
 use beatsim_kernels::fft::FftPlan;
 use num_complex::Complex32;
 
-use super::layout::{FrameLayout, Placement, RangeSelection, SlidingWindow, TimeAxis};
+use super::layout::{FrameLayout, RangeSelection};
+use super::slow_time::{Placement, SlidingWindow, TimeAxis};
 use super::time_doppler::TimeVelocityAxes;
 use super::{check_plan, range_row, shifted_spectrum};
 use crate::error::{Error, buffer_len};

@@ -5,7 +5,8 @@
 use beatsim_kernels::fft::FftPlan;
 use num_complex::Complex32;
 
-use super::layout::{FrameLayout, RangeSelection, TimeAxis};
+use super::layout::{FrameLayout, RangeSelection};
+use super::slow_time::TimeAxis;
 use super::{argmax, check_plan, range_row, shifted_spectrum};
 use crate::error::{Error, buffer_len, nonzero};
 use crate::processing::maps::LinearAxis;
