@@ -32,6 +32,18 @@ impl SpectrogramSpec<'_> {
     /// # Errors
     /// As [`RangeSelection::resolve`]; [`Error::ZeroCount`] for a zero
     /// FFT length.
+    ///
+    /// # Examples
+    /// ```
+    /// use beatsim::CubeShape;
+    /// use beatsim::processing::microdoppler::{FrameLayout, RangeSelection, SpectrogramSpec};
+    /// let shape = CubeShape { chirps: 16, channels: 4, samples: 32 };
+    /// let layout = FrameLayout::new(shape, 1e-4, 16e-4, 4e-3, 16.0).unwrap();
+    /// // A 1 m gate on a 0.25 m range grid holds 5 bins.
+    /// let spec = SpectrogramSpec { range_window: &[1.0; 32], window: &[1.0; 16], hop: 4,
+    ///     range: RangeSelection::Gate { min_m: 2.0, max_m: 3.0 } };
+    /// assert_eq!(spec.series_len(&layout, 10, 64).unwrap(), 4 * 5 * 10 * 16);
+    /// ```
     pub fn series_len(
         &self,
         layout: &FrameLayout,
@@ -224,6 +236,18 @@ impl CpiAxes {
 ///
 /// # Errors
 /// As [`SlidingWindow::place`]; [`Error::ZeroCount`] for a zero FFT length.
+///
+/// # Examples
+/// ```
+/// use beatsim::CubeShape;
+/// use beatsim::processing::microdoppler::{FrameLayout, SlidingWindow, range_doppler_sequence_axes};
+/// let shape = CubeShape { chirps: 32, channels: 2, samples: 16 };
+/// let layout = FrameLayout::new(shape, 1e-4, 32e-4, 4e-3, 8.0).unwrap();
+/// let axes = range_doppler_sequence_axes(&layout, 4, SlidingWindow { len: 32, hop: 16 }, 32, 64).unwrap();
+/// assert_eq!(axes.time.len, 7);
+/// assert!((axes.time.value(1) - (16.0 + 15.5) * 1e-4).abs() < 1e-15);
+/// assert_eq!(axes.len(), 7 * 64 * 32);
+/// ```
 pub fn range_doppler_sequence_axes(
     layout: &FrameLayout,
     frames: usize,

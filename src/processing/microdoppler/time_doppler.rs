@@ -120,6 +120,36 @@ pub fn time_doppler_axes(
 /// [`Error::BufferSize`] when `frame`, a window, a scratch buffer or `out`
 /// has the wrong length; [`Error::OutOfRange`] for a plan shorter than
 /// the data; as [`RangeSelection::resolve`].
+///
+/// # Examples
+/// ```
+/// use beatsim::CubeShape;
+/// use beatsim::processing::FftPlan;
+/// use beatsim::processing::microdoppler::*;
+/// use num_complex::Complex32;
+/// // Streaming: one frame at a time. Two tones: range bin 1 at Doppler
+/// // bin −1, and a weaker one at range bin 3; the gate keeps bins 2…3.
+/// let shape = CubeShape { chirps: 4, channels: 1, samples: 4 };
+/// let layout = FrameLayout::new(shape, 1e-4, 1e-3, 4e-3, 10.0).unwrap();
+/// let q = std::f32::consts::FRAC_PI_2;
+/// let frame: Vec<Complex32> = (0..16)
+///     .map(|i| {
+///         let (l, n) = ((i / 4) as f32, (i % 4) as f32);
+///         Complex32::from_polar(1.0, q * (n - l)) + Complex32::from_polar(0.5, q * 3.0 * n)
+///     })
+///     .collect();
+/// let spec = TimeDopplerSpec { range_window: &[1.0; 4], doppler_window: &[1.0; 4],
+///     gate: RangeSelection::Bins { first: 2, last: 3 }, neighbours: 0 };
+/// let (mut rp, mut dp) = (FftPlan::new(4).unwrap(), FftPlan::new(4).unwrap());
+/// let (mut cube, mut col, mut pw) = (vec![Complex32::new(0.0, 0.0); 16], [Complex32::new(0.0, 0.0); 4], [0.0; 16]);
+/// let mut work = TimeDopplerWork { range_plan: &mut rp, doppler_plan: &mut dp,
+///     range_cube: &mut cube, column: &mut col, power: &mut pw };
+/// let mut column = [0.0_f32; 4];
+/// let pick = time_doppler_frame(&layout, &frame, &spec, &mut work, &mut column).unwrap();
+/// // The weak static tone: range bin 3, zero Doppler (index 2).
+/// assert_eq!((pick.range_bin, pick.doppler_bin), (3, 2));
+/// assert!((column[2] - 64.0).abs() < 1e-3);
+/// ```
 pub fn time_doppler_frame(
     layout: &FrameLayout,
     frame: &[Complex32],
