@@ -91,6 +91,10 @@ pub struct Analysis {
     /// True when the shared vectors change from chirp to chirp (range
     /// migration with moving paths).
     pub rotates: bool,
+    /// Transmitters whose signals meet in one raw row (M for CDM, else 1):
+    /// a path's error in a row is at most this many times its per-pair
+    /// bound.
+    pub sources_per_row: usize,
 }
 
 impl Analysis {
@@ -111,6 +115,11 @@ impl Analysis {
         Analysis {
             max_rate_offset,
             rotates,
+            sources_per_row: if config.mimo().is_cdm() {
+                array.num_tx()
+            } else {
+                1
+            },
         }
     }
 
@@ -137,16 +146,11 @@ impl Settings {
         tolerance: f64,
     ) -> Option<(Self, f64)> {
         let shape = config.raw_shape();
-        let budget = tolerance - EVALUATION_ERROR;
+        let budget = tolerance / analysis.sources_per_row as f64 - EVALUATION_ERROR;
         if budget <= 0.0 {
             return None;
         }
-        let transmitters_per_row = if config.mimo().is_cdm() {
-            config.array().num_tx()
-        } else {
-            1
-        };
-        let pairs_cost = 2 * transmitters_per_row;
+        let pairs_cost = 2 * analysis.sources_per_row;
         // Taylor gets at most half the budget, the drift the rest.
         let taylor =
             (1..=MAX_ORDER).find(|&q| analysis.truncation_bound(shape.samples, q) <= 0.5 * budget);
@@ -171,7 +175,8 @@ impl Settings {
         Some((settings, settings.error_bound(analysis, shape.samples)))
     }
 
-    /// The relative error bound per path of these settings.
+    /// The relative error bound per path of these settings (per unit of the
+    /// path's amplitude, summed over the transmitters meeting in a row).
     pub fn error_bound(&self, analysis: &Analysis, samples: usize) -> f64 {
         let drift = if analysis.rotates {
             self.reseed_chirps.saturating_sub(1) as f64 * ROTATION_ERROR
@@ -182,7 +187,7 @@ impl Settings {
             Variant::Taylor { order } => analysis.truncation_bound(samples, order),
             Variant::Pairs => 0.0,
         };
-        truncation + drift + EVALUATION_ERROR
+        analysis.sources_per_row as f64 * (truncation + drift + EVALUATION_ERROR)
     }
 
     fn order(&self) -> usize {

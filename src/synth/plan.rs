@@ -121,7 +121,7 @@ pub fn candidates(
     let mut out = heapless::Vec::new();
     let _ = out.push(Candidate {
         method: Method::Direct,
-        error_bound: DIRECT_ERROR,
+        error_bound: DIRECT_ERROR * cdm,
         predicted_s: DIRECT_PER_PATH_SAMPLE * (paths.len() * shape.len()) as f64 * cdm,
     });
     let analysis = Analysis::new(config, effects, paths);
@@ -227,7 +227,7 @@ fn nufft_candidate(
     let log = libm::log2(grid.max(2.0));
     Some(Candidate {
         method: Method::Nufft { kernel, terms },
-        error_bound: kernel.error_estimate() + truncation,
+        error_bound: (kernel.error_estimate() + truncation) * analysis.sources_per_row as f64,
         predicted_s: NUFFT_PER_SPREAD_CELL * count as f64 * w * w * channels * terms as f64
             + NUFFT_PER_FFT_POINT_LOG * grid * channels * terms as f64 * log
             + NUFFT_PER_OUTPUT * shape.len() as f64,
