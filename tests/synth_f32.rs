@@ -241,7 +241,7 @@ mod nufft_method {
             let tolerance = 10f64.powf(tol_exp);
             let (effects, _) = fid.resolve(&cfg, &paths).unwrap();
             let analysis = Analysis::new(&cfg, effects, &paths);
-            let kernel = Kernel::for_tolerance(tolerance / 2.0).unwrap();
+            let kernel = Kernel::for_tolerance_and_points(tolerance / 2.0, n_paths).unwrap();
             let (terms, truncation) = terms_for(&analysis, 64, tolerance / 2.0).unwrap();
             let mut plan = Plan::new(&cfg, kernel, terms).unwrap();
             let opts = SynthesisOptions { fidelity: fid, out_of_band: OutOfBand::Reject };
@@ -250,7 +250,7 @@ mod nufft_method {
             plan.synthesize(&paths, opts, &mut a).unwrap();
             synthesize_raw(&cfg, &paths, opts, &mut b).unwrap();
             let (rel, _) = errors(&a, &b);
-            let estimate = kernel.error_estimate() + truncation;
+            let estimate = kernel.error_estimate_for(n_paths) + truncation;
             prop_assert!(rel <= estimate, "rel {rel} > estimate {estimate} (w {}, terms {terms})", kernel.width);
         }
     }

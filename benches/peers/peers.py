@@ -105,7 +105,7 @@ def main():
     out.append(row("numpy-direct", meta, 0.0, t, float("nan"), float("nan"),
                    f"float64 broadcasting, timed on {sub} paths and scaled x{len(c) / sub:.0f}"))
     for r in out:
-        print(json.dumps({k: (None if isinstance(v, float) and v != v else v) for k, v in r.items()}))
+        print(json.dumps({k: (None if isinstance(v, float) and v != v else v) for k, v in r.items()}, separators=(",", ":")))
 
 
 if __name__ == "__main__":

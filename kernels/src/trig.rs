@@ -49,6 +49,41 @@ pub fn sincos_turns(x: f32) -> (f32, f32) {
     simd::scalar::sincos_turns(x)
 }
 
+/// `(sin, cos)` of the 32-bit fixed-point turn `h·2⁻³²` (wrapping): the
+/// quadrant comes from the integer, so the argument carries no rounding
+/// beyond its 2⁻³³-turn quantisation (use it for phases reduced in f64,
+/// whose f32 rounding would cost up to 2⁻²⁵ turn). Same error bound as
+/// [`sincos_turns`].
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::{sincos_turns_fixed, turns_to_fixed32};
+/// let (s, c) = sincos_turns_fixed(turns_to_fixed32(0.25));
+/// assert!((s - 1.0).abs() < 1e-7 && c.abs() < 1e-7);
+/// ```
+#[inline]
+pub fn sincos_turns_fixed(h: u32) -> (f32, f32) {
+    simd::scalar::sincos_turns_u32(h)
+}
+
+/// A phase in turns as a 32-bit fixed-point turn (modulo one turn, rounded
+/// to the nearest 2⁻³²); non-finite input gives 0.
+#[inline]
+pub fn turns_to_fixed32(turns: f64) -> u32 {
+    if !turns.is_finite() {
+        return 0;
+    }
+    // Round to nearest by the 2⁵² + 2⁵¹ addition (exact for |x| < 2⁵¹).
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    let whole = if libm::fabs(turns) < 2_251_799_813_685_248.0 {
+        (turns + MAGIC) - MAGIC
+    } else {
+        libm::round(turns)
+    };
+    let scaled = (turns - whole) * 4_294_967_296.0;
+    ((scaled + MAGIC) - MAGIC) as i64 as u32
+}
+
 /// Slice form of [`sincos_turns`]: `sin[i], cos[i] = sincos_turns(x[i])`,
 /// through the active SIMD backend (bit-identical to the scalar function).
 ///

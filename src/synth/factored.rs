@@ -44,8 +44,8 @@ use beatsim_kernels::factored::{
 };
 use num_complex::{Complex, Complex32};
 
-use super::phase::{PAIR_PHASE_LEN, PairPhase, rate_terms};
-use super::{frac, rescale, row_sources, scaled_gain};
+use super::phase::{PAIR_PHASE_LEN, PairPhase, PhaseConstants};
+use super::{rescale, row_sources, scaled_gain};
 use crate::config::RadarConfig;
 use crate::effects::Effects;
 use crate::error::{Error, buffer_len};
@@ -103,11 +103,12 @@ impl Analysis {
         let array = config.array();
         let mut max_rate_offset: f64 = 0.0;
         let mut rotates = false;
+        let k = PhaseConstants::new(config, effects);
         for p in paths {
-            let reference = rate_terms(config, effects, p, 0, 0.0).0;
+            let reference = k.pair(p, 0, 0.0).0;
             for e in array.virtual_elements() {
                 let delta = p.half_path_offset_m(array, e.tx, e.rx);
-                let q0 = rate_terms(config, effects, p, e.tx, delta).0;
+                let q0 = k.pair(p, e.tx, delta).0;
                 max_rate_offset = max_rate_offset.max(libm::fabs(q0 - reference));
             }
             rotates |= effects.range_migration && p.range_rate_mps != 0.0;
@@ -419,13 +420,14 @@ impl Frame<'_> {
         // Shared rate q0 + q1·t and curvature per path; phase polynomials and
         // rate offsets per pair.
         let mut shared = [(0.0_f64, 0.0_f64, 0.0_f64); PATH_CHUNK];
+        let constants = PhaseConstants::new(config, effects);
         let mut pair_tones = [UNIT_TONE; PATH_CHUNK];
         for (pi, p) in chunk.iter().enumerate() {
-            let (q0, q1, p2, _) = rate_terms(config, effects, p, 0, 0.0);
+            let (q0, q1, p2, _) = constants.pair(p, 0, 0.0);
             shared[pi] = (q0, q1, p2);
             for e in array.virtual_elements() {
                 let delta = p.half_path_offset_m(array, e.tx, e.rx);
-                let (q0e, _, _, mut phase) = rate_terms(config, effects, p, e.tx, delta);
+                let (q0e, _, _, mut phase) = constants.pair(p, e.tx, delta);
                 phase.rate_offset = q0e - q0;
                 phase.store(&mut phases[(pi * pair_count + e.channel) * PAIR_PHASE_LEN..]);
             }
@@ -536,8 +538,10 @@ impl Frame<'_> {
                         } else {
                             eps * 0.5 * (k_len as f64 - 1.0)
                         };
-                        let turns = frac(phase.constant_turns(t) + centre);
-                        let (s, c) = beatsim_kernels::sincos_turns(turns as f32);
+                        let turns = phase.constant_turns(t) + centre;
+                        let (s, c) = beatsim_kernels::sincos_turns_fixed(
+                            beatsim_kernels::turns_to_fixed32(turns),
+                        );
                         let c0 = amplitude * code * Complex32::new(c, s);
                         let mut e = 1.0_f64;
                         for q in 0..order {
@@ -582,6 +586,7 @@ mod tests {
     use super::*;
     use crate::mimo::MimoScheme;
     use crate::reference::chirp_times;
+    use crate::turns::frac;
 
     #[test]
     fn pair_phase_matches_the_quadratic_phase_coefficients() {
@@ -602,7 +607,8 @@ mod tests {
                 };
                 let (p0, p1, p2) =
                     super::super::quadratic_phase_turns(&cfg, effects, &p, 1, delta, start, block);
-                let (q0, q1, c2, phase) = rate_terms(&cfg, effects, &p, 1, delta);
+                let (q0, q1, c2, phase) =
+                    super::super::phase::rate_terms(&cfg, effects, &p, 1, delta);
                 assert!(frac(phase.constant_turns(t) - p0).abs() < 1e-9);
                 assert!((q0 + q1 * t - p1).abs() < 1e-15);
                 assert_eq!(c2, p2);

@@ -23,8 +23,69 @@ pub(crate) struct PairPhase {
 /// Doubles per [`PairPhase`] in the f64 scratch.
 pub(crate) const PAIR_PHASE_LEN: usize = 6;
 
-/// Rate `p₁(t) = q₀ + q₁t`, curvature `p₂` and phase polynomials of a pair,
-/// derived from the same delays as [`PairDelays`](crate::reference).
+/// The configuration- and effect-dependent constants of [`rate_terms`],
+/// computed once per synthesis call.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PhaseConstants {
+    inv_c: f64,
+    mu: f64,
+    f0: f64,
+    carrier_step_hz: f64,
+    ta: f64,
+    ts: f64,
+    rvp: f64,
+    mig: f64,
+    cpl: f64,
+    ap: f64,
+}
+
+impl PhaseConstants {
+    pub(crate) fn new(config: &RadarConfig, effects: Effects) -> Self {
+        let w = config.waveform();
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
+        PhaseConstants {
+            inv_c: 1.0 / w.wave_speed_mps(),
+            mu: w.slope_hz_per_s(),
+            f0: w.start_frequency_hz(),
+            carrier_step_hz: config.mimo().carrier_offset_hz(1),
+            ta: w.adc_start_delay_s(),
+            ts: w.sample_interval_s(),
+            rvp: flag(effects.residual_video_phase),
+            mig: flag(effects.range_migration),
+            cpl: flag(effects.range_doppler_coupling),
+            ap: flag(effects.aperture_delay),
+        }
+    }
+
+    /// Rate `p₁(t) = q₀ + q₁t`, curvature `p₂` and phase polynomials of
+    /// `path` through a pair of Tx `tx` and half-path offset `delta`,
+    /// derived from the same delays as [`PairDelays`](crate::reference).
+    #[inline]
+    pub(crate) fn pair(&self, path: &Path, tx: usize, delta: f64) -> (f64, f64, f64, PairPhase) {
+        let k = self;
+        let f = k.f0 + tx as f64 * k.carrier_step_hz;
+        let v = path.range_rate_mps;
+        let two_over_c = 2.0 * k.inv_c;
+        let g = k.cpl * v * two_over_c;
+        let b0 = (path.range_m + k.ap * delta) * two_over_c;
+        let b1 = k.mig * v * two_over_c;
+        let a2 = k.mu * g - k.rvp * 0.5 * k.mu * g * g;
+        let slope = k.mu * (1.0 - k.rvp * g);
+        let q0 = (f * g + slope * b0 + 2.0 * a2 * k.ta) * k.ts;
+        let q1 = slope * b1 * k.ts;
+        let phase = PairPhase {
+            carrier0: f * (path.range_m + delta) * two_over_c,
+            carrier1: f * v * two_over_c,
+            rest0: -k.rvp * 0.5 * k.mu * b0 * b0 + (f * g + slope * b0) * k.ta + a2 * k.ta * k.ta,
+            rest1: -k.rvp * k.mu * b0 * b1 + slope * b1 * k.ta,
+            rest2: -k.rvp * 0.5 * k.mu * b1 * b1,
+            rate_offset: 0.0,
+        };
+        (q0, q1, a2 * k.ts * k.ts, phase)
+    }
+}
+
+/// [`PhaseConstants::pair`] with the constants computed on the spot.
 pub(crate) fn rate_terms(
     config: &RadarConfig,
     effects: Effects,
@@ -32,34 +93,7 @@ pub(crate) fn rate_terms(
     tx: usize,
     delta: f64,
 ) -> (f64, f64, f64, PairPhase) {
-    let w = config.waveform();
-    let c = w.wave_speed_mps();
-    let mu = w.slope_hz_per_s();
-    let f = w.start_frequency_hz() + config.mimo().carrier_offset_hz(tx);
-    let v = path.range_rate_mps;
-    let (ta, ts) = (w.adc_start_delay_s(), w.sample_interval_s());
-    let flag = |b: bool| if b { 1.0 } else { 0.0 };
-    let (rvp, mig) = (
-        flag(effects.residual_video_phase),
-        flag(effects.range_migration),
-    );
-    let g = flag(effects.range_doppler_coupling) * 2.0 * v / c;
-    let delta_beat = flag(effects.aperture_delay) * delta;
-    let b0 = 2.0 * (path.range_m + delta_beat) / c;
-    let b1 = mig * 2.0 * v / c;
-    let a2 = mu * g - rvp * 0.5 * mu * g * g;
-    let slope = mu * (1.0 - rvp * g);
-    let q0 = (f * g + slope * b0 + 2.0 * a2 * ta) * ts;
-    let q1 = slope * b1 * ts;
-    let phase = PairPhase {
-        carrier0: 2.0 * f * (path.range_m + delta) / c,
-        carrier1: 2.0 * f * v / c,
-        rest0: -rvp * 0.5 * mu * b0 * b0 + (f * g + slope * b0) * ta + a2 * ta * ta,
-        rest1: -rvp * mu * b0 * b1 + slope * b1 * ta,
-        rest2: -rvp * 0.5 * mu * b1 * b1,
-        rate_offset: 0.0,
-    };
-    (q0, q1, a2 * ts * ts, phase)
+    PhaseConstants::new(config, effects).pair(path, tx, delta)
 }
 
 impl PairPhase {

@@ -215,7 +215,7 @@ fn nufft_candidate(
     method_tolerance: f64,
 ) -> Option<Candidate> {
     let shape = config.raw_shape();
-    let kernel = super::nufft::Kernel::for_tolerance(0.5 * method_tolerance)?;
+    let kernel = super::nufft::Kernel::for_tolerance_and_points(0.5 * method_tolerance, count)?;
     let (terms, truncation) =
         super::nufft::terms_for(analysis, shape.samples, 0.5 * method_tolerance)?;
     let w = kernel.width as f64;
@@ -227,7 +227,8 @@ fn nufft_candidate(
     let log = libm::log2(grid.max(2.0));
     Some(Candidate {
         method: Method::Nufft { kernel, terms },
-        error_bound: (kernel.error_estimate() + truncation) * analysis.sources_per_row as f64,
+        error_bound: (kernel.error_estimate_for(count) + truncation)
+            * analysis.sources_per_row as f64,
         predicted_s: NUFFT_PER_SPREAD_CELL * count as f64 * w * w * channels * terms as f64
             + NUFFT_PER_FFT_POINT_LOG * grid * channels * terms as f64 * log
             + NUFFT_PER_OUTPUT * shape.len() as f64,

@@ -29,9 +29,9 @@
 use std::sync::Arc;
 use std::vec::Vec;
 
-use num_complex::Complex32;
+use num_complex::{Complex, Complex32};
 use rustfft::{Fft, FftPlanner};
-use wide::f32x8;
+use wide::{CmpGt, f32x8, f64x4};
 
 /// Kernel width (cells) and shape parameter.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -76,15 +76,29 @@ impl Kernel {
     /// The narrowest kernel whose error estimate meets `tolerance`, or
     /// `None` below the f32 floor.
     pub fn for_tolerance(tolerance: f64) -> Option<Self> {
+        Self::for_tolerance_and_points(tolerance, 0)
+    }
+
+    /// As [`for_tolerance`](Self::for_tolerance) for `points` points
+    /// ([`error_estimate_for`](Self::error_estimate_for)).
+    pub fn for_tolerance_and_points(tolerance: f64, points: usize) -> Option<Self> {
         (2..=16)
             .map(Kernel::with_width)
-            .find(|k| k.error_estimate() <= tolerance)
+            .find(|k| k.error_estimate_for(points) <= tolerance)
     }
 
     /// The relative RMS error estimate of this kernel: the measured error
     /// times a safety factor of 1.25.
     pub fn error_estimate(&self) -> f64 {
         ERROR_MARGIN * MEASURED_ERROR[self.width.clamp(2, 16) - 2]
+    }
+
+    /// The estimate for `points` points: the f32 floor grows with the point
+    /// count (measured 2.2·10⁻⁷ at 2 000 and 3.1·10⁻⁷ at 40 000 points on the
+    /// S1 frame), modelled as `1.5·10⁻⁷ + 8·10⁻¹⁰·√P`.
+    pub fn error_estimate_for(&self, points: usize) -> f64 {
+        let floor = 1.5e-7 + 8e-10 * libm::sqrt(points as f64);
+        ERROR_MARGIN * MEASURED_ERROR[self.width.clamp(2, 16) - 2].max(floor)
     }
 
     fn phi(&self, z: f64) -> f64 {
@@ -166,6 +180,12 @@ pub struct Engine {
     /// Row stride of the grids: `n_k` plus the padding cells.
     stride: usize,
     grid: Vec<Complex32>,
+    /// Points with zero slow-time frequency (static paths) spread along fast
+    /// time only, accumulated in f64: their sum is constant over slow time.
+    line: Vec<Complex<f64>>,
+    line_buffer: Vec<Complex32>,
+    /// Whether any point went to the line in this execution.
+    line_used: bool,
     fft_k: Arc<dyn Fft<f32>>,
     fft_j: Arc<dyn Fft<f32>>,
     scratch: Vec<Complex32>,
@@ -216,6 +236,9 @@ impl Engine {
             n_j,
             stride,
             grid: std::vec![Complex32::new(0.0, 0.0); terms * channels * n_j * stride],
+            line: std::vec![Complex::new(0.0, 0.0); terms * channels * stride],
+            line_buffer: std::vec![Complex32::new(0.0, 0.0); n_k],
+            line_used: false,
             fft_k,
             fft_j,
             scratch: std::vec![Complex32::new(0.0, 0.0); scratch_len],
@@ -235,6 +258,8 @@ impl Engine {
     /// (checked by the caller).
     pub fn execute(&mut self, points: &[Point], strengths: &[Complex32], out: &mut [Complex32]) {
         self.grid.fill(Complex32::new(0.0, 0.0));
+        self.line.fill(Complex::new(0.0, 0.0));
+        self.line_used = false;
         let (d_len, t_len) = (self.channels, self.terms);
         let half_k = (self.k_len / 2) as f64;
         let half_j = (self.j_len / 2) as f64;
@@ -243,18 +268,74 @@ impl Engine {
             let x = crate::turns::frac(point.fast);
             let y = crate::turns::frac(point.slow);
             // e^{j2π(x·K/2 + y·J/2)} from the index shift.
-            let shift = x * half_k + y * half_j;
-            let shift = core::f64::consts::TAU * crate::turns::frac(shift);
-            let rot = Complex32::new(libm::cos(shift) as f32, libm::sin(shift) as f32);
+            let (s, c) = beatsim_kernels::sincos_turns_fixed(beatsim_kernels::turns_to_fixed32(
+                x * half_k + y * half_j,
+            ));
+            let rot = Complex32::new(c, s);
             for (l, s) in local
                 .iter_mut()
                 .zip(&strengths[p * d_len * t_len..(p + 1) * d_len * t_len])
             {
                 *l = s * rot;
             }
-            self.spread(x, y, &local);
+            if y == 0.0 {
+                self.spread_line(x, &local);
+            } else {
+                self.spread(x, y, &local);
+            }
         }
         self.transform(out);
+        if self.line_used {
+            self.transform_line(out);
+        }
+    }
+
+    /// Adds one static point's strengths to the f64 line.
+    fn spread_line(&mut self, x: f64, strengths: &[Complex32]) {
+        self.line_used = true;
+        let w = self.kernel.width;
+        let (wk, k0) = weights(&self.kernel, x * self.n_k as f64);
+        let k0 = k0.rem_euclid(self.n_k as i64) as usize;
+        for (g, s) in strengths.iter().enumerate() {
+            if s.re == 0.0 && s.im == 0.0 {
+                continue;
+            }
+            let s = Complex::new(s.re as f64, s.im as f64);
+            let row = &mut self.line[g * self.stride + k0..g * self.stride + k0 + w];
+            for (cell, &wv) in row.iter_mut().zip(&wk[..w]) {
+                *cell += s * wv as f64;
+            }
+        }
+    }
+
+    /// FFTs the line, deconvolves along fast time and adds it to every
+    /// slow-time index of `out`.
+    fn transform_line(&mut self, out: &mut [Complex32]) {
+        let (n_k, stride, k_len) = (self.n_k, self.stride, self.k_len);
+        let (d_len, t_len) = (self.channels, self.terms);
+        let k_centre = 0.5 * (k_len as f32 - 1.0);
+        for g in 0..d_len * t_len {
+            let (d, t) = (g / t_len, g % t_len);
+            let row = &mut self.line[g * stride..(g + 1) * stride];
+            let (body, pad) = row.split_at_mut(n_k);
+            for (b, p) in body.iter_mut().zip(pad.iter()) {
+                *b += *p;
+            }
+            for (o, b) in self.line_buffer.iter_mut().zip(body.iter()) {
+                *o = Complex32::new(b.re as f32, b.im as f32);
+            }
+            self.fft_k
+                .process_with_scratch(&mut self.line_buffer, &mut self.scratch);
+            for k in 0..k_len {
+                let kp = k as i64 - (k_len / 2) as i64;
+                let monomial = (0..t).fold(1.0_f32, |m, _| m * (k as f32 - k_centre));
+                let v = self.line_buffer[kp.rem_euclid(n_k as i64) as usize]
+                    * (self.deconv_k[k] * monomial);
+                for j in 0..self.j_len {
+                    out[(j * d_len + d) * k_len + k] += v;
+                }
+            }
+        }
     }
 
     /// Adds one point's strengths to every grid.
@@ -337,14 +418,31 @@ impl Engine {
 }
 
 /// Kernel weights of the `w` cells around position `tau` (grid units), and
-/// the first cell's index.
+/// the first cell's index: `φ(z) = exp(β(√(1 − z²) − 1))` evaluated in
+/// 4-lane f64 (`wide`'s polynomial exp, ~1e-15 relative), rounded to f32.
 fn weights(kernel: &Kernel, tau: f64) -> ([f32; 16], i64) {
     let w = kernel.width;
     let first = libm::ceil(tau - w as f64 / 2.0) as i64;
+    let offset = first as f64 - tau;
+    let scale = 2.0 / w as f64;
+    let beta = f64x4::splat(kernel.beta);
+    let one = f64x4::splat(1.0);
     let mut out = [0.0_f32; 16];
-    for (i, o) in out[..w].iter_mut().enumerate() {
-        let z = (first as f64 + i as f64 - tau) * 2.0 / w as f64;
-        *o = kernel.phi(z) as f32;
+    for (quarter, chunk) in out.chunks_exact_mut(4).enumerate().take(w.div_ceil(4)) {
+        let lanes: [f64; 4] = core::array::from_fn(|i| ((quarter * 4 + i) as f64 + offset) * scale);
+        let z = f64x4::from(lanes);
+        let inside = one - z * z;
+        let phi = (beta * (inside.max(f64x4::ZERO).sqrt() - one)).exp();
+        let phi = inside
+            .cmp_gt(f64x4::ZERO)
+            .blend(phi, f64x4::ZERO)
+            .to_array();
+        for (o, v) in chunk.iter_mut().zip(phi) {
+            *o = v as f32;
+        }
+    }
+    for o in out[w..].iter_mut() {
+        *o = 0.0;
     }
     (out, first)
 }

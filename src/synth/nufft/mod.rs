@@ -28,8 +28,8 @@ use num_complex::{Complex, Complex32};
 pub use engine::{Engine, Kernel, Point};
 
 use super::factored::Analysis;
-use super::phase::rate_terms;
-use super::{frac, rescale, scaled_gain};
+use super::phase::PhaseConstants;
+use super::{rescale, scaled_gain};
 use crate::config::RadarConfig;
 use crate::effects::Effects;
 use crate::error::{Error, buffer_len};
@@ -189,8 +189,9 @@ impl Plan {
             };
             self.points.clear();
             self.strengths.clear();
+            let constants = PhaseConstants::new(config, effects);
             for p in &kept {
-                let (x, _, _, reference) = rate_terms(config, effects, p, reference_tx, 0.0);
+                let (x, _, _, reference) = constants.pair(p, reference_tx, 0.0);
                 self.points.push(Point {
                     fast: x,
                     slow: reference.carrier1 * step,
@@ -199,10 +200,13 @@ impl Plan {
                 for m in txs.clone() {
                     for n in 0..num_rx {
                         let delta = p.half_path_offset_m(config.array(), m, n);
-                        let (q0, _, _, phase) = rate_terms(config, effects, p, m, delta);
+                        let (q0, _, _, phase) = constants.pair(p, m, delta);
                         let eps = q0 - x;
-                        let theta = frac(phase.constant_turns(slot_offset(m)) + eps * k0);
-                        let c = a * Complex::from_polar(1.0, core::f64::consts::TAU * theta);
+                        let theta = phase.constant_turns(slot_offset(m)) + eps * k0;
+                        let (s, co) = beatsim_kernels::sincos_turns_fixed(
+                            beatsim_kernels::turns_to_fixed32(theta),
+                        );
+                        let c = a * Complex::new(co as f64, s as f64);
                         // (j2πε)^t / t!
                         let mut factor = Complex::new(1.0, 0.0);
                         for t in 0..self.terms {

@@ -1,0 +1,24 @@
+//! Accuracy probe (not part of the report): NUFFT error on the S1 frame per kernel width.
+fn main() {
+    use beatsim::synth::nufft::{Kernel, Plan};
+    let cfg = beatsim::bench::scenes::s1_chamber_radar().unwrap();
+    let all = beatsim::bench::scenes::s1_frame_paths().unwrap();
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(40000);
+    let paths = &all[..n];
+    let fid = beatsim::Fidelity::Custom(beatsim::Effects::NONE);
+    let reference = beatsim::bench::Reference::new(&cfg, paths, fid).unwrap();
+    let opts = beatsim::reference::SynthesisOptions {
+        fidelity: fid,
+        out_of_band: beatsim::OutOfBand::Reject,
+    };
+    let mut cube = vec![num_complex::Complex32::new(0.0, 0.0); cfg.raw_shape().len()];
+    for w in [5, 6, 7, 8, 9, 10] {
+        let mut plan = Plan::new(&cfg, Kernel::with_width(w), 1).unwrap();
+        plan.synthesize(paths, opts, &mut cube).unwrap();
+        let (rel, max) = reference.errors(&cube);
+        eprintln!("P {n} w {w}: rel {rel:.3e} max {max:.3e}");
+    }
+}
