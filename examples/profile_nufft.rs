@@ -13,7 +13,11 @@ fn main() {
         out_of_band: beatsim::OutOfBand::Reject,
     };
     let mut cube = vec![num_complex::Complex32::new(0.0, 0.0); cfg.raw_shape().len()];
-    for _ in 0..5 {
+    let iters: usize = std::env::args()
+        .nth(2)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5);
+    for _ in 0..iters {
         let t = std::time::Instant::now();
         plan.synthesize(&paths, opts, &mut cube).unwrap();
         eprintln!("w {w}: {:.1} ms", t.elapsed().as_secs_f64() * 1e3);

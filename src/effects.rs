@@ -141,10 +141,8 @@ impl EffectBounds {
         let t_fast = w.last_sample_time_s();
         let t_last = config.last_chirp_start_s();
         let speed = libm::fabs(path.range_rate_mps);
-        let mut delta_max: f64 = 0.0;
-        for e in array.virtual_elements() {
-            delta_max = delta_max.max(libm::fabs(path.half_path_offset_m(array, e.tx, e.rx)));
-        }
+        let (d_lo, d_hi) = path.half_path_offset_range(array);
+        let delta_max = libm::fabs(d_lo).max(libm::fabs(d_hi));
         let range_max = path.range_m + speed * (t_last + t_fast);
         let tau_max = 2.0 * (range_max + delta_max) / c;
         let dtau = 2.0 * speed * t_fast / c;

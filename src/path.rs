@@ -150,6 +150,44 @@ impl Path {
     }
 }
 
+impl Path {
+    /// Smallest and largest [half-path offset](Self::half_path_offset_m)
+    /// over every Tx–Rx pair of `array`, m.
+    pub fn half_path_offset_range(&self, array: &AntennaArray) -> (f64, f64) {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        match self.geometry {
+            PathGeometry::FarField | PathGeometry::Bistatic { .. } => {
+                // Separable: −½(u_dep·Δtx + u_arr·Δrx), extremes per side.
+                let departure = match self.geometry {
+                    PathGeometry::Bistatic { departure } => departure,
+                    _ => self.direction,
+                };
+                let side = |positions: &[Vec3], u: Vec3| {
+                    let p0 = positions[0];
+                    positions
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                            let d = -0.5 * u.dot(*p - p0);
+                            (a.min(d), b.max(d))
+                        })
+                };
+                let (t_lo, t_hi) = side(array.tx_positions_m(), departure);
+                let (r_lo, r_hi) = side(array.rx_positions_m(), self.direction);
+                lo = t_lo + r_lo;
+                hi = t_hi + r_hi;
+            }
+            PathGeometry::NearField { .. } => {
+                for e in array.virtual_elements() {
+                    let d = self.half_path_offset_m(array, e.tx, e.rx);
+                    lo = lo.min(d);
+                    hi = hi.max(d);
+                }
+            }
+        }
+        (lo, hi)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -200,6 +238,42 @@ mod tests {
         };
         // Tx 1 is at y = λ/2; departure along +y shortens the path by λ/2 → offset −λ/4.
         assert!((p.half_path_offset_m(&a, 1, 0) + 0.001).abs() < 1e-15);
+    }
+
+    #[test]
+    fn offset_range_covers_every_pair() {
+        let a = AntennaArray::planar(2, 2, 4, 2, 0.004).unwrap();
+        let u = Vec3::from_az_el(0.7, -0.3);
+        for p in [
+            Path::far_field(5.0, 0.0, amp(), u).unwrap(),
+            Path {
+                geometry: PathGeometry::Bistatic { departure: Vec3::Y },
+                ..Path::far_field(5.0, 0.0, amp(), u).unwrap()
+            },
+            Path {
+                geometry: PathGeometry::NearField {
+                    first_point_m: u * 0.3,
+                    last_point_m: u * 0.3,
+                },
+                ..Path::far_field(0.3, 0.0, amp(), u).unwrap()
+            },
+        ] {
+            let (lo, hi) = p.half_path_offset_range(&a);
+            let all: heapless::Vec<f64, 64> = a
+                .virtual_elements()
+                .map(|e| p.half_path_offset_m(&a, e.tx, e.rx))
+                .collect();
+            let (mn, mx) = all
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(x, y), &d| {
+                    (x.min(d), y.max(d))
+                });
+            assert!(
+                (lo - mn).abs() < 1e-15 && (hi - mx).abs() < 1e-15,
+                "{:?}",
+                p.geometry
+            );
+        }
     }
 
     #[test]

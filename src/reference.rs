@@ -190,36 +190,45 @@ pub(crate) fn chirp_times(config: &RadarConfig, chirp: usize) -> (f64, f64) {
 
 /// Extreme beat frequencies of a path over the frame, Hz, across all pairs.
 ///
-/// The beat frequency is affine in the pair offset `δ` and in the carrier
-/// `f`, so the extremes over the pairs are found at the extreme `δ` and `f`
-/// (taken independently: for FDM this may widen the band by the carrier
-/// spread times 2v/c, tens of hertz).
+/// The instantaneous beat frequency `dψ/dt̃ = fγ + μ(1 − γ)τ + μt̃γ`
+/// (γ = 2v/c, `τ = 2(R₀ + v(t_chirp + t̃) + δ)/c`) is affine in the chirp
+/// time, the fast time, the pair offset `δ` and the carrier `f`, so its
+/// extremes over their ranges are the value at one corner plus the signed
+/// spans (taken independently; for FDM this may widen the band by the
+/// carrier spread times 2v/c, tens of hertz).
 fn beat_band_hz(config: &RadarConfig, path: &Path) -> (f64, f64) {
     let w = config.waveform();
-    let array = config.array();
     let c = w.wave_speed_mps();
     let mu = w.slope_hz_per_s();
-    let (mut d_lo, mut d_hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for e in array.virtual_elements() {
-        let delta = path.half_path_offset_m(array, e.tx, e.rx);
-        d_lo = d_lo.min(delta);
-        d_hi = d_hi.max(delta);
-    }
+    let (d_lo, d_hi) = path.half_path_offset_range(config.array());
     let f0 = w.start_frequency_hz();
-    let f_hi = f0 + config.mimo().carrier_offset_hz(array.num_tx() - 1).max(0.0);
-    let gamma = 2.0 * path.range_rate_mps / c;
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for delta in [d_lo, d_hi] {
-        for f in [f0, f_hi] {
-            for t_chirp in [0.0, config.last_chirp_start_s()] {
-                for t_fast in [w.adc_start_delay_s(), w.last_sample_time_s()] {
-                    let tau = 2.0 * (path.range_at_m(t_chirp + t_fast) + delta) / c;
-                    // dψ/dt̃ of the exact phase.
-                    let fb = f * gamma + mu * (tau + t_fast * gamma) - mu * tau * gamma;
-                    lo = lo.min(fb);
-                    hi = hi.max(fb);
-                }
-            }
+    let f_span = config
+        .mimo()
+        .carrier_offset_hz(config.array().num_tx() - 1)
+        .max(0.0);
+    let v = path.range_rate_mps;
+    let gamma = 2.0 * v / c;
+    let slope = mu * (1.0 - gamma);
+    let t_adc = w.adc_start_delay_s();
+    let corner =
+        f0 * gamma + slope * 2.0 * (path.range_m + v * t_adc + d_lo) / c + mu * t_adc * gamma;
+    // (coefficient, span) of every variable from the corner.
+    let spans = [
+        (slope * 2.0 * v / c, config.last_chirp_start_s()),
+        (
+            slope * 2.0 * v / c + mu * gamma,
+            w.last_sample_time_s() - t_adc,
+        ),
+        (slope * 2.0 / c, d_hi - d_lo),
+        (gamma, f_span),
+    ];
+    let (mut lo, mut hi) = (corner, corner);
+    for (coefficient, span) in spans {
+        let d = coefficient * span;
+        if d < 0.0 {
+            lo += d;
+        } else {
+            hi += d;
         }
     }
     (lo, hi)

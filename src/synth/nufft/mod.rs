@@ -190,6 +190,18 @@ impl Plan {
             self.points.clear();
             self.strengths.clear();
             let constants = PhaseConstants::new(config, effects);
+            // Far-field pair offsets are −½u·Δ with Δ the virtual offset.
+            let array = config.array();
+            let offsets: Vec<crate::geometry::Vec3> = txs
+                .clone()
+                .flat_map(|m| (0..num_rx).map(move |n| (m, n)))
+                .map(|(m, n)| {
+                    array
+                        .virtual_offset_m(m * num_rx + n)
+                        .unwrap_or(crate::geometry::Vec3::ZERO)
+                })
+                .collect();
+            let terms = self.terms;
             for p in &kept {
                 let (x, _, _, reference) = constants.pair(p, reference_tx, 0.0);
                 self.points.push(Point {
@@ -197,24 +209,29 @@ impl Plan {
                     slow: reference.carrier1 * step,
                 });
                 let a = p.amplitude_v * gain;
-                for m in txs.clone() {
+                let far = p.geometry == crate::path::PathGeometry::FarField;
+                for (local, m) in txs.clone().enumerate() {
                     for n in 0..num_rx {
-                        let delta = p.half_path_offset_m(config.array(), m, n);
+                        let delta = if far {
+                            -0.5 * p.direction.dot(offsets[local * num_rx + n])
+                        } else {
+                            p.half_path_offset_m(array, m, n)
+                        };
                         let (q0, _, _, phase) = constants.pair(p, m, delta);
                         let eps = q0 - x;
                         let theta = phase.constant_turns(slot_offset(m)) + eps * k0;
                         let (s, co) = beatsim_kernels::sincos_turns_fixed(
                             beatsim_kernels::turns_to_fixed32(theta),
                         );
-                        let c = a * Complex::new(co as f64, s as f64);
+                        let mut c = a * Complex::new(co as f64, s as f64);
+                        self.strengths
+                            .push(Complex32::new(c.re as f32, c.im as f32));
                         // (j2πε)^t / t!
-                        let mut factor = Complex::new(1.0, 0.0);
-                        for t in 0..self.terms {
-                            let s = c * factor;
+                        let step = core::f64::consts::TAU * eps;
+                        for t in 1..terms {
+                            c = Complex::new(-c.im * step, c.re * step) * (1.0 / t as f64);
                             self.strengths
-                                .push(Complex32::new(s.re as f32, s.im as f32));
-                            factor = factor * Complex::new(0.0, core::f64::consts::TAU * eps)
-                                / (t as f64 + 1.0);
+                                .push(Complex32::new(c.re as f32, c.im as f32));
                         }
                     }
                 }
