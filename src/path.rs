@@ -129,22 +129,37 @@ impl Path {
     /// Near field: half the difference of the exact element distances.
     /// Indices past the array's ends count as the reference element.
     pub fn half_path_offset_m(&self, array: &AntennaArray, tx: usize, rx: usize) -> f64 {
+        self.tx_offset_m(array, tx) + self.rx_offset_m(array, rx)
+    }
+
+    /// The transmitter's share of the [half-path
+    /// offset](Self::half_path_offset_m), m: every geometry is separable, the
+    /// offset of pair `(m, n)` is `tx_offset_m(m) + rx_offset_m(n)`.
+    pub fn tx_offset_m(&self, array: &AntennaArray, tx: usize) -> f64 {
         let txs = array.tx_positions_m();
-        let rxs = array.rx_positions_m();
-        let (t0, r0) = (txs[0], rxs[0]);
+        let t0 = txs[0];
         let t = txs.get(tx).copied().unwrap_or(t0);
+        match self.geometry {
+            PathGeometry::FarField => -0.5 * self.direction.dot(t - t0),
+            PathGeometry::Bistatic { departure } => -0.5 * departure.dot(t - t0),
+            PathGeometry::NearField { first_point_m, .. } => {
+                0.5 * (first_point_m.distance(t) - first_point_m.distance(t0))
+            }
+        }
+    }
+
+    /// The receiver's share of the [half-path
+    /// offset](Self::half_path_offset_m), m.
+    pub fn rx_offset_m(&self, array: &AntennaArray, rx: usize) -> f64 {
+        let rxs = array.rx_positions_m();
+        let r0 = rxs[0];
         let r = rxs.get(rx).copied().unwrap_or(r0);
         match self.geometry {
-            PathGeometry::FarField => -0.5 * self.direction.dot((t - t0) + (r - r0)),
-            PathGeometry::Bistatic { departure } => {
-                -0.5 * (departure.dot(t - t0) + self.direction.dot(r - r0))
+            PathGeometry::FarField | PathGeometry::Bistatic { .. } => {
+                -0.5 * self.direction.dot(r - r0)
             }
-            PathGeometry::NearField {
-                first_point_m,
-                last_point_m,
-            } => {
-                0.5 * ((first_point_m.distance(t) - first_point_m.distance(t0))
-                    + (last_point_m.distance(r) - last_point_m.distance(r0)))
+            PathGeometry::NearField { last_point_m, .. } => {
+                0.5 * (last_point_m.distance(r) - last_point_m.distance(r0))
             }
         }
     }

@@ -89,6 +89,7 @@ pub mod fft;
 pub mod metrics;
 pub mod noise;
 mod simd;
+pub mod spread;
 pub mod tone;
 pub mod trig;
 pub mod window;

@@ -8,7 +8,7 @@
 //! Work is done row by row (one chirp, one raw channel) with the paths in
 //! fixed-size chunks on the stack: no allocation.
 
-use beatsim_kernels::{QuadraticTone, accumulate_tones};
+use beatsim_kernels::{QuadraticTone, accumulate_tones_from};
 use num_complex::{Complex, Complex32};
 
 use super::{quadratic_phase_turns, rescale, row_sources, scaled_gain};
@@ -18,8 +18,6 @@ use crate::error::{Error, buffer_len};
 use crate::path::Path;
 use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept, screen_paths};
 
-/// Paths processed together (kept on the stack).
-pub(crate) const PATH_CHUNK: usize = 16;
 /// Tones handed to the kernel per call.
 const TONE_CHUNK: usize = 32;
 
@@ -59,29 +57,13 @@ pub fn synthesize_raw_f32(
     let policy = options.out_of_band;
     let (gain, multiplier) = scaled_gain(config, paths);
     out.fill(Complex32::new(0.0, 0.0));
-    // Paths are taken in chunks; each chunk is added to every row.
-    let mut chunk = [Path {
-        range_m: 0.0,
-        range_rate_mps: 0.0,
-        amplitude_v: Complex::new(0.0, 0.0),
-        direction: crate::geometry::Vec3::X,
-        geometry: crate::path::PathGeometry::FarField,
-    }; PATH_CHUNK];
-    let mut count = 0;
-    let mut skipped_paths = 0;
-    for path in paths {
-        if !is_kept(config, path, policy) {
-            skipped_paths += 1;
-            continue;
-        }
-        chunk[count] = *path;
-        count += 1;
-        if count == PATH_CHUNK {
-            add_paths(config, effects, gain, &chunk, out);
-            count = 0;
-        }
+    let skipped_paths = paths.iter().filter(|p| !is_kept(config, p, policy)).count();
+    if skipped_paths == 0 {
+        add_paths(config, effects, gain, paths.iter(), out);
+    } else {
+        let kept = paths.iter().filter(|p| is_kept(config, p, policy));
+        add_paths(config, effects, gain, kept, out);
     }
-    add_paths(config, effects, gain, &chunk[..count], out);
     rescale(out, multiplier);
     Ok(SynthesisReport {
         effects,
@@ -91,66 +73,106 @@ pub fn synthesize_raw_f32(
 }
 
 /// Adds the contribution of `paths` (all kept) to every row of the raw cube.
-fn add_paths(
+fn add_paths<'a, I>(
     config: &RadarConfig,
     effects: Effects,
     gain: f64,
-    paths: &[Path],
+    paths: I,
     out: &mut [Complex32],
-) {
-    if paths.is_empty() {
-        return;
-    }
+) where
+    I: Iterator<Item = &'a Path> + Clone,
+{
     let shape = config.raw_shape();
     for (chirp, chirp_data) in out
         .chunks_exact_mut(shape.channels * shape.samples)
         .enumerate()
     {
-        add_chirp(config, effects, gain, paths, chirp, chirp_data);
+        add_chirp(config, effects, gain, paths.clone(), chirp, chirp_data);
     }
 }
+
+/// Samples of a row accumulated together (two stack buffers of this many
+/// complex values).
+const SEGMENT: usize = 256;
 
 /// Adds the contribution of `paths` (all kept) to the rows of one chirp,
 /// `out` = raw channels × samples. Shared by the frame and streaming APIs,
 /// so both add the same terms in the same order.
-pub(crate) fn add_chirp(
+///
+/// Each chunk of [`TONE_CHUNK`] tones is summed by the kernel from zero and
+/// the chunk sums are added with Kahan compensation, so the rounding of the
+/// sum over paths does not grow with the path count (a plain f32 running
+/// sum over 40 000 paths loses ~10⁻⁵ of the output).
+pub(crate) fn add_chirp<'a, I>(
     config: &RadarConfig,
     effects: Effects,
     gain: f64,
-    paths: &[Path],
+    paths: I,
     chirp: usize,
     out: &mut [Complex32],
-) {
+) where
+    I: Iterator<Item = &'a Path> + Clone,
+{
     let shape = config.raw_shape();
     let array = config.array();
     let num_tx = array.num_tx();
     let scheme = config.mimo();
-    let mut tones =
-        [QuadraticTone::from_turns(0.0, 0.0, 0.0, Complex32::new(0.0, 0.0)); TONE_CHUNK];
+    let zero = Complex32::new(0.0, 0.0);
+    let mut tones = [QuadraticTone::from_turns(0.0, 0.0, 0.0, zero); TONE_CHUNK];
+    let mut chunk_sum = [zero; SEGMENT];
+    let mut compensation = [zero; SEGMENT];
     let (start, block) = chirp_times(config, chirp);
     for (channel, row) in out.chunks_exact_mut(shape.samples).enumerate() {
         // The transmitters feeding this row and the receiver it belongs to.
         let (txs, rx) = row_sources(config, channel);
-        let mut count = 0;
-        for path in paths {
-            for m in txs.clone() {
-                let code = scheme.code(m, chirp, num_tx);
-                if code == Complex::new(0.0, 0.0) {
-                    continue;
-                }
-                let delta = path.half_path_offset_m(array, m, rx);
-                let (p0, p1, p2) =
-                    quadratic_phase_turns(config, effects, path, m, delta, start, block);
-                let a = path.amplitude_v * code * gain;
-                tones[count] =
-                    QuadraticTone::from_turns(p0, p1, p2, Complex32::new(a.re as f32, a.im as f32));
-                count += 1;
-                if count == TONE_CHUNK {
-                    accumulate_tones(&tones, row);
-                    count = 0;
+        for (segment, acc) in row.chunks_mut(SEGMENT).enumerate() {
+            let first_sample = (segment * SEGMENT) as u64;
+            let len = acc.len();
+            compensation[..len].fill(zero);
+            let mut count = 0;
+            let mut flush = |tones: &[QuadraticTone], acc: &mut [Complex32]| {
+                let sum = &mut chunk_sum[..len];
+                sum.fill(zero);
+                accumulate_tones_from(tones, first_sample, sum);
+                kahan_add(acc, &mut compensation[..len], sum);
+            };
+            for path in paths.clone() {
+                for m in txs.clone() {
+                    let code = scheme.code(m, chirp, num_tx);
+                    if code == Complex::new(0.0, 0.0) {
+                        continue;
+                    }
+                    let delta = path.half_path_offset_m(array, m, rx);
+                    let (p0, p1, p2) =
+                        quadratic_phase_turns(config, effects, path, m, delta, start, block);
+                    let a = path.amplitude_v * code * gain;
+                    tones[count] = QuadraticTone::from_turns(
+                        p0,
+                        p1,
+                        p2,
+                        Complex32::new(a.re as f32, a.im as f32),
+                    );
+                    count += 1;
+                    if count == TONE_CHUNK {
+                        flush(&tones, acc);
+                        count = 0;
+                    }
                 }
             }
+            if count > 0 {
+                flush(&tones[..count], acc);
+            }
         }
-        accumulate_tones(&tones[..count], row);
+    }
+}
+
+/// `acc += x` with Kahan compensation carried in `c` (the low part lost so
+/// far, subtracted from the next addend); lengths are equal by construction.
+fn kahan_add(acc: &mut [Complex32], c: &mut [Complex32], x: &[Complex32]) {
+    for ((s, c), x) in acc.iter_mut().zip(c.iter_mut()).zip(x) {
+        let y = x - *c;
+        let t = *s + y;
+        *c = (t - *s) - y;
+        *s = t;
     }
 }

@@ -12,7 +12,7 @@
 
 use num_complex::Complex32;
 
-use super::direct::{PATH_CHUNK, add_chirp};
+use super::direct::add_chirp;
 use super::scaled_gain;
 use crate::config::RadarConfig;
 use crate::effects::Effects;
@@ -126,28 +126,10 @@ impl<'a> ChirpStream<'a> {
         }
         let chirp = self.next;
         out.fill(Complex32::new(0.0, 0.0));
-        // The same path chunks, in the same order, as the frame API.
-        let mut chunk = [EMPTY; PATH_CHUNK];
-        let mut count = 0;
-        for path in self.paths {
-            if !is_kept(self.config, path, self.out_of_band) {
-                continue;
-            }
-            chunk[count] = *path;
-            count += 1;
-            if count == PATH_CHUNK {
-                add_chirp(self.config, self.effects, self.gain, &chunk, chirp, out);
-                count = 0;
-            }
-        }
-        add_chirp(
-            self.config,
-            self.effects,
-            self.gain,
-            &chunk[..count],
-            chirp,
-            out,
-        );
+        // The same paths, in the same order, as the frame API.
+        let (config, policy) = (self.config, self.out_of_band);
+        let kept = self.paths.iter().filter(|p| is_kept(config, p, policy));
+        add_chirp(config, self.effects, self.gain, kept, chirp, out);
         super::rescale(out, self.multiplier);
         if let Some((source, variance)) = &mut self.noise {
             source.add_complex_gaussian_f32(*variance, out)?;
@@ -156,11 +138,3 @@ impl<'a> ChirpStream<'a> {
         Ok(Some(chirp))
     }
 }
-
-const EMPTY: Path = Path {
-    range_m: 0.0,
-    range_rate_mps: 0.0,
-    amplitude_v: num_complex::Complex::new(0.0, 0.0),
-    direction: crate::geometry::Vec3::X,
-    geometry: crate::path::PathGeometry::FarField,
-};

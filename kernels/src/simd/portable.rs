@@ -28,6 +28,7 @@
 
 pub mod factored;
 pub mod noise;
+pub mod spread;
 
 use bytemuck::cast;
 use num_complex::Complex32;

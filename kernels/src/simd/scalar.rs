@@ -9,6 +9,7 @@
 
 pub mod factored;
 pub mod noise;
+pub mod spread;
 
 use num_complex::Complex32;
 

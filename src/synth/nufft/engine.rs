@@ -29,9 +29,11 @@
 use std::sync::Arc;
 use std::vec::Vec;
 
+use beatsim_kernels::spread::{GridShape, SpreadKernel, spread_point};
 use num_complex::{Complex, Complex32};
 use rustfft::{Fft, FftPlanner};
-use wide::{CmpGt, f32x8, f64x4};
+
+use crate::error::Error;
 
 /// Kernel width (cells) and shape parameter.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -175,21 +177,34 @@ pub struct Engine {
     channels: usize,
     terms: usize,
     kernel: Kernel,
+    spread_kernel: SpreadKernel,
     n_k: usize,
     n_j: usize,
-    /// Row stride of the grids: `n_k` plus the padding cells.
+    /// Complex values per grid cell: `channels · terms` rounded up to 4.
+    group: usize,
+    /// Cells per grid row: `n_k` plus the padding cells.
     stride: usize,
-    grid: Vec<Complex32>,
+    /// `[row j][cell][group]` complex values as interleaved f32.
+    grid: Vec<f32>,
+    /// Rows some point was spread into (the others stay zero).
+    touched: Vec<bool>,
     /// Points with zero slow-time frequency (static paths) spread along fast
     /// time only, accumulated in f64: their sum is constant over slow time.
+    /// `[g][cell]`.
     line: Vec<Complex<f64>>,
-    line_buffer: Vec<Complex32>,
     /// Whether any point went to the line in this execution.
     line_used: bool,
+    /// Bucket keys and the spreading order (points sorted by grid cell).
+    keys: Vec<u32>,
+    order: Vec<u32>,
+    counts: Vec<u32>,
+    /// One grid row per group value, `[g][n_k]`, for the fast-time FFTs.
+    rows: Vec<Complex32>,
+    /// The kept fast-time outputs, `[g][k][n_j]`, for the slow-time FFTs.
+    columns: Vec<Complex32>,
     fft_k: Arc<dyn Fft<f32>>,
     fft_j: Arc<dyn Fft<f32>>,
     scratch: Vec<Complex32>,
-    column: Vec<Complex32>,
     deconv_k: Vec<f32>,
     deconv_j: Vec<f32>,
 }
@@ -212,40 +227,70 @@ fn grid_len(len: usize, width: usize) -> usize {
     (2 * len).max(2 * width).next_multiple_of(2)
 }
 
+/// Fast-time cells per spreading bucket (points are sorted by slow-time row
+/// and bucket, so consecutive points hit the same cached rows).
+const BUCKET_CELLS: usize = 16;
+
 impl Engine {
     /// Plans a transform for `k_len × j_len` outputs, `channels` channels and
     /// `terms` Taylor terms with the given kernel.
-    pub fn new(k_len: usize, j_len: usize, channels: usize, terms: usize, kernel: Kernel) -> Self {
+    ///
+    /// # Errors
+    /// [`Error::OutOfRange`] for a kernel width outside 2 ..= 16 or a shape
+    /// `β` that is not finite and positive (only possible for a `Kernel`
+    /// built by hand).
+    pub fn new(
+        k_len: usize,
+        j_len: usize,
+        channels: usize,
+        terms: usize,
+        kernel: Kernel,
+    ) -> Result<Self, Error> {
         let n_k = grid_len(k_len, kernel.width);
         let n_j = grid_len(j_len, kernel.width);
-        // Padding: whole 4-cell groups covering the kernel (the SIMD rows).
-        let stride = n_k + 4 * kernel.width.div_ceil(4);
+        let stride = n_k + kernel.width;
+        let group = (channels * terms).next_multiple_of(4).max(4);
         let mut planner = FftPlanner::<f32>::new();
         let fft_k = planner.plan_fft_inverse(n_k);
         let fft_j = planner.plan_fft_inverse(n_j);
         let scratch_len = fft_k
             .get_inplace_scratch_len()
             .max(fft_j.get_inplace_scratch_len());
-        Engine {
+        let g_len = channels * terms;
+        let zero = Complex32::new(0.0, 0.0);
+        let spread_kernel = SpreadKernel::exponential_semicircle(kernel.width, kernel.beta)
+            .map_err(|_| Error::OutOfRange {
+                parameter: "kernel width and shape",
+                value: kernel.width as f64,
+                min: 2.0,
+                max: 16.0,
+            })?;
+        Ok(Engine {
             k_len,
             j_len,
             channels,
             terms,
             kernel,
+            spread_kernel,
             n_k,
             n_j,
+            group,
             stride,
-            grid: std::vec![Complex32::new(0.0, 0.0); terms * channels * n_j * stride],
-            line: std::vec![Complex::new(0.0, 0.0); terms * channels * stride],
-            line_buffer: std::vec![Complex32::new(0.0, 0.0); n_k],
+            grid: std::vec![0.0; n_j * stride * group * 2],
+            touched: std::vec![false; n_j],
+            line: std::vec![Complex::new(0.0, 0.0); g_len * stride],
             line_used: false,
+            keys: Vec::new(),
+            order: Vec::new(),
+            counts: std::vec![0; n_j * n_k.div_ceil(BUCKET_CELLS) + 1],
+            rows: std::vec![zero; g_len * n_k],
+            columns: std::vec![zero; g_len * k_len * n_j],
             fft_k,
             fft_j,
-            scratch: std::vec![Complex32::new(0.0, 0.0); scratch_len],
-            column: std::vec![Complex32::new(0.0, 0.0); n_j],
+            scratch: std::vec![zero; scratch_len],
             deconv_k: deconvolution(&kernel, k_len, n_k),
             deconv_j: deconvolution(&kernel, j_len, n_j),
-        }
+        })
     }
 
     /// The kernel in use.
@@ -257,14 +302,57 @@ impl Engine {
     /// `out[(j·D + d)·K + k]` is overwritten. Lengths must match the plan
     /// (checked by the caller).
     pub fn execute(&mut self, points: &[Point], strengths: &[Complex32], out: &mut [Complex32]) {
-        self.grid.fill(Complex32::new(0.0, 0.0));
         self.line.fill(Complex::new(0.0, 0.0));
         self.line_used = false;
-        let (d_len, t_len) = (self.channels, self.terms);
+        let g_len = self.channels * self.terms;
         let half_k = (self.k_len / 2) as f64;
         let half_j = (self.j_len / 2) as f64;
-        let mut local = std::vec![Complex32::new(0.0, 0.0); d_len * t_len];
-        for (p, point) in points.iter().enumerate() {
+        let w = self.kernel.width;
+        let buckets_per_row = self.n_k.div_ceil(BUCKET_CELLS);
+        // Counting sort of the moving points by (row, bucket); static points
+        // go straight to the line.
+        self.keys.clear();
+        self.counts.fill(0);
+        let line_key = (self.counts.len() - 1) as u32;
+        for point in points {
+            let y = crate::turns::frac(point.slow);
+            let key = if y == 0.0 {
+                line_key
+            } else {
+                let x = crate::turns::frac(point.fast);
+                let half = 0.5 * w as f64;
+                let j0 =
+                    (libm::ceil(y * self.n_j as f64 - half) as i64).rem_euclid(self.n_j as i64);
+                let k0 =
+                    (libm::ceil(x * self.n_k as f64 - half) as i64).rem_euclid(self.n_k as i64);
+                (j0 as usize * buckets_per_row + k0 as usize / BUCKET_CELLS) as u32
+            };
+            self.keys.push(key);
+            self.counts[key as usize] += 1;
+        }
+        let mut start = 0u32;
+        for c in self.counts.iter_mut() {
+            let n = *c;
+            *c = start;
+            start += n;
+        }
+        self.order.resize(points.len(), 0);
+        for (p, key) in self.keys.iter().enumerate() {
+            let slot = &mut self.counts[*key as usize];
+            self.order[*slot as usize] = p as u32;
+            *slot += 1;
+        }
+        let zero = Complex32::new(0.0, 0.0);
+        let mut local = std::vec![zero; self.group];
+        let shape = GridShape {
+            rows: self.n_j,
+            stride: self.stride,
+            group: self.group,
+        };
+        let order = core::mem::take(&mut self.order);
+        for &p in &order {
+            let p = p as usize;
+            let point = points[p];
             let x = crate::turns::frac(point.fast);
             let y = crate::turns::frac(point.slow);
             // e^{j2π(x·K/2 + y·J/2)} from the index shift.
@@ -272,18 +360,25 @@ impl Engine {
                 x * half_k + y * half_j,
             ));
             let rot = Complex32::new(c, s);
-            for (l, s) in local
-                .iter_mut()
-                .zip(&strengths[p * d_len * t_len..(p + 1) * d_len * t_len])
-            {
+            for (l, s) in local.iter_mut().zip(&strengths[p * g_len..(p + 1) * g_len]) {
                 *l = s * rot;
             }
             if y == 0.0 {
-                self.spread_line(x, &local);
-            } else {
-                self.spread(x, y, &local);
+                self.spread_line(x, &local[..g_len]);
+                continue;
             }
+            let (wk, k0) = self.spread_kernel.weights(x * self.n_k as f64);
+            let (wj, j0) = self.spread_kernel.weights(y * self.n_j as f64);
+            let k0 = k0.rem_euclid(self.n_k as i64) as usize;
+            let j0 = j0.rem_euclid(self.n_j as i64) as usize;
+            for u in 0..w {
+                let row = j0 + u;
+                self.touched[if row >= self.n_j { row - self.n_j } else { row }] = true;
+            }
+            // Shapes hold by construction (k0 < n_k, stride = n_k + w).
+            let _ = spread_point(&mut self.grid, shape, j0, k0, &wj[..w], &wk[..w], &local);
         }
+        self.order = order;
         self.transform(out);
         if self.line_used {
             self.transform_line(out);
@@ -294,7 +389,7 @@ impl Engine {
     fn spread_line(&mut self, x: f64, strengths: &[Complex32]) {
         self.line_used = true;
         let w = self.kernel.width;
-        let (wk, k0) = weights(&self.kernel, x * self.n_k as f64);
+        let (wk, k0) = self.spread_kernel.weights(x * self.n_k as f64);
         let k0 = k0.rem_euclid(self.n_k as i64) as usize;
         for (g, s) in strengths.iter().enumerate() {
             if s.re == 0.0 && s.im == 0.0 {
@@ -314,142 +409,108 @@ impl Engine {
         let (n_k, stride, k_len) = (self.n_k, self.stride, self.k_len);
         let (d_len, t_len) = (self.channels, self.terms);
         let k_centre = 0.5 * (k_len as f32 - 1.0);
+        let buffer = &mut self.rows[..n_k];
         for g in 0..d_len * t_len {
-            let (d, t) = (g / t_len, g % t_len);
+            let t = g % t_len;
             let row = &mut self.line[g * stride..(g + 1) * stride];
             let (body, pad) = row.split_at_mut(n_k);
             for (b, p) in body.iter_mut().zip(pad.iter()) {
                 *b += *p;
             }
-            for (o, b) in self.line_buffer.iter_mut().zip(body.iter()) {
+            for (o, b) in buffer.iter_mut().zip(body.iter()) {
                 *o = Complex32::new(b.re as f32, b.im as f32);
             }
-            self.fft_k
-                .process_with_scratch(&mut self.line_buffer, &mut self.scratch);
-            for k in 0..k_len {
+            self.fft_k.process_with_scratch(buffer, &mut self.scratch);
+            // The deconvolved fast-time spectrum of this value, into the
+            // value's slot of the kept-column buffer (free until `transform`
+            // runs again).
+            let spectrum = &mut self.columns[g * k_len..(g + 1) * k_len];
+            for (k, o) in spectrum.iter_mut().enumerate() {
                 let kp = k as i64 - (k_len / 2) as i64;
                 let monomial = (0..t).fold(1.0_f32, |m, _| m * (k as f32 - k_centre));
-                let v = self.line_buffer[kp.rem_euclid(n_k as i64) as usize]
-                    * (self.deconv_k[k] * monomial);
-                for j in 0..self.j_len {
-                    out[(j * d_len + d) * k_len + k] += v;
+                *o = buffer[kp.rem_euclid(n_k as i64) as usize] * (self.deconv_k[k] * monomial);
+            }
+        }
+        // Sum the terms of each channel and add it to every chirp.
+        for d in 0..d_len {
+            for t in 1..t_len {
+                let (head, tail) = self.columns.split_at_mut((d * t_len + t) * k_len);
+                for (a, b) in head[d * t_len * k_len..(d * t_len + 1) * k_len]
+                    .iter_mut()
+                    .zip(&tail[..k_len])
+                {
+                    *a += *b;
+                }
+            }
+            let line = &self.columns[d * t_len * k_len..(d * t_len + 1) * k_len];
+            for j in 0..self.j_len {
+                let dst = &mut out[(j * d_len + d) * k_len..(j * d_len + d + 1) * k_len];
+                for (o, v) in dst.iter_mut().zip(line) {
+                    *o += *v;
                 }
             }
         }
     }
 
-    /// Adds one point's strengths to every grid.
-    fn spread(&mut self, x: f64, y: f64, strengths: &[Complex32]) {
-        let w = self.kernel.width;
-        let (wk, k0) = weights(&self.kernel, x * self.n_k as f64);
-        let (wj, j0) = weights(&self.kernel, y * self.n_j as f64);
-        let k0 = k0.rem_euclid(self.n_k as i64) as usize;
-        let j0 = j0.rem_euclid(self.n_j as i64) as usize;
-        // Interleaved weights (wk0, wk0, wk1, wk1, …) for complex rows.
-        let mut wk2 = [0.0_f32; 32];
-        for (i, v) in wk[..w].iter().enumerate() {
-            wk2[2 * i] = *v;
-            wk2[2 * i + 1] = *v;
-        }
-        let vecs = (2 * w).div_ceil(8);
-        let wkv: [f32x8; 4] = core::array::from_fn(|i| {
-            f32x8::from(<[f32; 8]>::try_from(&wk2[8 * i..8 * i + 8]).unwrap_or([0.0; 8]))
-        });
-        let plane = self.n_j * self.stride;
-        for (g, s) in strengths.iter().enumerate() {
-            if s.re == 0.0 && s.im == 0.0 {
-                continue;
-            }
-            let grid = &mut self.grid[g * plane..(g + 1) * plane];
-            for (u, &wu) in wj[..w].iter().enumerate() {
-                let row = (j0 + u) % self.n_j;
-                let t = *s * wu;
-                let tv = f32x8::from([t.re, t.im, t.re, t.im, t.re, t.im, t.re, t.im]);
-                let cells = &mut grid[row * self.stride + k0..row * self.stride + k0 + vecs * 4];
-                let flat: &mut [f32] = bytemuck_cast(cells);
-                for (i, chunk) in flat.chunks_exact_mut(8).enumerate() {
-                    let mut a = [0.0_f32; 8];
-                    a.copy_from_slice(chunk);
-                    let r = tv.mul_add(wkv[i], f32x8::from(a));
-                    chunk.copy_from_slice(&r.to_array());
-                }
-            }
-        }
-    }
-
-    /// Folds the padding, FFTs, deconvolves and writes `out`.
+    /// Folds the padding, FFTs the touched rows along fast time, then the
+    /// kept columns along slow time, deconvolves and writes `out`.
     fn transform(&mut self, out: &mut [Complex32]) {
-        let (n_k, n_j, stride) = (self.n_k, self.n_j, self.stride);
+        let (n_k, n_j, stride, group) = (self.n_k, self.n_j, self.stride, self.group);
         let (k_len, j_len) = (self.k_len, self.j_len);
         let (d_len, t_len) = (self.channels, self.terms);
-        let plane = n_j * stride;
-        out.fill(Complex32::new(0.0, 0.0));
+        let g_len = d_len * t_len;
+        let zero = Complex32::new(0.0, 0.0);
+        let row_floats = stride * group * 2;
+        let first_kept = |k: usize| (k as i64 - (k_len / 2) as i64).rem_euclid(n_k as i64) as usize;
+        self.columns.fill(zero);
+        for j in 0..n_j {
+            if !self.touched[j] {
+                continue;
+            }
+            self.touched[j] = false;
+            let cells = &mut self.grid[j * row_floats..(j + 1) * row_floats];
+            // De-interleave the row into one buffer per group value, folding
+            // the padding cells back onto the start of the row.
+            for (kk, cell) in cells.chunks_exact(group * 2).enumerate() {
+                let k = if kk >= n_k { kk - n_k } else { kk };
+                for g in 0..g_len {
+                    let v = Complex32::new(cell[2 * g], cell[2 * g + 1]);
+                    if kk >= n_k {
+                        self.rows[g * n_k + k] += v;
+                    } else {
+                        self.rows[g * n_k + k] = v;
+                    }
+                }
+            }
+            cells.fill(0.0);
+            self.fft_k
+                .process_with_scratch(&mut self.rows, &mut self.scratch);
+            for g in 0..g_len {
+                let row = &self.rows[g * n_k..(g + 1) * n_k];
+                for k in 0..k_len {
+                    self.columns[(g * k_len + k) * n_j + j] = row[first_kept(k)];
+                }
+            }
+        }
+        // All kept columns of all group values in one batch.
+        self.fft_j
+            .process_with_scratch(&mut self.columns, &mut self.scratch);
+        out.fill(zero);
         let k_centre = 0.5 * (k_len as f32 - 1.0);
-        for g in 0..d_len * t_len {
+        for g in 0..g_len {
             let (d, t) = (g / t_len, g % t_len);
-            let grid = &mut self.grid[g * plane..(g + 1) * plane];
-            // Fold the padding cells back and FFT every row along fast time.
-            for row in grid.chunks_exact_mut(stride) {
-                let (body, pad) = row.split_at_mut(n_k);
-                for (b, p) in body.iter_mut().zip(pad.iter_mut()) {
-                    *b += *p;
-                }
-                self.fft_k.process_with_scratch(body, &mut self.scratch);
-            }
-            // FFT the kept columns along slow time and deconvolve.
-            for k in 0..k_len {
-                let kp = k as i64 - (k_len / 2) as i64;
-                let col = kp.rem_euclid(n_k as i64) as usize;
-                for (u, c) in self.column.iter_mut().enumerate() {
-                    *c = grid[u * stride + col];
-                }
-                self.fft_j
-                    .process_with_scratch(&mut self.column, &mut self.scratch);
-                let monomial = (0..t).fold(1.0_f32, |m, _| m * (k as f32 - k_centre));
-                for j in 0..j_len {
-                    let jp = j as i64 - (j_len / 2) as i64;
-                    let v = self.column[jp.rem_euclid(n_j as i64) as usize];
-                    out[(j * d_len + d) * k_len + k] +=
-                        v * (self.deconv_k[k] * self.deconv_j[j] * monomial);
+            for j in 0..j_len {
+                let jp = (j as i64 - (j_len / 2) as i64).rem_euclid(n_j as i64) as usize;
+                let dj = self.deconv_j[j];
+                let dst = &mut out[(j * d_len + d) * k_len..(j * d_len + d + 1) * k_len];
+                for (k, o) in dst.iter_mut().enumerate() {
+                    let monomial = (0..t).fold(1.0_f32, |m, _| m * (k as f32 - k_centre));
+                    let v = self.columns[(g * k_len + k) * n_j + jp];
+                    *o += v * (self.deconv_k[k] * dj * monomial);
                 }
             }
         }
     }
-}
-
-/// Kernel weights of the `w` cells around position `tau` (grid units), and
-/// the first cell's index: `φ(z) = exp(β(√(1 − z²) − 1))` evaluated in
-/// 4-lane f64 (`wide`'s polynomial exp, ~1e-15 relative), rounded to f32.
-fn weights(kernel: &Kernel, tau: f64) -> ([f32; 16], i64) {
-    let w = kernel.width;
-    let first = libm::ceil(tau - w as f64 / 2.0) as i64;
-    let offset = first as f64 - tau;
-    let scale = 2.0 / w as f64;
-    let beta = f64x4::splat(kernel.beta);
-    let one = f64x4::splat(1.0);
-    let mut out = [0.0_f32; 16];
-    for (quarter, chunk) in out.chunks_exact_mut(4).enumerate().take(w.div_ceil(4)) {
-        let lanes: [f64; 4] = core::array::from_fn(|i| ((quarter * 4 + i) as f64 + offset) * scale);
-        let z = f64x4::from(lanes);
-        let inside = one - z * z;
-        let phi = (beta * (inside.max(f64x4::ZERO).sqrt() - one)).exp();
-        let phi = inside
-            .cmp_gt(f64x4::ZERO)
-            .blend(phi, f64x4::ZERO)
-            .to_array();
-        for (o, v) in chunk.iter_mut().zip(phi) {
-            *o = v as f32;
-        }
-    }
-    for o in out[w..].iter_mut() {
-        *o = 0.0;
-    }
-    (out, first)
-}
-
-/// Views complex values as their interleaved floats.
-fn bytemuck_cast(cells: &mut [Complex32]) -> &mut [f32] {
-    bytemuck::cast_slice_mut(cells)
 }
 
 #[cfg(test)]
@@ -515,7 +576,7 @@ mod tests {
         let want = direct(&points, &s, k_len, j_len, d_len, t_len);
         for tol in [1e-2, 1e-3, 1e-4, 1e-5, 1e-6] {
             let kernel = Kernel::for_tolerance(tol).unwrap();
-            let mut e = Engine::new(k_len, j_len, d_len, t_len, kernel);
+            let mut e = Engine::new(k_len, j_len, d_len, t_len, kernel).unwrap();
             let mut out = std::vec![Complex32::new(0.0, 0.0); want.len()];
             e.execute(&points, &s, &mut out);
             let (mut num, mut den) = (0.0, 0.0);

@@ -98,7 +98,7 @@ impl Plan {
         match config.mimo() {
             MimoScheme::Tdm => {
                 let j_len = shape.chirps / num_tx;
-                groups.push(group(k_len, j_len, num_tx * num_rx, terms, kernel, None));
+                groups.push(group(k_len, j_len, num_tx * num_rx, terms, kernel, None)?);
             }
             MimoScheme::Ddm | MimoScheme::Bpm => {
                 groups.push(group(
@@ -108,11 +108,11 @@ impl Plan {
                     terms,
                     kernel,
                     None,
-                ));
+                )?);
             }
             MimoScheme::Fdm { .. } => {
                 for m in 0..num_tx {
-                    groups.push(group(k_len, shape.chirps, num_rx, terms, kernel, Some(m)));
+                    groups.push(group(k_len, shape.chirps, num_rx, terms, kernel, Some(m))?);
                 }
             }
         }
@@ -282,10 +282,10 @@ fn group(
     terms: usize,
     kernel: Kernel,
     tx: Option<usize>,
-) -> Group {
-    Group {
-        engine: Engine::new(k_len, j_len, channels, terms, kernel),
+) -> Result<Group, Error> {
+    Ok(Group {
+        engine: Engine::new(k_len, j_len, channels, terms, kernel)?,
         tx,
         output: std::vec![Complex32::new(0.0, 0.0); j_len * channels * k_len],
-    }
+    })
 }

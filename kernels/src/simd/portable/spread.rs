@@ -1,0 +1,81 @@
+//! Spreading kernels on `f32x8`: 8 cells per Horner vector, 4 complex
+//! values of a cell's group per spreading vector; the scalar operations in
+//! the same order, so bit-identical to [`crate::simd::scalar::spread`].
+
+use num_complex::Complex32;
+use wide::f32x8;
+
+use crate::spread::{GridShape, MAX_WIDTH};
+
+/// Vectors of a group's strengths held at once (groups of up to 128
+/// complex values in one pass).
+const GROUP_VECS: usize = 32;
+
+#[inline(always)]
+fn load(chunk: &[f32]) -> f32x8 {
+    let mut a = [0.0_f32; 8];
+    a.copy_from_slice(chunk);
+    f32x8::from(a)
+}
+
+/// See [`crate::simd::scalar::spread::horner`].
+pub fn horner(coefficients: &[[f32; MAX_WIDTH]], width: usize, s: f32, out: &mut [f32; MAX_WIDTH]) {
+    let Some((top, rest)) = coefficients.split_last() else {
+        return;
+    };
+    let sv = f32x8::splat(s);
+    for (half, o) in out.chunks_exact_mut(8).enumerate().take(width.div_ceil(8)) {
+        let lanes = half * 8..half * 8 + 8;
+        let mut acc = load(&top[lanes.clone()]);
+        for c in rest.iter().rev() {
+            acc = acc * sv + load(&c[lanes.clone()]);
+        }
+        o.copy_from_slice(&acc.to_array());
+    }
+    // Lanes past the width hold zero coefficients, hence zero weights, as
+    // the scalar version leaves them.
+}
+
+/// See [`crate::spread::spread_point`]; arguments already checked.
+pub fn spread_point(
+    grid: &mut [f32],
+    shape: GridShape,
+    row0: usize,
+    col0: usize,
+    row_weights: &[f32],
+    col_weights: &[f32],
+    strengths: &[Complex32],
+) {
+    let cell_len = 2 * shape.group;
+    let row_len = shape.stride * cell_len;
+    let floats: &[f32] = bytemuck::cast_slice(strengths);
+    for (block_index, block) in floats.chunks(8 * GROUP_VECS).enumerate() {
+        let offset = block_index * 8 * GROUP_VECS;
+        let vecs = block.len() / 8;
+        let mut s = [f32x8::ZERO; GROUP_VECS];
+        for (v, c) in s.iter_mut().zip(block.chunks_exact(8)) {
+            *v = load(c);
+        }
+        for (u, &wu) in row_weights.iter().enumerate() {
+            let mut row = row0 + u;
+            if row >= shape.rows {
+                row -= shape.rows;
+            }
+            let wu = f32x8::splat(wu);
+            let mut t = [f32x8::ZERO; GROUP_VECS];
+            for (t, s) in t.iter_mut().zip(&s).take(vecs) {
+                *t = *s * wu;
+            }
+            let base = row * row_len + col0 * cell_len;
+            let cells = &mut grid[base..base + col_weights.len() * cell_len];
+            for (cell, &wv) in cells.chunks_exact_mut(cell_len).zip(col_weights) {
+                let wv = f32x8::splat(wv);
+                let part = &mut cell[offset..offset + 8 * vecs];
+                for (c, t) in part.chunks_exact_mut(8).zip(&t) {
+                    let r = load(c) + *t * wv;
+                    c.copy_from_slice(&r.to_array());
+                }
+            }
+        }
+    }
+}

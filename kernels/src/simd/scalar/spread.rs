@@ -1,0 +1,48 @@
+//! Scalar spreading kernels (the reference for the SIMD ones).
+
+use num_complex::Complex32;
+
+use crate::spread::{GridShape, MAX_WIDTH};
+
+/// Horner evaluation of the per-cell polynomials at `s` for the first
+/// `width` cells; see [`crate::spread::SpreadKernel::weights`].
+pub fn horner(coefficients: &[[f32; MAX_WIDTH]], width: usize, s: f32, out: &mut [f32; MAX_WIDTH]) {
+    let Some((top, rest)) = coefficients.split_last() else {
+        return;
+    };
+    for (i, o) in out.iter_mut().enumerate().take(width) {
+        let mut acc = top[i];
+        for c in rest.iter().rev() {
+            acc = acc * s + c[i];
+        }
+        *o = acc;
+    }
+}
+
+/// See [`crate::spread::spread_point`]; arguments already checked.
+pub fn spread_point(
+    grid: &mut [f32],
+    shape: GridShape,
+    row0: usize,
+    col0: usize,
+    row_weights: &[f32],
+    col_weights: &[f32],
+    strengths: &[Complex32],
+) {
+    let cell_len = 2 * shape.group;
+    let row_len = shape.stride * cell_len;
+    for (u, &wu) in row_weights.iter().enumerate() {
+        let mut row = row0 + u;
+        if row >= shape.rows {
+            row -= shape.rows;
+        }
+        let base = row * row_len + col0 * cell_len;
+        let cells = &mut grid[base..base + col_weights.len() * cell_len];
+        for (cell, &wv) in cells.chunks_exact_mut(cell_len).zip(col_weights) {
+            for (c, s) in cell.chunks_exact_mut(2).zip(strengths) {
+                c[0] += (s.re * wu) * wv;
+                c[1] += (s.im * wu) * wv;
+            }
+        }
+    }
+}

@@ -1,0 +1,320 @@
+//! Spreading for type-1 non-uniform FFTs: kernel weights by piecewise
+//! polynomials and the separable 2-D spread onto a periodic grid.
+//!
+//! A type-1 NUFFT adds each point's strengths, weighted by a compact kernel
+//! `φ` centred on the point, to the cells of an oversampled grid, FFTs the
+//! grid and divides by `φ̂`. This module holds the two per-point kernels;
+//! the planning (grid sizes, FFTs, deconvolution) lives with the caller.
+//!
+//! # Kernel
+//! [`SpreadKernel::exponential_semicircle`]: Barnett's
+//! `φ(z) = exp(β(√(1 − z²) − 1))` for `|z| < 1`, `z = 2·d/w` at a distance of
+//! `d` cells from the point, `w` the width in cells. Its weights on the `w`
+//! cells around a point are smooth functions of the point's sub-cell offset
+//! `s ∈ [−½, ½)`, so each cell's weight is a polynomial in `s` (Chebyshev
+//! interpolation of degree `w + 3` in f64 at construction, stored as
+//! monomials), evaluated by Horner's rule in f32: one multiply and one add
+//! per degree for 8 cells at a time. The fit error is largest at the
+//! support's edge, where `φ` has a square-root singularity of height
+//! `e^{−β}`; [`SpreadKernel::fit_error`] reports the measured maximum.
+//! The monomial coefficients on `|s| ≤ ½` sum to ~1.3 in magnitude, so the
+//! f32 evaluation adds ~10⁻⁷ (absolute, weights peak at 1).
+//!
+//! # Grid layout
+//! A grid of `rows × stride` cells, each a group of `group` complex values
+//! (interleaved re, im; `group` a multiple of 4), stored as `f32`:
+//! `grid[((row·stride + col)·group + g)·2 + {0, 1}]`. Rows wrap (the slow
+//! axis is periodic); columns do not: the caller leaves `w` padding cells
+//! at the end of each row and folds them back.
+//!
+//! Both functions run on the backend chosen in [`crate::backend`]; the SIMD
+//! version performs the scalar operations in the same order (no fused
+//! multiply-add) and is bit-identical.
+
+use num_complex::Complex32;
+
+use crate::error::KernelError;
+use crate::simd::active;
+
+/// Widest kernel, in cells.
+pub const MAX_WIDTH: usize = 16;
+/// Highest polynomial degree (`MAX_WIDTH + 3`).
+pub const MAX_DEGREE: usize = MAX_WIDTH + 3;
+
+/// A spreading kernel in piecewise-polynomial form.
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::spread::SpreadKernel;
+///
+/// let k = SpreadKernel::exponential_semicircle(6, 2.3 * 6.0).unwrap();
+/// let (w, first) = k.weights(10.25);
+/// assert_eq!(first, 8); // cells 8 ..= 13 lie within 3 cells of 10.25
+/// // The cell nearest the point carries the largest weight, e^0 at d = 0.
+/// assert!((w[2] as f64 - k.phi(2.0 * (10.0 - 10.25) / 6.0)).abs() < 1e-6);
+/// assert_eq!(w[6..], [0.0; 10]);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpreadKernel {
+    width: usize,
+    beta: f64,
+    degree: usize,
+    /// `coefficients[q][i]`: coefficient of `s^q` for cell `i` (zero for
+    /// `i ≥ width`).
+    coefficients: [[f32; MAX_WIDTH]; MAX_DEGREE + 1],
+    fit_error: f64,
+}
+
+impl SpreadKernel {
+    /// The exponential-of-semicircle kernel of `width` cells (2 ..= 16) and
+    /// shape `beta`.
+    ///
+    /// # Errors
+    /// [`KernelError::OutOfRange`] for a width outside 2 ..= 16;
+    /// [`KernelError::NotFinite`] / [`KernelError::OutOfDomain`] for a
+    /// non-finite or non-positive `beta`.
+    pub fn exponential_semicircle(width: usize, beta: f64) -> Result<Self, KernelError> {
+        if !(2..=MAX_WIDTH).contains(&width) {
+            return Err(KernelError::OutOfRange { parameter: "width" });
+        }
+        if !beta.is_finite() {
+            return Err(KernelError::NotFinite { parameter: "beta" });
+        }
+        if beta <= 0.0 {
+            return Err(KernelError::OutOfDomain {
+                parameter: "beta",
+                requirement: "positive",
+            });
+        }
+        let degree = width + 3;
+        let mut coefficients = [[0.0_f32; MAX_WIDTH]; MAX_DEGREE + 1];
+        let mut kernel = SpreadKernel {
+            width,
+            beta,
+            degree,
+            coefficients,
+            fit_error: 0.0,
+        };
+        for cell in 0..width {
+            let mono = chebyshev_fit(|s| kernel.cell_weight(cell, s), degree);
+            for (row, c) in coefficients.iter_mut().zip(mono.iter()).take(degree + 1) {
+                row[cell] = *c as f32;
+            }
+        }
+        kernel.coefficients = coefficients;
+        // Measured maximum deviation of the f32 evaluation from φ.
+        let mut worst: f64 = 0.0;
+        for i in 0..=512 {
+            let position = 100.0 + i as f64 / 512.0;
+            let (w, first) = kernel.weights(position);
+            for (cell, v) in w.iter().take(width).enumerate() {
+                let z = 2.0 * ((first + cell as i64) as f64 - position) / width as f64;
+                worst = worst.max(libm::fabs(*v as f64 - kernel.phi(z)));
+            }
+        }
+        kernel.fit_error = worst;
+        Ok(kernel)
+    }
+
+    /// Width in cells.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Shape parameter `β`.
+    pub fn beta(&self) -> f64 {
+        self.beta
+    }
+
+    /// Degree of the per-cell polynomials.
+    pub fn degree(&self) -> usize {
+        self.degree
+    }
+
+    /// The per-degree coefficients, `[q][cell]` (monomials in the sub-cell
+    /// offset `s`), for the backends' direct tests.
+    #[doc(hidden)]
+    pub fn coefficients(&self) -> &[[f32; MAX_WIDTH]] {
+        &self.coefficients[..=self.degree]
+    }
+
+    /// Largest measured `|weight − φ|` over 513 offsets (fit plus f32
+    /// evaluation).
+    pub fn fit_error(&self) -> f64 {
+        self.fit_error
+    }
+
+    /// The exact kernel `φ(z)` in f64 (0 for `|z| ≥ 1`).
+    pub fn phi(&self, z: f64) -> f64 {
+        if libm::fabs(z) >= 1.0 {
+            0.0
+        } else {
+            libm::exp(self.beta * (libm::sqrt(1.0 - z * z) - 1.0))
+        }
+    }
+
+    /// Weight of cell `cell` (0-based in the window) at sub-cell offset `s`,
+    /// continued to the closed support (used for fitting).
+    fn cell_weight(&self, cell: usize, s: f64) -> f64 {
+        let d = cell as f64 - 0.5 * (self.width as f64 - 1.0) + s;
+        let z = 2.0 * d / self.width as f64;
+        let inside = (1.0 - z * z).max(0.0);
+        libm::exp(self.beta * (libm::sqrt(inside) - 1.0))
+    }
+
+    /// Weights of the `w` cells around `position` (grid units) and the index
+    /// of the first, `⌈position − w/2⌉`; entries from `w` on are zero. A
+    /// non-finite position gives zero weights and index 0.
+    pub fn weights(&self, position: f64) -> ([f32; MAX_WIDTH], i64) {
+        if !position.is_finite() {
+            return ([0.0; MAX_WIDTH], 0);
+        }
+        let half = 0.5 * self.width as f64;
+        let first = libm::ceil(position - half);
+        let s = (first - position + half - 0.5) as f32;
+        let mut out = [0.0_f32; MAX_WIDTH];
+        active::spread::horner(&self.coefficients[..=self.degree], self.width, s, &mut out);
+        (out, first as i64)
+    }
+}
+
+/// Monomial coefficients in `s ∈ [−½, ½]` of the degree-`n` Chebyshev
+/// interpolant of `f` (at the `n + 1` Chebyshev nodes).
+fn chebyshev_fit(f: impl Fn(f64) -> f64, n: usize) -> [f64; MAX_DEGREE + 1] {
+    let m = n + 1;
+    let mut values = [0.0_f64; MAX_DEGREE + 1];
+    for (i, v) in values.iter_mut().take(m).enumerate() {
+        let x = libm::cos(core::f64::consts::PI * (i as f64 + 0.5) / m as f64);
+        *v = f(0.5 * x);
+    }
+    // Chebyshev coefficients a_q (x ∈ [−1, 1], s = x/2).
+    let mut a = [0.0_f64; MAX_DEGREE + 1];
+    for (q, aq) in a.iter_mut().take(m).enumerate() {
+        let mut sum = 0.0;
+        for (i, v) in values.iter().take(m).enumerate() {
+            let x = core::f64::consts::PI * (i as f64 + 0.5) / m as f64;
+            sum += v * libm::cos(q as f64 * x);
+        }
+        *aq = sum * if q == 0 { 1.0 } else { 2.0 } / m as f64;
+    }
+    // Σ a_q T_q(x) as monomials in x by the three-term recurrence.
+    let mut mono = [0.0_f64; MAX_DEGREE + 1];
+    let mut t_prev = [0.0_f64; MAX_DEGREE + 2];
+    let mut t_cur = [0.0_f64; MAX_DEGREE + 2];
+    t_prev[0] = 1.0; // T_0
+    t_cur[1] = 1.0; // T_1
+    for (q, aq) in a.iter().take(m).enumerate() {
+        let t = match q {
+            0 => &t_prev,
+            _ => &t_cur,
+        };
+        for (c, tc) in mono.iter_mut().zip(t.iter()) {
+            *c += aq * tc;
+        }
+        if q >= 1 {
+            // T_{q+1} = 2x T_q − T_{q−1}
+            let mut next = [0.0_f64; MAX_DEGREE + 2];
+            for i in 0..MAX_DEGREE + 1 {
+                next[i + 1] += 2.0 * t_cur[i];
+            }
+            for (nx, p) in next.iter_mut().zip(t_prev.iter()) {
+                *nx -= p;
+            }
+            t_prev = t_cur;
+            t_cur = next;
+        }
+    }
+    // x = 2s.
+    let mut scale = 1.0;
+    for c in mono.iter_mut() {
+        *c *= scale;
+        scale *= 2.0;
+    }
+    mono
+}
+
+/// Shape of a spreading grid (see the module docs for the layout).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GridShape {
+    /// Rows (the periodic slow axis).
+    pub rows: usize,
+    /// Cells per row, including the padding cells.
+    pub stride: usize,
+    /// Complex values per cell, a multiple of 4.
+    pub group: usize,
+}
+
+impl GridShape {
+    /// `f32` values in the grid: `rows · stride · group · 2`.
+    pub fn len(&self) -> usize {
+        self.rows * self.stride * self.group * 2
+    }
+
+    /// True for a grid without cells.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// Adds one point to the grid: cell `(row₀ + u mod rows, col₀ + v)` gets
+/// `strengths[g]·row_weights[u]·col_weights[v]` in its value `g`, for every
+/// `u`, `v` and `g` (computed as `(s·w_u)·w_v`).
+///
+/// # Errors
+/// [`KernelError::LengthMismatch`] when `grid` is not `shape.len()` or
+/// `strengths` not `shape.group` long; [`KernelError::OutOfDomain`] for a
+/// group that is not a positive multiple of 4;
+/// [`KernelError::OutOfRange`] when `row0 ≥ rows`, more row weights than
+/// rows, or `col0 + col_weights.len() > stride`.
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::spread::{GridShape, spread_point};
+/// use num_complex::Complex32;
+///
+/// let shape = GridShape { rows: 4, stride: 8, group: 4 };
+/// let mut grid = vec![0.0_f32; shape.len()];
+/// let mut s = [Complex32::new(0.0, 0.0); 4];
+/// s[1] = Complex32::new(2.0, -1.0);
+/// // Rows 3 and 0 (wrapped), columns 5 and 6.
+/// spread_point(&mut grid, shape, 3, 5, &[0.5, 0.25], &[1.0, 0.5], &s).unwrap();
+/// let at = |row: usize, col: usize, g: usize| (row * 8 + col) * 4 + g;
+/// assert_eq!(grid[2 * at(0, 6, 1)], 2.0 * 0.25 * 0.5);
+/// assert_eq!(grid[2 * at(3, 5, 1) + 1], -0.5);
+/// ```
+pub fn spread_point(
+    grid: &mut [f32],
+    shape: GridShape,
+    row0: usize,
+    col0: usize,
+    row_weights: &[f32],
+    col_weights: &[f32],
+    strengths: &[Complex32],
+) -> Result<(), KernelError> {
+    if shape.group == 0 || shape.group % 4 != 0 {
+        return Err(KernelError::OutOfDomain {
+            parameter: "group",
+            requirement: "a positive multiple of 4",
+        });
+    }
+    if grid.len() != shape.len() {
+        return Err(KernelError::LengthMismatch {
+            expected: shape.len(),
+            actual: grid.len(),
+        });
+    }
+    if strengths.len() != shape.group {
+        return Err(KernelError::LengthMismatch {
+            expected: shape.group,
+            actual: strengths.len(),
+        });
+    }
+    if row0 >= shape.rows || row_weights.len() > shape.rows {
+        return Err(KernelError::OutOfRange { parameter: "row0" });
+    }
+    if col0 + col_weights.len() > shape.stride {
+        return Err(KernelError::OutOfRange { parameter: "col0" });
+    }
+    active::spread::spread_point(grid, shape, row0, col0, row_weights, col_weights, strengths);
+    Ok(())
+}

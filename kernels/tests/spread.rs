@@ -1,0 +1,175 @@
+//! Spreading kernels: polynomial weights against the exact kernel, the SIMD
+//! backend bit-identical to the scalar one, the spread against a direct
+//! f64 sum, and typed errors.
+
+use beatsim_kernels::KernelError;
+use beatsim_kernels::backends::{portable, scalar};
+use beatsim_kernels::spread::{GridShape, MAX_WIDTH, SpreadKernel, spread_point};
+use num_complex::Complex32;
+
+fn lcg(state: &mut u64) -> f64 {
+    *state = state
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    ((*state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+}
+
+/// β = 2.3·w, the shape the NUFFT uses from w = 6 on.
+fn kernel(w: usize) -> SpreadKernel {
+    SpreadKernel::exponential_semicircle(w, 2.3 * w as f64).unwrap()
+}
+
+#[test]
+fn weights_follow_the_exact_kernel() {
+    for w in 2..=MAX_WIDTH {
+        let k = kernel(w);
+        // The fit error sits at the support's edge, where φ jumps from
+        // e^{−β} to 0 with a square-root singularity: measured 1.45–1.53
+        // e^{−β} for w ≤ 7, then the f32 evaluation (4–8·10⁻⁸) takes over.
+        let edge = (-k.beta()).exp();
+        assert!(
+            k.fit_error() <= 1.6 * edge + 1e-7,
+            "w {w}: {}",
+            k.fit_error()
+        );
+        let mut st = 11u64;
+        for _ in 0..200 {
+            let x = 1000.0 * lcg(&mut st);
+            let (weights, first) = k.weights(x);
+            assert_eq!(first, (x - w as f64 / 2.0).ceil() as i64);
+            for (i, v) in weights.iter().enumerate() {
+                if i >= w {
+                    assert_eq!(*v, 0.0);
+                    continue;
+                }
+                let z = 2.0 * ((first + i as i64) as f64 - x) / w as f64;
+                assert!((*v as f64 - k.phi(z)).abs() <= k.fit_error() * 1.5 + 1e-7);
+            }
+        }
+    }
+}
+
+#[test]
+fn simd_weights_are_bit_identical_to_scalar() {
+    let mut st = 3u64;
+    for w in 2..=MAX_WIDTH {
+        let k = kernel(w);
+        let scalar_weights = |x: f64| {
+            // The scalar backend on the same coefficients, through the same
+            // public entry (the active backend) and directly.
+            let (wv, _) = k.weights(x);
+            wv
+        };
+        for x in [0.0, 0.5, -0.5, 1e-9, 7.499999, 1e6 + 0.25]
+            .into_iter()
+            .chain((0..100).map(|_| 500.0 * lcg(&mut st)))
+        {
+            let a = scalar_weights(x);
+            // Re-evaluate with each backend on the kernel's offset.
+            let half = 0.5 * w as f64;
+            let s = ((x - half).ceil() - x + half - 0.5) as f32;
+            let coef = k.coefficients();
+            let (mut p, mut q) = ([0.0_f32; MAX_WIDTH], [0.0_f32; MAX_WIDTH]);
+            scalar::spread::horner(coef, w, s, &mut p);
+            portable::spread::horner(coef, w, s, &mut q);
+            assert_eq!(p.map(f32::to_bits), q.map(f32::to_bits), "w {w} x {x}");
+            assert_eq!(a.map(f32::to_bits), p.map(f32::to_bits));
+        }
+    }
+}
+
+fn random_strengths(st: &mut u64, n: usize) -> Vec<Complex32> {
+    (0..n)
+        .map(|_| Complex32::new(lcg(st) as f32, lcg(st) as f32 * 1e-3))
+        .collect()
+}
+
+#[test]
+fn simd_spread_is_bit_identical_to_scalar_and_matches_a_direct_sum() {
+    let mut st = 7u64;
+    for (rows, stride, group) in [(4, 8, 4), (16, 40, 8), (9, 30, 12), (5, 20, 132), (1, 3, 4)] {
+        let shape = GridShape {
+            rows,
+            stride,
+            group,
+        };
+        let mut a = vec![0.0_f32; shape.len()];
+        let mut b = vec![0.0_f32; shape.len()];
+        let mut want = vec![0.0_f64; shape.len()];
+        for point in 0..40 {
+            let nu = 1 + point % rows.min(6);
+            let nv = 1 + point % stride.min(7);
+            let row0 = point * 7 % rows;
+            let col0 = point * 3 % (stride - nv + 1);
+            let rw: Vec<f32> = (0..nu).map(|_| lcg(&mut st) as f32).collect();
+            let cw: Vec<f32> = (0..nv).map(|_| lcg(&mut st) as f32).collect();
+            let s = random_strengths(&mut st, group);
+            scalar::spread::spread_point(&mut a, shape, row0, col0, &rw, &cw, &s);
+            portable::spread::spread_point(&mut b, shape, row0, col0, &rw, &cw, &s);
+            for (u, wu) in rw.iter().enumerate() {
+                for (v, wv) in cw.iter().enumerate() {
+                    let cell = ((row0 + u) % rows) * stride + col0 + v;
+                    for (g, sg) in s.iter().enumerate() {
+                        let i = 2 * (cell * group + g);
+                        want[i] += sg.re as f64 * *wu as f64 * *wv as f64;
+                        want[i + 1] += sg.im as f64 * *wu as f64 * *wv as f64;
+                    }
+                }
+            }
+        }
+        assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()));
+        // Each product rounds twice and each sum once: ≤ 40 terms of ≤ 1.
+        for (x, y) in a.iter().zip(&want) {
+            assert!(
+                (*x as f64 - y).abs() <= 40.0 * 3.0 * f32::EPSILON as f64,
+                "{x} vs {y}"
+            );
+        }
+    }
+}
+
+#[test]
+fn bad_arguments_are_typed_errors() {
+    let shape = GridShape {
+        rows: 4,
+        stride: 8,
+        group: 4,
+    };
+    let mut grid = vec![0.0_f32; shape.len()];
+    let s = [Complex32::new(1.0, 0.0); 4];
+    let w = [1.0_f32; 2];
+    let bad_group = GridShape { group: 6, ..shape };
+    assert!(matches!(
+        spread_point(
+            &mut vec![0.0; bad_group.len()],
+            bad_group,
+            0,
+            0,
+            &w,
+            &w,
+            &[s[0]; 6]
+        ),
+        Err(KernelError::OutOfDomain {
+            parameter: "group",
+            ..
+        })
+    ));
+    assert_eq!(
+        spread_point(&mut grid[1..], shape, 0, 0, &w, &w, &s),
+        Err(KernelError::LengthMismatch {
+            expected: shape.len(),
+            actual: shape.len() - 1
+        })
+    );
+    assert!(spread_point(&mut grid, shape, 0, 0, &w, &w, &s[..3]).is_err());
+    assert!(spread_point(&mut grid, shape, 4, 0, &w, &w, &s).is_err());
+    assert!(spread_point(&mut grid, shape, 0, 7, &w, &w, &s).is_err());
+    assert!(spread_point(&mut grid, shape, 0, 0, &[1.0; 5], &w, &s).is_err());
+    assert!(grid.iter().all(|v| *v == 0.0), "failed calls write nothing");
+    assert!(spread_point(&mut grid, shape, 3, 6, &w, &w, &s).is_ok());
+    assert!(SpreadKernel::exponential_semicircle(1, 2.0).is_err());
+    assert!(SpreadKernel::exponential_semicircle(17, 2.0).is_err());
+    assert!(SpreadKernel::exponential_semicircle(6, f64::NAN).is_err());
+    assert!(SpreadKernel::exponential_semicircle(6, 0.0).is_err());
+    assert_eq!(kernel(6).weights(f64::INFINITY), ([0.0; MAX_WIDTH], 0));
+}
