@@ -7,10 +7,14 @@
 //!
 //! - [`maps`]: range, Doppler and angle FFTs, non-coherent integration,
 //!   magnitude/power/dB maps, range/velocity/angle axes.
+//! - [`detect`]: CFAR detections on range-Doppler maps in physical
+//!   coordinates (range, radial velocity, sub-bin interpolation; azimuth
+//!   from the angle spectrum with `alloc`).
 //! - [`microdoppler`]: products over sequences of frames: continuous
 //!   time-Doppler, range-time, Doppler-time spectrogram, range-Doppler
 //!   maps per CPI, with time axes.
 
+pub mod detect;
 pub mod maps;
 pub mod microdoppler;
 
