@@ -8,6 +8,10 @@
 //! - [`DetectOptions`]: the CFAR detector for range-Doppler maps (Doppler
 //!   axis cyclic, range axis truncated, peak grouping over ±1 cell by
 //!   default).
+//! - With `alloc`: `RangeDopplerMap::detect` and `detect_into` run the
+//!   CFAR and locate every detection; `RangeDopplerCube::detect` adds the
+//!   azimuth from the angle spectrum of each detected cell
+//!   (`CubeDetection`).
 //!
 //! # Sub-bin interpolation
 //! Along each axis the power `P₋, P₀, P₊` of the detected cell and its two
@@ -32,12 +36,16 @@
 //! rectangular window, unpadded, is off by up to 0.17 bin (measured in this
 //! module's tests). Noise adds a scatter that falls as `1/√SNR`.
 
+#[cfg(feature = "alloc")]
+mod owned;
 #[cfg(test)]
 mod tests;
 
 pub use beatsim_kernels::cfar::{
     AxisWindow, Cfar2d, CfarKind, Detection, Detections, EdgePolicy, InputLaw, MapShape,
 };
+#[cfg(feature = "alloc")]
+pub use owned::{CubeDetection, MAP_DETECTION_CAPACITY};
 
 use super::maps::{LinearAxis, range_axis, velocity_axis};
 use crate::config::RadarConfig;
