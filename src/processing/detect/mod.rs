@@ -34,7 +34,10 @@
 //! near ±0.29 bin, exact at 0 and ±½ bin), and within **0.0033 bin** with
 //! 2× zero padding; a
 //! rectangular window, unpadded, is off by up to 0.17 bin (measured in this
-//! module's tests). Noise adds a scatter that falls as `1/√SNR`.
+//! module's tests). Noise adds a scatter that falls as `1/√SNR`: on
+//! synthesized targets in thermal noise (`tests/cfar_detections.rs`, 64 × 64
+//! Hann map) the refined position is off by 0.017 bin RMS (0.05 bin worst
+//! of 120) at 28 dB map SNR, and by at most 0.0163 bin at 58 dB.
 
 #[cfg(feature = "alloc")]
 mod owned;
