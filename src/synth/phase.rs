@@ -86,6 +86,7 @@ impl PhaseConstants {
 }
 
 /// [`PhaseConstants::pair`] with the constants computed on the spot.
+#[cfg_attr(not(feature = "alloc"), allow(dead_code))]
 pub(crate) fn rate_terms(
     config: &RadarConfig,
     effects: Effects,
