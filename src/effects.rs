@@ -116,21 +116,37 @@ impl EffectBounds {
         let mut b = EffectBounds::default();
         for p in paths {
             p.validate()?;
-            let one = Self::for_path(config, p);
-            b.range_doppler_coupling_rad = b
-                .range_doppler_coupling_rad
-                .max(one.range_doppler_coupling_rad);
-            b.residual_video_phase_rad =
-                b.residual_video_phase_rad.max(one.residual_video_phase_rad);
-            b.range_migration_rad = b.range_migration_rad.max(one.range_migration_rad);
-            b.tdm_slot_timing_rad = b.tdm_slot_timing_rad.max(one.tdm_slot_timing_rad);
-            b.aperture_delay_rad = b.aperture_delay_rad.max(one.aperture_delay_rad);
+            b.include(&Self::for_path(config, p));
         }
         Ok(b)
     }
 
+    /// Widens every bound to cover `other` too.
+    pub(crate) fn include(&mut self, other: &EffectBounds) {
+        let b = self;
+        b.range_doppler_coupling_rad = b
+            .range_doppler_coupling_rad
+            .max(other.range_doppler_coupling_rad);
+        b.residual_video_phase_rad = b
+            .residual_video_phase_rad
+            .max(other.residual_video_phase_rad);
+        b.range_migration_rad = b.range_migration_rad.max(other.range_migration_rad);
+        b.tdm_slot_timing_rad = b.tdm_slot_timing_rad.max(other.tdm_slot_timing_rad);
+        b.aperture_delay_rad = b.aperture_delay_rad.max(other.aperture_delay_rad);
+    }
+
     /// Bounds for one (valid) path.
     pub fn for_path(config: &RadarConfig, path: &Path) -> Self {
+        Self::for_path_with_offsets(config, path, path.half_path_offset_range(config.array()))
+    }
+
+    /// [`for_path`](Self::for_path) with the path's
+    /// [`half_path_offset_range`](Path::half_path_offset_range) given.
+    pub(crate) fn for_path_with_offsets(
+        config: &RadarConfig,
+        path: &Path,
+        (d_lo, d_hi): (f64, f64),
+    ) -> Self {
         use core::f64::consts::TAU;
         let w = config.waveform();
         let array = config.array();
@@ -141,7 +157,6 @@ impl EffectBounds {
         let t_fast = w.last_sample_time_s();
         let t_last = config.last_chirp_start_s();
         let speed = libm::fabs(path.range_rate_mps);
-        let (d_lo, d_hi) = path.half_path_offset_range(array);
         let delta_max = libm::fabs(d_lo).max(libm::fabs(d_hi));
         let range_max = path.range_m + speed * (t_last + t_fast);
         let tau_max = 2.0 * (range_max + delta_max) / c;
@@ -225,7 +240,11 @@ impl Fidelity {
     /// [`Error::NotPositive`] / [`Error::NotFinite`] for a bad Auto tolerance;
     /// as [`Path::validate`] for an invalid path.
     pub fn resolve(&self, config: &RadarConfig, paths: &[Path]) -> Result<(Effects, f64), Error> {
-        let bounds = EffectBounds::compute(config, paths)?;
+        self.select(&EffectBounds::compute(config, paths)?)
+    }
+
+    /// The effects and bound for `bounds` already computed.
+    pub(crate) fn select(&self, bounds: &EffectBounds) -> Result<(Effects, f64), Error> {
         let effects = match *self {
             Fidelity::Exact => Effects::ALL,
             Fidelity::Custom(e) => e,

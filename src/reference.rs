@@ -196,11 +196,10 @@ pub(crate) fn chirp_times(config: &RadarConfig, chirp: usize) -> (f64, f64) {
 /// extremes over their ranges are the value at one corner plus the signed
 /// spans (taken independently; for FDM this may widen the band by the
 /// carrier spread times 2v/c, tens of hertz).
-fn beat_band_hz(config: &RadarConfig, path: &Path) -> (f64, f64) {
+fn beat_band_hz(config: &RadarConfig, path: &Path, (d_lo, d_hi): (f64, f64)) -> (f64, f64) {
     let w = config.waveform();
     let c = w.wave_speed_mps();
     let mu = w.slope_hz_per_s();
-    let (d_lo, d_hi) = path.half_path_offset_range(config.array());
     let f0 = w.start_frequency_hz();
     let f_span = config
         .mimo()
@@ -237,8 +236,13 @@ fn beat_band_hz(config: &RadarConfig, path: &Path) -> (f64, f64) {
 /// True when the path's beat frequency stays inside the ADC band `[0, fs)`
 /// over the whole frame; otherwise also the extreme frequency, Hz.
 fn in_band(config: &RadarConfig, path: &Path) -> (bool, f64) {
+    in_band_with_offsets(config, path, path.half_path_offset_range(config.array()))
+}
+
+/// [`in_band`] with the path's offset range given.
+fn in_band_with_offsets(config: &RadarConfig, path: &Path, offsets: (f64, f64)) -> (bool, f64) {
     let fs = config.waveform().sample_rate_hz();
-    let (lo, hi) = beat_band_hz(config, path);
+    let (lo, hi) = beat_band_hz(config, path, offsets);
     (lo >= 0.0 && hi < fs, if lo < 0.0 { lo } else { hi })
 }
 
@@ -265,6 +269,49 @@ pub(crate) fn screen_paths(
         }
     }
     Ok(())
+}
+
+/// [`Fidelity::resolve`](crate::Fidelity::resolve) and [`screen_paths`] in
+/// one pass over the paths (each path's offset range is found once):
+/// returns the effects, their error bound (rad) and the number of paths
+/// [`OutOfBand::Skip`] drops. Errors come in the same order as from the two
+/// calls in sequence.
+///
+/// # Errors
+/// As [`Path::validate`]; as `Fidelity::resolve` for a bad tolerance;
+/// [`Error::BeatFrequencyOutOfBand`] under [`OutOfBand::Reject`].
+pub(crate) fn prepare(
+    config: &RadarConfig,
+    paths: &[Path],
+    options: SynthesisOptions,
+) -> Result<(Effects, f64, usize), Error> {
+    let mut bounds = crate::effects::EffectBounds::default();
+    let mut first_out: Option<(usize, f64)> = None;
+    let mut outside = 0;
+    for (i, p) in paths.iter().enumerate() {
+        p.validate()?;
+        let offsets = p.half_path_offset_range(config.array());
+        bounds.include(&crate::effects::EffectBounds::for_path_with_offsets(
+            config, p, offsets,
+        ));
+        let (inside, extreme) = in_band_with_offsets(config, p, offsets);
+        if !inside {
+            outside += 1;
+            first_out.get_or_insert((i, extreme));
+        }
+    }
+    let (effects, error_bound_rad) = options.fidelity.select(&bounds)?;
+    match (options.out_of_band, first_out) {
+        (OutOfBand::Reject, Some((path, beat_frequency_hz))) => {
+            Err(Error::BeatFrequencyOutOfBand {
+                path,
+                beat_frequency_hz,
+                sample_rate_hz: config.waveform().sample_rate_hz(),
+            })
+        }
+        (OutOfBand::Skip, _) => Ok((effects, error_bound_rad, outside)),
+        _ => Ok((effects, error_bound_rad, 0)),
+    }
 }
 
 /// True when a path that passed [`screen_paths`] is to be synthesized under

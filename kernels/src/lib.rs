@@ -98,7 +98,10 @@ pub use error::KernelError;
 pub use fft::{Direction, FftPlan, fft_radix2, fftshift, ifftshift, zero_pad, zero_pad_windowed};
 pub use simd::backend;
 pub use tone::{QuadraticTone, accumulate_tones, accumulate_tones_from};
-pub use trig::{sincos_turns, sincos_turns_fixed, sincos_turns_slice, turns_to_fixed32};
+pub use trig::{
+    sincos_turns, sincos_turns_fixed, sincos_turns_fixed_slice, sincos_turns_slice,
+    turns_to_fixed32,
+};
 pub use window::{Symmetry, Window, WindowMetrics};
 
 /// Both backends, always compiled, for tests and benches that compare them in

@@ -70,17 +70,24 @@ pub fn sincos_turns_fixed(h: u32) -> (f32, f32) {
 /// to the nearest 2⁻³²); non-finite input gives 0.
 #[inline]
 pub fn turns_to_fixed32(turns: f64) -> u32 {
+    // Round to nearest by the 2⁵² + 2⁵¹ addition (exact for |x| < 2⁵¹).
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    const TWO_POW_32: f64 = 4_294_967_296.0;
+    if libm::fabs(turns) < 524_288.0 {
+        // |turns·2³²| < 2⁵¹: the low 32 bits of the rounded sum are the
+        // nearest fixed-point turn modulo one turn (two's complement), the
+        // same value as the two-step reduction below.
+        return (turns * TWO_POW_32 + MAGIC).to_bits() as u32;
+    }
     if !turns.is_finite() {
         return 0;
     }
-    // Round to nearest by the 2⁵² + 2⁵¹ addition (exact for |x| < 2⁵¹).
-    const MAGIC: f64 = 6_755_399_441_055_744.0;
     let whole = if libm::fabs(turns) < 2_251_799_813_685_248.0 {
         (turns + MAGIC) - MAGIC
     } else {
         libm::round(turns)
     };
-    let scaled = (turns - whole) * 4_294_967_296.0;
+    let scaled = (turns - whole) * TWO_POW_32;
     ((scaled + MAGIC) - MAGIC) as i64 as u32
 }
 
@@ -109,5 +116,38 @@ pub fn sincos_turns_slice(x: &[f32], sin: &mut [f32], cos: &mut [f32]) -> Result
     check_len(x.len(), sin.len())?;
     check_len(x.len(), cos.len())?;
     simd::active::sincos_turns_slice(x, sin, cos);
+    Ok(())
+}
+
+/// Slice form of [`sincos_turns_fixed`]: `sin[i], cos[i] =
+/// sincos_turns_fixed(h[i])`, through the active SIMD backend
+/// (bit-identical to the scalar function).
+///
+/// # Errors
+/// [`KernelError::LengthMismatch`] if `sin` or `cos` is not as long as `h`
+/// (nothing is written then).
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::{sincos_turns_fixed_slice, turns_to_fixed32};
+///
+/// let h = [0.0, 0.25, -0.25, 0.5].map(turns_to_fixed32);
+/// let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
+/// sincos_turns_fixed_slice(&h, &mut s, &mut c)?;
+/// let want_s = [0.0, 1.0, -1.0, 0.0];
+/// let want_c = [1.0, 0.0, 0.0, -1.0];
+/// for i in 0..4 {
+///     assert!((s[i] - want_s[i]).abs() < 1e-7 && (c[i] - want_c[i]).abs() < 1e-7);
+/// }
+/// # Ok::<(), beatsim_kernels::KernelError>(())
+/// ```
+pub fn sincos_turns_fixed_slice(
+    h: &[u32],
+    sin: &mut [f32],
+    cos: &mut [f32],
+) -> Result<(), KernelError> {
+    check_len(h.len(), sin.len())?;
+    check_len(h.len(), cos.len())?;
+    simd::active::sincos_turns_fixed_slice(h, sin, cos);
     Ok(())
 }

@@ -4,7 +4,7 @@
 mod common;
 
 use beatsim_kernels::backends::{portable, scalar};
-use beatsim_kernels::{KernelError, sincos_turns, sincos_turns_slice};
+use beatsim_kernels::{KernelError, sincos_turns, sincos_turns_fixed_slice, sincos_turns_slice};
 use common::{SINCOS_BOUND, SplitMix64, centred};
 
 /// Arguments: an even grid, random values, every f32 near each octant
@@ -206,5 +206,119 @@ fn fixed_point_entry_matches_float_entry_on_exact_turns() {
         let a = scalar::sincos_turns_u32(h);
         let b = scalar::sincos_turns(x);
         assert_eq!(a, b, "h = {h:#x}");
+    }
+}
+
+#[test]
+fn fixed_point_slice_matches_scalar_bit_for_bit() {
+    // Octant and quadrant boundaries (±few units), the extremes, then random
+    // words; odd lengths exercise the SIMD remainder.
+    let mut h: Vec<u32> = Vec::new();
+    for q in 0..8_u32 {
+        let centre = q.wrapping_mul(1 << 29);
+        for d in -3_i32..=3 {
+            h.push(centre.wrapping_add(d as u32));
+        }
+    }
+    h.extend([u32::MAX, 0x7fff_ffff, 0x8000_0000]);
+    let mut rng = SplitMix64(0x5eed_0006);
+    h.extend((0..10_001).map(|_| rng.next_u64() as u32));
+    for len in [0, 1, 7, 8, 9, h.len()] {
+        let x = &h[..len];
+        let (mut s_simd, mut c_simd) = (vec![0.0_f32; len], vec![0.0_f32; len]);
+        portable::sincos_turns_fixed_slice(x, &mut s_simd, &mut c_simd);
+        let (mut s_pub, mut c_pub) = (vec![0.0_f32; len], vec![0.0_f32; len]);
+        sincos_turns_fixed_slice(x, &mut s_pub, &mut c_pub).unwrap();
+        let mut worst = 0.0_f64;
+        for (i, &v) in x.iter().enumerate() {
+            let (s, c) = scalar::sincos_turns_u32(v);
+            assert_eq!(s.to_bits(), s_simd[i].to_bits(), "sin simd h={v:#x}");
+            assert_eq!(c.to_bits(), c_simd[i].to_bits(), "cos simd h={v:#x}");
+            assert_eq!((s, c), (s_pub[i], c_pub[i]), "public h={v:#x}");
+            let a = core::f64::consts::TAU * (v as i32) as f64 / 4_294_967_296.0;
+            worst = worst.max((s as f64 - a.sin()).abs().max((c as f64 - a.cos()).abs()));
+        }
+        assert!(worst <= SINCOS_BOUND, "max |err| {worst:e}");
+    }
+    assert_eq!(
+        sincos_turns_fixed_slice(&[0, 1], &mut [0.0; 1], &mut [0.0; 2]),
+        Err(KernelError::LengthMismatch {
+            expected: 2,
+            actual: 1
+        })
+    );
+}
+
+/// The nearest 2⁻³² turn modulo one turn, from the exact rational value of
+/// `turns` (i128 arithmetic on its mantissa and exponent; ties to even).
+fn fixed32_reference(turns: f64) -> u32 {
+    let bits = turns.to_bits();
+    let negative = bits >> 63 == 1;
+    let exponent = ((bits >> 52) & 0x7ff) as i32;
+    let mantissa = if exponent == 0 {
+        (bits & ((1 << 52) - 1)) as i128
+    } else {
+        ((bits & ((1 << 52) - 1)) | (1 << 52)) as i128
+    };
+    // turns · 2³² = mantissa · 2^(e − 1075 + 32).
+    let shift = exponent.max(1) - 1075 + 32;
+    let magnitude: i128 = if shift >= 0 {
+        if shift > 60 {
+            0
+        } else {
+            (mantissa << shift) & 0xffff_ffff
+        }
+    } else if -shift >= 100 {
+        0
+    } else {
+        let s = -shift as u32;
+        let whole = mantissa >> s;
+        let rest = mantissa - (whole << s);
+        let half = 1_i128 << (s - 1);
+        if rest > half || (rest == half && whole & 1 == 1) {
+            whole + 1
+        } else {
+            whole
+        }
+    };
+    let v = (magnitude & 0xffff_ffff) as u32;
+    if negative { v.wrapping_neg() } else { v }
+}
+
+#[test]
+fn turns_to_fixed32_is_the_nearest_fixed_point_turn() {
+    use beatsim_kernels::turns_to_fixed32;
+    let mut rng = SplitMix64(0x5eed_0007);
+    let mut values = vec![
+        0.0,
+        -0.0,
+        0.5,
+        -0.5,
+        0.25,
+        1.0,
+        -1.0,
+        524_287.999_999,
+        524_288.0,
+        -524_288.5,
+        1e6 + 0.375,
+        -3.0e9 - 0.125,
+        1e-12,
+        -1e-12,
+        2.0_f64.powi(-33),
+        3.0 * 2.0_f64.powi(-33),
+        2.0_f64.powi(-33) * -5.0,
+        1e15 + 0.5,
+        1e300,
+    ];
+    for _ in 0..200_000 {
+        let u = (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        let scale = [1.0, 1e3, 1e5, 6e5, 1e9][(rng.next_u64() % 5) as usize];
+        values.push((2.0 * u - 1.0) * scale);
+    }
+    for &t in &values {
+        assert_eq!(turns_to_fixed32(t), fixed32_reference(t), "turns = {t:e}");
+    }
+    for t in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        assert_eq!(turns_to_fixed32(t), 0);
     }
 }

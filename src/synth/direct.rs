@@ -16,7 +16,7 @@ use crate::config::RadarConfig;
 use crate::effects::Effects;
 use crate::error::{Error, buffer_len};
 use crate::path::Path;
-use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept, screen_paths};
+use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept, prepare};
 
 /// Tones handed to the kernel per call.
 const TONE_CHUNK: usize = 32;
@@ -52,12 +52,10 @@ pub fn synthesize_raw_f32(
 ) -> Result<SynthesisReport, Error> {
     let shape = config.raw_shape();
     buffer_len("raw cube", shape.len(), out.len())?;
-    let (effects, error_bound_rad) = options.fidelity.resolve(config, paths)?;
-    screen_paths(config, paths, options.out_of_band)?;
+    let (effects, error_bound_rad, skipped_paths) = prepare(config, paths, options)?;
     let policy = options.out_of_band;
     let (gain, multiplier) = scaled_gain(config, paths);
     out.fill(Complex32::new(0.0, 0.0));
-    let skipped_paths = paths.iter().filter(|p| !is_kept(config, p, policy)).count();
     if skipped_paths == 0 {
         add_paths(config, effects, gain, paths.iter(), out);
     } else {

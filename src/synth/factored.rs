@@ -50,7 +50,7 @@ use crate::config::RadarConfig;
 use crate::effects::Effects;
 use crate::error::{Error, buffer_len};
 use crate::path::Path;
-use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept, screen_paths};
+use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept, prepare};
 
 /// Paths whose shared vectors are held at once.
 pub const PATH_CHUNK: usize = 32;
@@ -299,8 +299,7 @@ pub fn synthesize_with_scratch(
         lengths.coefficients,
         scratch.coefficients.len(),
     )?;
-    let (effects, error_bound_rad) = options.fidelity.resolve(config, paths)?;
-    screen_paths(config, paths, options.out_of_band)?;
+    let (effects, error_bound_rad, _) = prepare(config, paths, options)?;
     out.fill(Complex32::new(0.0, 0.0));
     let (gain, multiplier) = scaled_gain(config, paths);
     let mut frame = Frame {

@@ -85,6 +85,62 @@ impl PhaseConstants {
     }
 }
 
+/// The phase of one path through Tx `m` at effective chirp time `t` as
+/// exact polynomials in the half-path offset `δ` of the pair:
+/// row constant `p₀ ≡ θ₀ + θ₁δ + θ₂δ²` (mod 1 turn) and rate
+/// `p₁ = q₀ + q₁δ` (turns/sample), equal to [`PhaseConstants::pair`] at
+/// `δ` followed by [`PairPhase::constant_turns`]`(t)`. The large carrier term
+/// `f·2R/c` is reduced inside `θ₀`, so every coefficient is of order one
+/// turn (per metre for `θ₁`).
+#[cfg_attr(not(feature = "std"), allow(dead_code))]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct OffsetPolynomial {
+    pub(crate) theta0: f64,
+    pub(crate) theta1: f64,
+    pub(crate) theta2: f64,
+    pub(crate) q0: f64,
+    pub(crate) q1: f64,
+    /// The slow-time rate `f·2v/c` (turns/s).
+    pub(crate) carrier1: f64,
+}
+
+#[cfg_attr(not(feature = "std"), allow(dead_code))]
+impl PhaseConstants {
+    /// [`OffsetPolynomial`] of `path` through Tx `tx` at chirp time `t`.
+    ///
+    /// With `b₀(δ) = B₀ + B₁δ` (`B₀ = 2R/c`, `B₁ = 2·ap/c`) every term of
+    /// [`PhaseConstants::pair`] is a polynomial of degree ≤ 2 in `δ`; the
+    /// coefficients below are those of its row constant and rate.
+    #[inline]
+    pub(crate) fn offset_polynomial(&self, path: &Path, tx: usize, t: f64) -> OffsetPolynomial {
+        let k = self;
+        let f = k.f0 + tx as f64 * k.carrier_step_hz;
+        let v = path.range_rate_mps;
+        let two_over_c = 2.0 * k.inv_c;
+        let g = k.cpl * v * two_over_c;
+        let big_b0 = path.range_m * two_over_c;
+        let big_b1 = k.ap * two_over_c;
+        let b1 = k.mig * v * two_over_c;
+        let a2 = k.mu * g - k.rvp * 0.5 * k.mu * g * g;
+        let slope = k.mu * (1.0 - k.rvp * g);
+        let carrier1 = f * v * two_over_c;
+        let rest0 = -k.rvp * 0.5 * k.mu * big_b0 * big_b0
+            + (f * g + slope * big_b0) * k.ta
+            + a2 * k.ta * k.ta;
+        let rest1 = -k.rvp * k.mu * big_b0 * b1 + slope * b1 * k.ta;
+        let rest2 = -k.rvp * 0.5 * k.mu * b1 * b1;
+        OffsetPolynomial {
+            theta0: frac(f * big_b0 + carrier1 * t) + rest0 + t * (rest1 + t * rest2),
+            theta1: f * two_over_c - k.rvp * k.mu * big_b0 * big_b1 + slope * big_b1 * k.ta
+                - t * k.rvp * k.mu * big_b1 * b1,
+            theta2: -k.rvp * 0.5 * k.mu * big_b1 * big_b1,
+            q0: (f * g + slope * big_b0 + 2.0 * a2 * k.ta) * k.ts,
+            q1: slope * big_b1 * k.ts,
+            carrier1,
+        }
+    }
+}
+
 /// [`PhaseConstants::pair`] with the constants computed on the spot.
 #[cfg_attr(not(feature = "alloc"), allow(dead_code))]
 pub(crate) fn rate_terms(
@@ -123,5 +179,52 @@ impl PairPhase {
     /// The row constant `p₀` at effective chirp time `t`, turns.
     pub(crate) fn constant_turns(&self, t: f64) -> f64 {
         frac(self.carrier0 + self.carrier1 * t) + self.rest0 + t * (self.rest1 + t * self.rest2)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{AntennaArray, FrontEnd, FrontEndSpec, MimoScheme, Waveform, WaveformSpec};
+
+    #[test]
+    fn offset_polynomial_equals_the_pair_phase() {
+        let w = Waveform::new(WaveformSpec::s2_table_2_1()).unwrap();
+        let config = RadarConfig::new(
+            w,
+            AntennaArray::ula(3, 1, 3.9e-3).unwrap(),
+            MimoScheme::Fdm {
+                carrier_step_hz: 3.0e6,
+            },
+            FrontEnd::new(FrontEndSpec::default()).unwrap(),
+        )
+        .unwrap();
+        let mut worst: f64 = 0.0;
+        for (i, effects) in [Effects::ALL, Effects::NONE].into_iter().enumerate() {
+            let constants = PhaseConstants::new(&config, effects);
+            for j in 0..200 {
+                let u = (j as f64 + 0.5) / 200.0;
+                let path = Path::far_field(
+                    0.5 + 240.0 * u,
+                    -30.0 + 60.0 * (1.0 - u),
+                    num_complex::Complex::new(1e-3, 0.0),
+                    crate::geometry::Vec3::X,
+                )
+                .unwrap();
+                let tx = j % 3;
+                let t = 1e-4 * (j % 7) as f64 * i as f64;
+                let poly = constants.offset_polynomial(&path, tx, t);
+                for delta in [-0.03, -1e-3, 0.0, 2e-3, 0.05] {
+                    let (q0, _, _, phase) = constants.pair(&path, tx, delta);
+                    let want = phase.constant_turns(t);
+                    let got = poly.theta0 + poly.theta1 * delta + poly.theta2 * delta * delta;
+                    worst = worst.max(libm::fabs(frac(want - got)));
+                    let rate = poly.q0 + poly.q1 * delta;
+                    assert!(libm::fabs(rate - q0) <= 1e-12 * libm::fabs(q0).max(1e-3));
+                    assert_eq!(poly.carrier1, phase.carrier1);
+                }
+            }
+        }
+        assert!(worst < 1e-9, "worst phase difference {worst:e} turns");
     }
 }

@@ -19,7 +19,7 @@ use crate::effects::Effects;
 use crate::error::{Error, buffer_len};
 use crate::noise::NoiseSource;
 use crate::path::Path;
-use crate::reference::{OutOfBand, SynthesisOptions, SynthesisReport, is_kept, screen_paths};
+use crate::reference::{OutOfBand, SynthesisOptions, SynthesisReport, is_kept, prepare};
 
 /// A frame being streamed chirp by chirp.
 ///
@@ -62,12 +62,7 @@ impl<'a> ChirpStream<'a> {
         paths: &'a [Path],
         options: SynthesisOptions,
     ) -> Result<Self, Error> {
-        let (effects, error_bound_rad) = options.fidelity.resolve(config, paths)?;
-        screen_paths(config, paths, options.out_of_band)?;
-        let skipped_paths = paths
-            .iter()
-            .filter(|p| !is_kept(config, p, options.out_of_band))
-            .count();
+        let (effects, error_bound_rad, skipped_paths) = prepare(config, paths, options)?;
         let (gain, multiplier) = scaled_gain(config, paths);
         Ok(ChirpStream {
             config,

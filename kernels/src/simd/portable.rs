@@ -121,6 +121,42 @@ pub fn sincos_turns_slice(x: &[f32], sin: &mut [f32], cos: &mut [f32]) {
     }
 }
 
+/// Slice form of `sincos_turns_u32` (32-bit fixed-point turns) over the
+/// common length of the three slices.
+///
+/// # Examples
+/// ```
+/// let (mut s, mut c) = ([0.0_f32; 9], [0.0_f32; 9]);
+/// beatsim_kernels::backends::portable::sincos_turns_fixed_slice(&[1 << 30; 9], &mut s, &mut c);
+/// assert!(s.iter().all(|&s| (s - 1.0).abs() < 1e-7));
+/// ```
+pub fn sincos_turns_fixed_slice(h: &[u32], sin: &mut [f32], cos: &mut [f32]) {
+    let n = h.len().min(sin.len()).min(cos.len());
+    let (h, sin, cos) = (&h[..n], &mut sin[..n], &mut cos[..n]);
+    let mut hs = h.chunks_exact(LANES);
+    let mut ss = sin.chunks_exact_mut(LANES);
+    let mut cs = cos.chunks_exact_mut(LANES);
+    for ((hb, sb), cb) in (&mut hs).zip(&mut ss).zip(&mut cs) {
+        let mut lanes = [0_i32; LANES];
+        for (l, v) in lanes.iter_mut().zip(hb) {
+            *l = *v as i32;
+        }
+        let (s, c) = sincos_turns_i32(i32x8::new(lanes));
+        sb.copy_from_slice(s.as_array_ref());
+        cb.copy_from_slice(c.as_array_ref());
+    }
+    let (hb, sb, cb) = (hs.remainder(), ss.into_remainder(), cs.into_remainder());
+    if !hb.is_empty() {
+        let mut lanes = [0_i32; LANES];
+        for (l, v) in lanes.iter_mut().zip(hb) {
+            *l = *v as i32;
+        }
+        let (s, c) = sincos_turns_i32(i32x8::new(lanes));
+        sb.copy_from_slice(&s.as_array_ref()[..sb.len()]);
+        cb.copy_from_slice(&c.as_array_ref()[..cb.len()]);
+    }
+}
+
 /// A 64-bit value per lane as high word and low word; the low word is kept
 /// with its top bit flipped (`lo ^ 2³¹`), so that the carry of an addition is
 /// a *signed* comparison, which every SIMD instruction set has.

@@ -106,6 +106,22 @@ pub fn sincos_turns_slice(x: &[f32], sin: &mut [f32], cos: &mut [f32]) {
     }
 }
 
+/// Slice form of [`sincos_turns_u32`] over the common length of the three
+/// slices.
+///
+/// # Examples
+/// ```
+/// let (mut s, mut c) = ([0.0_f32; 2], [0.0_f32; 2]);
+/// beatsim_kernels::backends::scalar::sincos_turns_fixed_slice(&[0, 1 << 31], &mut s, &mut c);
+/// assert_eq!(c[0], 1.0);
+/// assert!((c[1] + 1.0).abs() < 1e-7);
+/// ```
+pub fn sincos_turns_fixed_slice(h: &[u32], sin: &mut [f32], cos: &mut [f32]) {
+    for ((h, s), c) in h.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
+        (*s, *c) = sincos_turns_u32(*h);
+    }
+}
+
 /// `out[k] += Σ amplitude · e^{j2πψ(first_sample + k)}`; see
 /// [`crate::accumulate_tones_from`].
 ///

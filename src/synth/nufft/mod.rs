@@ -23,7 +23,7 @@ pub mod engine;
 
 use std::vec::Vec;
 
-use num_complex::{Complex, Complex32};
+use num_complex::Complex32;
 
 pub use engine::{Engine, Kernel, Point};
 
@@ -35,7 +35,7 @@ use crate::effects::Effects;
 use crate::error::{Error, buffer_len};
 use crate::mimo::MimoScheme;
 use crate::path::Path;
-use crate::reference::{SynthesisOptions, SynthesisReport, is_kept, screen_paths};
+use crate::reference::{SynthesisOptions, SynthesisReport, is_kept, prepare};
 
 /// Highest number of Taylor terms for the per-channel offsets.
 pub const MAX_TERMS: usize = 4;
@@ -74,6 +74,20 @@ pub struct Plan {
     groups: Vec<Group>,
     strengths: Vec<Complex32>,
     points: Vec<Point>,
+    scratch: Scratch,
+}
+
+/// Paths whose phases are formed per pass (their pair phases stay in L1).
+const PATH_CHUNK: usize = 256;
+
+/// Per-chunk buffers of [`Plan::synthesize`].
+#[derive(Debug, Default)]
+struct Scratch {
+    rx_offsets: Vec<f64>,
+    words: Vec<u32>,
+    rates: Vec<f64>,
+    sin: Vec<f32>,
+    cos: Vec<f32>,
 }
 
 impl Plan {
@@ -123,6 +137,7 @@ impl Plan {
             groups,
             strengths: Vec::new(),
             points: Vec::new(),
+            scratch: Scratch::default(),
         })
     }
 
@@ -151,18 +166,20 @@ impl Plan {
         let config = &self.config;
         let shape = config.raw_shape();
         buffer_len("raw cube", shape.len(), out.len())?;
-        let (effects, error_bound_rad) = options.fidelity.resolve(config, paths)?;
-        screen_paths(config, paths, options.out_of_band)?;
+        let (effects, error_bound_rad, skipped_paths) = prepare(config, paths, options)?;
         if !is_eligible(effects, paths) {
             return Err(Error::Inconsistent {
                 what: "the NUFFT method needs paths without range migration and coupling curvature",
             });
         }
-        let kept: Vec<&Path> = paths
-            .iter()
-            .filter(|p| is_kept(config, p, options.out_of_band))
-            .collect();
-        let skipped_paths = paths.len() - kept.len();
+        let kept: Vec<&Path> = if skipped_paths == 0 {
+            paths.iter().collect()
+        } else {
+            paths
+                .iter()
+                .filter(|p| is_kept(config, p, options.out_of_band))
+                .collect()
+        };
         let (num_tx, num_rx) = (config.array().num_tx(), config.array().num_rx());
         let k_len = shape.samples;
         let k0 = 0.5 * (k_len as f64 - 1.0);
@@ -190,48 +207,55 @@ impl Plan {
             self.points.clear();
             self.strengths.clear();
             let constants = PhaseConstants::new(config, effects);
-            // Far-field pair offsets are −½u·Δ with Δ the virtual offset.
             let array = config.array();
-            let offsets: Vec<crate::geometry::Vec3> = txs
-                .clone()
-                .flat_map(|m| (0..num_rx).map(move |n| (m, n)))
-                .map(|(m, n)| {
-                    array
-                        .virtual_offset_m(m * num_rx + n)
-                        .unwrap_or(crate::geometry::Vec3::ZERO)
-                })
-                .collect();
             let terms = self.terms;
-            for p in &kept {
-                let (x, _, _, reference) = constants.pair(p, reference_tx, 0.0);
-                self.points.push(Point {
-                    fast: x,
-                    slow: reference.carrier1 * step,
-                });
-                let a = p.amplitude_v * gain;
-                let far = p.geometry == crate::path::PathGeometry::FarField;
-                for (local, m) in txs.clone().enumerate() {
-                    for n in 0..num_rx {
-                        let delta = if far {
-                            -0.5 * p.direction.dot(offsets[local * num_rx + n])
-                        } else {
-                            p.half_path_offset_m(array, m, n)
-                        };
-                        let (q0, _, _, phase) = constants.pair(p, m, delta);
-                        let eps = q0 - x;
-                        let theta = phase.constant_turns(slot_offset(m)) + eps * k0;
-                        let (s, co) = beatsim_kernels::sincos_turns_fixed(
-                            beatsim_kernels::turns_to_fixed32(theta),
-                        );
-                        let mut c = a * Complex::new(co as f64, s as f64);
-                        self.strengths
-                            .push(Complex32::new(c.re as f32, c.im as f32));
-                        // (j2πε)^t / t!
-                        let step = core::f64::consts::TAU * eps;
+            let pairs = channels;
+            let s = &mut self.scratch;
+            for chunk in kept.chunks(PATH_CHUNK) {
+                // Pass 1: the point, and every pair's phase word and rate offset.
+                s.words.clear();
+                s.rates.clear();
+                for p in chunk {
+                    let reference = constants.offset_polynomial(p, reference_tx, 0.0);
+                    let x = reference.q0;
+                    self.points.push(Point {
+                        fast: x,
+                        slow: reference.carrier1 * step,
+                    });
+                    s.rx_offsets.clear();
+                    s.rx_offsets
+                        .extend((0..num_rx).map(|n| p.rx_offset_m(array, n)));
+                    for m in txs.clone() {
+                        let poly = constants.offset_polynomial(p, m, slot_offset(m));
+                        let tx_offset = p.tx_offset_m(array, m);
+                        let eps0 = poly.q0 - x;
+                        for &rx_offset in &s.rx_offsets {
+                            let delta = tx_offset + rx_offset;
+                            let eps = eps0 + poly.q1 * delta;
+                            let theta = poly.theta0
+                                + delta * (poly.theta1 + delta * poly.theta2)
+                                + eps * k0;
+                            s.words.push(beatsim_kernels::turns_to_fixed32(theta));
+                            s.rates.push(eps);
+                        }
+                    }
+                }
+                // Pass 2: the phasors, vectorized.
+                let len = s.words.len();
+                s.sin.resize(len, 0.0);
+                s.cos.resize(len, 0.0);
+                beatsim_kernels::sincos_turns_fixed_slice(&s.words, &mut s.sin, &mut s.cos)?;
+                // Pass 3: strengths and their Taylor terms (j2πε)^t / t!.
+                for (i, p) in chunk.iter().enumerate() {
+                    let a = p.amplitude_v * gain;
+                    let a = Complex32::new(a.re as f32, a.im as f32);
+                    for q in i * pairs..(i + 1) * pairs {
+                        let mut c = a * Complex32::new(s.cos[q], s.sin[q]);
+                        self.strengths.push(c);
+                        let step = (core::f64::consts::TAU * s.rates[q]) as f32;
                         for t in 1..terms {
-                            c = Complex::new(-c.im * step, c.re * step) * (1.0 / t as f64);
-                            self.strengths
-                                .push(Complex32::new(c.re as f32, c.im as f32));
+                            c = Complex32::new(-c.im * step, c.re * step) * (1.0 / t as f32);
+                            self.strengths.push(c);
                         }
                     }
                 }
