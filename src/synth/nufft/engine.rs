@@ -205,8 +205,11 @@ pub struct Engine {
     fft_k: Arc<dyn Fft<f32>>,
     fft_j: Arc<dyn Fft<f32>>,
     scratch: Vec<Complex32>,
-    deconv_k: Vec<f32>,
     deconv_j: Vec<f32>,
+    /// `deconv_k[k]·(k − (K − 1)/2)^t`, `[t][k]`.
+    deconv_kt: Vec<f32>,
+    /// Staged row outputs `[b][g·K + k]` of one block of rows.
+    stage: Vec<Complex32>,
 }
 
 impl core::fmt::Debug for Engine {
@@ -226,6 +229,40 @@ impl core::fmt::Debug for Engine {
 fn grid_len(len: usize, width: usize) -> usize {
     (2 * len).max(2 * width).next_multiple_of(2)
 }
+
+/// `v mod n` in `0..n` (`n > 0`), without a division for `v ∈ [−n, 2n)`.
+#[inline(always)]
+fn wrap(v: i64, n: usize) -> usize {
+    let n = n as i64;
+    if (0..n).contains(&v) {
+        v as usize
+    } else if (-n..0).contains(&v) {
+        (v + n) as usize
+    } else if (n..2 * n).contains(&v) {
+        (v - n) as usize
+    } else {
+        v.rem_euclid(n) as usize
+    }
+}
+
+/// The grid index holding output index `k` of an FFT of `n` points whose
+/// outputs are centred (`k − len/2` modulo `n`), for `k < len ≤ n`.
+#[inline(always)]
+fn centred_index(k: usize, len: usize, n: usize) -> usize {
+    let half = len / 2;
+    if k < half { n - half + k } else { k - half }
+}
+
+/// Grid rows staged together before their outputs are transposed into the
+/// slow-time columns (8 complex values = one 64-byte line per column).
+const ROW_BLOCK: usize = 8;
+
+/// Output samples per block of the final transpose.
+const K_BLOCK: usize = 16;
+
+/// Group values the line spreads from a stack buffer (wider groups go value
+/// by value).
+const LINE_STACK: usize = 64;
 
 /// Fast-time cells per spreading bucket (points are sorted by slow-time row
 /// and bucket, so consecutive points hit the same cached rows).
@@ -288,8 +325,19 @@ impl Engine {
             fft_k,
             fft_j,
             scratch: std::vec![zero; scratch_len],
-            deconv_k: deconvolution(&kernel, k_len, n_k),
             deconv_j: deconvolution(&kernel, j_len, n_j),
+            deconv_kt: {
+                let deconv_k = deconvolution(&kernel, k_len, n_k);
+                let k_centre = 0.5 * (k_len as f32 - 1.0);
+                (0..terms)
+                    .flat_map(|t| {
+                        deconv_k.iter().enumerate().map(move |(k, d)| {
+                            d * (0..t).fold(1.0_f32, |m, _| m * (k as f32 - k_centre))
+                        })
+                    })
+                    .collect()
+            },
+            stage: std::vec![zero; ROW_BLOCK * g_len * k_len],
         })
     }
 
@@ -321,11 +369,9 @@ impl Engine {
             } else {
                 let x = crate::turns::frac(point.fast);
                 let half = 0.5 * w as f64;
-                let j0 =
-                    (libm::ceil(y * self.n_j as f64 - half) as i64).rem_euclid(self.n_j as i64);
-                let k0 =
-                    (libm::ceil(x * self.n_k as f64 - half) as i64).rem_euclid(self.n_k as i64);
-                (j0 as usize * buckets_per_row + k0 as usize / BUCKET_CELLS) as u32
+                let j0 = wrap(libm::ceil(y * self.n_j as f64 - half) as i64, self.n_j);
+                let k0 = wrap(libm::ceil(x * self.n_k as f64 - half) as i64, self.n_k);
+                (j0 * buckets_per_row + k0 / BUCKET_CELLS) as u32
             };
             self.keys.push(key);
             self.counts[key as usize] += 1;
@@ -369,8 +415,8 @@ impl Engine {
             }
             let (wk, k0) = self.spread_kernel.weights(x * self.n_k as f64);
             let (wj, j0) = self.spread_kernel.weights(y * self.n_j as f64);
-            let k0 = k0.rem_euclid(self.n_k as i64) as usize;
-            let j0 = j0.rem_euclid(self.n_j as i64) as usize;
+            let k0 = wrap(k0, self.n_k);
+            let j0 = wrap(j0, self.n_j);
             for u in 0..w {
                 let row = j0 + u;
                 self.touched[if row >= self.n_j { row - self.n_j } else { row }] = true;
@@ -385,20 +431,33 @@ impl Engine {
         }
     }
 
-    /// Adds one static point's strengths to the f64 line.
+    /// Adds one static point's strengths to the f64 line `[cell][g]`.
     fn spread_line(&mut self, x: f64, strengths: &[Complex32]) {
         self.line_used = true;
         let w = self.kernel.width;
+        let g_len = strengths.len();
         let (wk, k0) = self.spread_kernel.weights(x * self.n_k as f64);
-        let k0 = k0.rem_euclid(self.n_k as i64) as usize;
-        for (g, s) in strengths.iter().enumerate() {
-            if s.re == 0.0 && s.im == 0.0 {
-                continue;
+        let k0 = wrap(k0, self.n_k);
+        if g_len > LINE_STACK {
+            // Very wide groups: value by value.
+            for (g, s) in strengths.iter().enumerate() {
+                let s = Complex::new(s.re as f64, s.im as f64);
+                for (cell, &wv) in wk[..w].iter().enumerate() {
+                    self.line[(k0 + cell) * g_len + g] += s * wv as f64;
+                }
             }
-            let s = Complex::new(s.re as f64, s.im as f64);
-            let row = &mut self.line[g * self.stride + k0..g * self.stride + k0 + w];
-            for (cell, &wv) in row.iter_mut().zip(&wk[..w]) {
-                *cell += s * wv as f64;
+            return;
+        }
+        let mut wide = [Complex::new(0.0, 0.0); LINE_STACK];
+        let wide = &mut wide[..g_len];
+        for (o, s) in wide.iter_mut().zip(strengths) {
+            *o = Complex::new(s.re as f64, s.im as f64);
+        }
+        let cells = &mut self.line[k0 * g_len..(k0 + w) * g_len];
+        for (row, &wv) in cells.chunks_exact_mut(g_len).zip(&wk[..w]) {
+            let wv = wv as f64;
+            for (o, s) in row.iter_mut().zip(wide.iter()) {
+                *o += s * wv;
             }
         }
     }
@@ -408,27 +467,25 @@ impl Engine {
     fn transform_line(&mut self, out: &mut [Complex32]) {
         let (n_k, stride, k_len) = (self.n_k, self.stride, self.k_len);
         let (d_len, t_len) = (self.channels, self.terms);
-        let k_centre = 0.5 * (k_len as f32 - 1.0);
+        let g_len = d_len * t_len;
         let buffer = &mut self.rows[..n_k];
-        for g in 0..d_len * t_len {
+        for g in 0..g_len {
             let t = g % t_len;
-            let row = &mut self.line[g * stride..(g + 1) * stride];
-            let (body, pad) = row.split_at_mut(n_k);
-            for (b, p) in body.iter_mut().zip(pad.iter()) {
-                *b += *p;
-            }
-            for (o, b) in buffer.iter_mut().zip(body.iter()) {
-                *o = Complex32::new(b.re as f32, b.im as f32);
+            for (k, o) in buffer.iter_mut().enumerate() {
+                let mut v = self.line[k * g_len + g];
+                if k < stride - n_k {
+                    v += self.line[(n_k + k) * g_len + g];
+                }
+                *o = Complex32::new(v.re as f32, v.im as f32);
             }
             self.fft_k.process_with_scratch(buffer, &mut self.scratch);
             // The deconvolved fast-time spectrum of this value, into the
             // value's slot of the kept-column buffer (free until `transform`
             // runs again).
             let spectrum = &mut self.columns[g * k_len..(g + 1) * k_len];
-            for (k, o) in spectrum.iter_mut().enumerate() {
-                let kp = k as i64 - (k_len / 2) as i64;
-                let monomial = (0..t).fold(1.0_f32, |m, _| m * (k as f32 - k_centre));
-                *o = buffer[kp.rem_euclid(n_k as i64) as usize] * (self.deconv_k[k] * monomial);
+            let factors = &self.deconv_kt[t * k_len..(t + 1) * k_len];
+            for (k, (o, f)) in spectrum.iter_mut().zip(factors).enumerate() {
+                *o = buffer[centred_index(k, k_len, n_k)] * *f;
             }
         }
         // Sum the terms of each channel and add it to every chirp.
@@ -459,55 +516,84 @@ impl Engine {
         let (k_len, j_len) = (self.k_len, self.j_len);
         let (d_len, t_len) = (self.channels, self.terms);
         let g_len = d_len * t_len;
+        let columns_per_row = g_len * k_len;
         let zero = Complex32::new(0.0, 0.0);
         let row_floats = stride * group * 2;
-        let first_kept = |k: usize| (k as i64 - (k_len / 2) as i64).rem_euclid(n_k as i64) as usize;
-        self.columns.fill(zero);
-        for j in 0..n_j {
-            if !self.touched[j] {
-                continue;
-            }
-            self.touched[j] = false;
-            let cells = &mut self.grid[j * row_floats..(j + 1) * row_floats];
-            // De-interleave the row into one buffer per group value, folding
-            // the padding cells back onto the start of the row.
-            for (kk, cell) in cells.chunks_exact(group * 2).enumerate() {
-                let k = if kk >= n_k { kk - n_k } else { kk };
-                for g in 0..g_len {
-                    let v = Complex32::new(cell[2 * g], cell[2 * g + 1]);
-                    if kk >= n_k {
-                        self.rows[g * n_k + k] += v;
-                    } else {
-                        self.rows[g * n_k + k] = v;
+        // Rows in blocks of ROW_BLOCK: each row's kept outputs go to the
+        // stage `[b][g·K + k]`, then the block to `columns[g·K + k][j]`.
+        let mut j0 = 0;
+        while j0 < n_j {
+            let block = ROW_BLOCK.min(n_j - j0);
+            for b in 0..block {
+                let j = j0 + b;
+                let staged = &mut self.stage[b * columns_per_row..(b + 1) * columns_per_row];
+                if !self.touched[j] {
+                    staged.fill(zero);
+                    continue;
+                }
+                self.touched[j] = false;
+                let cells = &mut self.grid[j * row_floats..(j + 1) * row_floats];
+                // De-interleave the row into one buffer per group value,
+                // folding the padding cells back onto the start of the row.
+                let (body, pad) = cells.split_at(n_k * group * 2);
+                for (k, cell) in body.chunks_exact(group * 2).enumerate() {
+                    for g in 0..g_len {
+                        self.rows[g * n_k + k] = Complex32::new(cell[2 * g], cell[2 * g + 1]);
                     }
                 }
-            }
-            cells.fill(0.0);
-            self.fft_k
-                .process_with_scratch(&mut self.rows, &mut self.scratch);
-            for g in 0..g_len {
-                let row = &self.rows[g * n_k..(g + 1) * n_k];
-                for k in 0..k_len {
-                    self.columns[(g * k_len + k) * n_j + j] = row[first_kept(k)];
+                for (k, cell) in pad.chunks_exact(group * 2).enumerate() {
+                    for g in 0..g_len {
+                        self.rows[g * n_k + k] += Complex32::new(cell[2 * g], cell[2 * g + 1]);
+                    }
+                }
+                cells.fill(0.0);
+                self.fft_k
+                    .process_with_scratch(&mut self.rows, &mut self.scratch);
+                let half = k_len / 2;
+                for g in 0..g_len {
+                    let row = &self.rows[g * n_k..(g + 1) * n_k];
+                    let dst = &mut staged[g * k_len..(g + 1) * k_len];
+                    dst[..half].copy_from_slice(&row[n_k - half..]);
+                    dst[half..].copy_from_slice(&row[..k_len - half]);
                 }
             }
+            for c in 0..columns_per_row {
+                let column = &mut self.columns[c * n_j + j0..c * n_j + j0 + block];
+                for (b, v) in column.iter_mut().enumerate() {
+                    *v = self.stage[b * columns_per_row + c];
+                }
+            }
+            j0 += block;
         }
         // All kept columns of all group values in one batch.
         self.fft_j
             .process_with_scratch(&mut self.columns, &mut self.scratch);
-        out.fill(zero);
-        let k_centre = 0.5 * (k_len as f32 - 1.0);
+        // Deconvolve and transpose to `out[(j·D + d)·K + k]`, K_BLOCK
+        // columns at a time; the first term of each channel overwrites.
         for g in 0..g_len {
             let (d, t) = (g / t_len, g % t_len);
-            for j in 0..j_len {
-                let jp = (j as i64 - (j_len / 2) as i64).rem_euclid(n_j as i64) as usize;
-                let dj = self.deconv_j[j];
-                let dst = &mut out[(j * d_len + d) * k_len..(j * d_len + d + 1) * k_len];
-                for (k, o) in dst.iter_mut().enumerate() {
-                    let monomial = (0..t).fold(1.0_f32, |m, _| m * (k as f32 - k_centre));
-                    let v = self.columns[(g * k_len + k) * n_j + jp];
-                    *o += v * (self.deconv_k[k] * dj * monomial);
+            let factors = &self.deconv_kt[t * k_len..(t + 1) * k_len];
+            let mut k0 = 0;
+            while k0 < k_len {
+                let kn = K_BLOCK.min(k_len - k0);
+                let base = (g * k_len + k0) * n_j;
+                for j in 0..j_len {
+                    let jp = centred_index(j, j_len, n_j);
+                    let dj = self.deconv_j[j];
+                    let start = (j * d_len + d) * k_len + k0;
+                    let dst = &mut out[start..start + kn];
+                    let source = (0..kn).map(|kk| self.columns[base + kk * n_j + jp]);
+                    if t == 0 {
+                        for ((o, v), f) in dst.iter_mut().zip(source).zip(&factors[k0..]) {
+                            *o = v * (*f * dj);
+                        }
+                    } else {
+                        for ((o, v), f) in dst.iter_mut().zip(source).zip(&factors[k0..]) {
+                            *o += v * (*f * dj);
+                        }
+                    }
                 }
+                k0 += kn;
             }
         }
     }
@@ -561,10 +647,16 @@ mod tests {
     fn matches_the_direct_sum_within_its_error_estimate() {
         let (k_len, j_len, d_len, t_len) = (64, 32, 3, 2);
         let mut st = 5u64;
+        // Every third point is static (slow-time frequency 0 or a whole
+        // number of cycles per chirp): those go through the f64 line.
         let points: Vec<Point> = (0..200)
-            .map(|_| Point {
+            .map(|i| Point {
                 fast: lcg(&mut st) * 0.7,
-                slow: lcg(&mut st) * 3.0,
+                slow: match i % 6 {
+                    0 => 0.0,
+                    3 => 2.0,
+                    _ => lcg(&mut st) * 3.0,
+                },
             })
             .collect();
         let s: Vec<Complex32> = (0..200 * d_len * t_len)
