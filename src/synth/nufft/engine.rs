@@ -210,6 +210,8 @@ pub struct Engine {
     deconv_kt: Vec<f32>,
     /// Staged row outputs `[b][g·K + k]` of one block of rows.
     stage: Vec<Complex32>,
+    /// Shifted strengths of [`Engine::execute`].
+    shifted: Vec<Complex32>,
 }
 
 impl core::fmt::Debug for Engine {
@@ -338,6 +340,7 @@ impl Engine {
                     .collect()
             },
             stage: std::vec![zero; ROW_BLOCK * g_len * k_len],
+            shifted: Vec::new(),
         })
     }
 
@@ -346,15 +349,49 @@ impl Engine {
         self.kernel
     }
 
+    /// The index-shift phase of `point`, turns: the transform evaluates
+    /// the grid FFT at centred indices `k − ⌊K/2⌋`, `j − ⌊J/2⌋`, so each
+    /// strength is multiplied by `e^{j2π(x·⌊K/2⌋ + y·⌊J/2⌋)}` (`x`, `y`
+    /// reduced to `[−½, ½]`). [`execute`](Self::execute) applies it;
+    /// [`execute_shifted`](Self::execute_shifted) expects it applied.
+    pub fn index_shift_turns(&self, point: &Point) -> f64 {
+        crate::turns::frac(point.fast) * (self.k_len / 2) as f64
+            + crate::turns::frac(point.slow) * (self.j_len / 2) as f64
+    }
+
     /// Spreads the points and transforms; `strengths[(p·D + d)·T + t]`,
     /// `out[(j·D + d)·K + k]` is overwritten. Lengths must match the plan
     /// (checked by the caller).
     pub fn execute(&mut self, points: &[Point], strengths: &[Complex32], out: &mut [Complex32]) {
+        let g_len = self.channels * self.terms;
+        let mut shifted = core::mem::take(&mut self.shifted);
+        shifted.clear();
+        for (p, point) in points.iter().enumerate() {
+            let (s, c) = beatsim_kernels::sincos_turns_fixed(beatsim_kernels::turns_to_fixed32(
+                self.index_shift_turns(point),
+            ));
+            let rot = Complex32::new(c, s);
+            shifted.extend(
+                strengths[p * g_len..(p + 1) * g_len]
+                    .iter()
+                    .map(|s| s * rot),
+            );
+        }
+        self.execute_shifted(points, &shifted, out);
+        self.shifted = shifted;
+    }
+
+    /// [`execute`](Self::execute) for strengths that already carry the
+    /// [index-shift phase](Self::index_shift_turns) of their point.
+    pub fn execute_shifted(
+        &mut self,
+        points: &[Point],
+        strengths: &[Complex32],
+        out: &mut [Complex32],
+    ) {
         self.line.fill(Complex::new(0.0, 0.0));
         self.line_used = false;
         let g_len = self.channels * self.terms;
-        let half_k = (self.k_len / 2) as f64;
-        let half_j = (self.j_len / 2) as f64;
         let w = self.kernel.width;
         let buckets_per_row = self.n_k.div_ceil(BUCKET_CELLS);
         // Counting sort of the moving points by (row, bucket); static points
@@ -388,29 +425,21 @@ impl Engine {
             self.order[*slot as usize] = p as u32;
             *slot += 1;
         }
-        let zero = Complex32::new(0.0, 0.0);
-        let mut local = std::vec![zero; self.group];
         let shape = GridShape {
             rows: self.n_j,
             stride: self.stride,
             group: self.group,
         };
         let order = core::mem::take(&mut self.order);
+        let mut padded = std::vec![Complex32::new(0.0, 0.0); self.group];
         for &p in &order {
             let p = p as usize;
             let point = points[p];
             let x = crate::turns::frac(point.fast);
             let y = crate::turns::frac(point.slow);
-            // e^{j2π(x·K/2 + y·J/2)} from the index shift.
-            let (s, c) = beatsim_kernels::sincos_turns_fixed(beatsim_kernels::turns_to_fixed32(
-                x * half_k + y * half_j,
-            ));
-            let rot = Complex32::new(c, s);
-            for (l, s) in local.iter_mut().zip(&strengths[p * g_len..(p + 1) * g_len]) {
-                *l = s * rot;
-            }
+            let mut local = &strengths[p * g_len..(p + 1) * g_len];
             if y == 0.0 {
-                self.spread_line(x, &local[..g_len]);
+                self.spread_line(x, local);
                 continue;
             }
             let (wk, k0) = self.spread_kernel.weights(x * self.n_k as f64);
@@ -421,8 +450,14 @@ impl Engine {
                 let row = j0 + u;
                 self.touched[if row >= self.n_j { row - self.n_j } else { row }] = true;
             }
+            if g_len < self.group {
+                // The grid's group is padded to a multiple of four values.
+                padded[..g_len].copy_from_slice(local);
+                local = &padded[..self.group];
+            }
             // Shapes hold by construction (k0 < n_k, stride = n_k + w).
-            let _ = spread_point(&mut self.grid, shape, j0, k0, &wj[..w], &wk[..w], &local);
+            let spread = spread_point(&mut self.grid, shape, j0, k0, &wj[..w], &wk[..w], local);
+            debug_assert!(spread.is_ok(), "{spread:?}");
         }
         self.order = order;
         self.transform(out);
@@ -536,14 +571,12 @@ impl Engine {
                 // De-interleave the row into one buffer per group value,
                 // folding the padding cells back onto the start of the row.
                 let (body, pad) = cells.split_at(n_k * group * 2);
-                for (k, cell) in body.chunks_exact(group * 2).enumerate() {
-                    for g in 0..g_len {
-                        self.rows[g * n_k + k] = Complex32::new(cell[2 * g], cell[2 * g + 1]);
+                for (g, row) in self.rows.chunks_exact_mut(n_k).take(g_len).enumerate() {
+                    for (o, cell) in row.iter_mut().zip(body.chunks_exact(group * 2)) {
+                        *o = Complex32::new(cell[2 * g], cell[2 * g + 1]);
                     }
-                }
-                for (k, cell) in pad.chunks_exact(group * 2).enumerate() {
-                    for g in 0..g_len {
-                        self.rows[g * n_k + k] += Complex32::new(cell[2 * g], cell[2 * g + 1]);
+                    for (o, cell) in row.iter_mut().zip(pad.chunks_exact(group * 2)) {
+                        *o += Complex32::new(cell[2 * g], cell[2 * g + 1]);
                     }
                 }
                 cells.fill(0.0);

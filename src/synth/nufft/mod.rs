@@ -112,7 +112,10 @@ impl Plan {
         match config.mimo() {
             MimoScheme::Tdm => {
                 let j_len = shape.chirps / num_tx;
-                groups.push(group(k_len, j_len, num_tx * num_rx, terms, kernel, None)?);
+                let mut g = group(k_len, j_len, num_tx * num_rx, terms, kernel, None)?;
+                // TDM transforms straight into the raw cube.
+                g.output = Vec::new();
+                groups.push(g);
             }
             MimoScheme::Ddm | MimoScheme::Bpm => {
                 groups.push(group(
@@ -186,7 +189,9 @@ impl Plan {
         let tp = config.waveform().chirp_interval_s();
         let (gain, multiplier) = scaled_gain(config, paths);
         let scheme = config.mimo();
-        out.fill(Complex32::new(0.0, 0.0));
+        if scheme != MimoScheme::Tdm {
+            out.fill(Complex32::new(0.0, 0.0));
+        }
         for g in &mut self.groups {
             let txs = match g.tx {
                 Some(m) => m..m + 1,
@@ -218,10 +223,12 @@ impl Plan {
                 for p in chunk {
                     let reference = constants.offset_polynomial(p, reference_tx, 0.0);
                     let x = reference.q0;
-                    self.points.push(Point {
+                    let point = Point {
                         fast: x,
                         slow: reference.carrier1 * step,
-                    });
+                    };
+                    let shift = g.engine.index_shift_turns(&point);
+                    self.points.push(point);
                     s.rx_offsets.clear();
                     s.rx_offsets
                         .extend((0..num_rx).map(|n| p.rx_offset_m(array, n)));
@@ -234,7 +241,8 @@ impl Plan {
                             let eps = eps0 + poly.q1 * delta;
                             let theta = poly.theta0
                                 + delta * (poly.theta1 + delta * poly.theta2)
-                                + eps * k0;
+                                + eps * k0
+                                + shift;
                             s.words.push(beatsim_kernels::turns_to_fixed32(theta));
                             s.rates.push(eps);
                         }
@@ -260,8 +268,14 @@ impl Plan {
                     }
                 }
             }
+            if scheme == MimoScheme::Tdm {
+                // The transform's `[j][m·R + n][k]` is the raw cube's
+                // `[j·M + m][n][k]`: write it in place.
+                g.engine.execute_shifted(&self.points, &self.strengths, out);
+                continue;
+            }
             g.engine
-                .execute(&self.points, &self.strengths, &mut g.output);
+                .execute_shifted(&self.points, &self.strengths, &mut g.output);
             // Place the group's channels into the raw cube.
             let j_len = g.output.len() / (channels * k_len);
             for j in 0..j_len {
