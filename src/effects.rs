@@ -25,7 +25,6 @@
 
 use crate::config::RadarConfig;
 use crate::error::{Error, positive};
-use crate::mimo::MimoScheme;
 use crate::path::Path;
 
 /// Which second-order effects the synthesizer models.
@@ -137,45 +136,8 @@ impl EffectBounds {
 
     /// Bounds for one (valid) path.
     pub fn for_path(config: &RadarConfig, path: &Path) -> Self {
-        Self::for_path_with_offsets(config, path, path.half_path_offset_range(config.array()))
-    }
-
-    /// [`for_path`](Self::for_path) with the path's
-    /// [`half_path_offset_range`](Path::half_path_offset_range) given.
-    pub(crate) fn for_path_with_offsets(
-        config: &RadarConfig,
-        path: &Path,
-        (d_lo, d_hi): (f64, f64),
-    ) -> Self {
-        use core::f64::consts::TAU;
-        let w = config.waveform();
-        let array = config.array();
-        let c = w.wave_speed_mps();
-        let mu = w.slope_hz_per_s();
-        let num_tx = array.num_tx();
-        let f_max = w.start_frequency_hz() + config.mimo().carrier_offset_hz(num_tx - 1).max(0.0);
-        let t_fast = w.last_sample_time_s();
-        let t_last = config.last_chirp_start_s();
-        let speed = libm::fabs(path.range_rate_mps);
-        let delta_max = libm::fabs(d_lo).max(libm::fabs(d_hi));
-        let range_max = path.range_m + speed * (t_last + t_fast);
-        let tau_max = 2.0 * (range_max + delta_max) / c;
-        let dtau = 2.0 * speed * t_fast / c;
-        let slot_shift = if config.mimo() == MimoScheme::Tdm {
-            (num_tx as f64 - 1.0) * w.chirp_interval_s()
-        } else {
-            0.0
-        };
-        EffectBounds {
-            range_doppler_coupling_rad: TAU
-                * ((f_max + mu * t_fast + mu * tau_max) * dtau + 0.5 * mu * dtau * dtau),
-            residual_video_phase_rad: 0.5 * TAU * mu * tau_max * tau_max,
-            range_migration_rad: TAU * mu * (t_fast + tau_max) * 2.0 * speed * t_last / c,
-            tdm_slot_timing_rad: TAU
-                * (2.0 * speed * slot_shift / c)
-                * (f_max + mu * (t_fast + tau_max)),
-            aperture_delay_rad: TAU * mu * (t_fast + tau_max) * 2.0 * delta_max / c,
-        }
+        let screen = crate::screen::Screen::new(config);
+        screen.bounds(path, screen.offsets(path))
     }
 
     /// The bound of the effects switched off in `effects`, rad.

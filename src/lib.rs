@@ -61,6 +61,7 @@ pub mod processing;
 pub mod rcs;
 pub mod reference;
 pub mod scenes;
+mod screen;
 pub mod synth;
 pub mod target;
 mod turns;

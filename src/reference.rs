@@ -188,62 +188,11 @@ pub(crate) fn chirp_times(config: &RadarConfig, chirp: usize) -> (f64, f64) {
     (start, block)
 }
 
-/// Extreme beat frequencies of a path over the frame, Hz, across all pairs.
-///
-/// The instantaneous beat frequency `dψ/dt̃ = fγ + μ(1 − γ)τ + μt̃γ`
-/// (γ = 2v/c, `τ = 2(R₀ + v(t_chirp + t̃) + δ)/c`) is affine in the chirp
-/// time, the fast time, the pair offset `δ` and the carrier `f`, so its
-/// extremes over their ranges are the value at one corner plus the signed
-/// spans (taken independently; for FDM this may widen the band by the
-/// carrier spread times 2v/c, tens of hertz).
-fn beat_band_hz(config: &RadarConfig, path: &Path, (d_lo, d_hi): (f64, f64)) -> (f64, f64) {
-    let w = config.waveform();
-    let c = w.wave_speed_mps();
-    let mu = w.slope_hz_per_s();
-    let f0 = w.start_frequency_hz();
-    let f_span = config
-        .mimo()
-        .carrier_offset_hz(config.array().num_tx() - 1)
-        .max(0.0);
-    let v = path.range_rate_mps;
-    let gamma = 2.0 * v / c;
-    let slope = mu * (1.0 - gamma);
-    let t_adc = w.adc_start_delay_s();
-    let corner =
-        f0 * gamma + slope * 2.0 * (path.range_m + v * t_adc + d_lo) / c + mu * t_adc * gamma;
-    // (coefficient, span) of every variable from the corner.
-    let spans = [
-        (slope * 2.0 * v / c, config.last_chirp_start_s()),
-        (
-            slope * 2.0 * v / c + mu * gamma,
-            w.last_sample_time_s() - t_adc,
-        ),
-        (slope * 2.0 / c, d_hi - d_lo),
-        (gamma, f_span),
-    ];
-    let (mut lo, mut hi) = (corner, corner);
-    for (coefficient, span) in spans {
-        let d = coefficient * span;
-        if d < 0.0 {
-            lo += d;
-        } else {
-            hi += d;
-        }
-    }
-    (lo, hi)
-}
-
 /// True when the path's beat frequency stays inside the ADC band `[0, fs)`
 /// over the whole frame; otherwise also the extreme frequency, Hz.
 fn in_band(config: &RadarConfig, path: &Path) -> (bool, f64) {
-    in_band_with_offsets(config, path, path.half_path_offset_range(config.array()))
-}
-
-/// [`in_band`] with the path's offset range given.
-fn in_band_with_offsets(config: &RadarConfig, path: &Path, offsets: (f64, f64)) -> (bool, f64) {
-    let fs = config.waveform().sample_rate_hz();
-    let (lo, hi) = beat_band_hz(config, path, offsets);
-    (lo >= 0.0 && hi < fs, if lo < 0.0 { lo } else { hi })
+    let screen = crate::screen::Screen::new(config);
+    screen.in_band(path, screen.offsets(path))
 }
 
 /// Validates every path and applies [`OutOfBand::Reject`] before any work
@@ -271,48 +220,7 @@ pub(crate) fn screen_paths(
     Ok(())
 }
 
-/// [`Fidelity::resolve`](crate::Fidelity::resolve) and [`screen_paths`] in
-/// one pass over the paths (each path's offset range is found once):
-/// returns the effects, their error bound (rad) and the number of paths
-/// [`OutOfBand::Skip`] drops. Errors come in the same order as from the two
-/// calls in sequence.
-///
-/// # Errors
-/// As [`Path::validate`]; as `Fidelity::resolve` for a bad tolerance;
-/// [`Error::BeatFrequencyOutOfBand`] under [`OutOfBand::Reject`].
-pub(crate) fn prepare(
-    config: &RadarConfig,
-    paths: &[Path],
-    options: SynthesisOptions,
-) -> Result<(Effects, f64, usize), Error> {
-    let mut bounds = crate::effects::EffectBounds::default();
-    let mut first_out: Option<(usize, f64)> = None;
-    let mut outside = 0;
-    for (i, p) in paths.iter().enumerate() {
-        p.validate()?;
-        let offsets = p.half_path_offset_range(config.array());
-        bounds.include(&crate::effects::EffectBounds::for_path_with_offsets(
-            config, p, offsets,
-        ));
-        let (inside, extreme) = in_band_with_offsets(config, p, offsets);
-        if !inside {
-            outside += 1;
-            first_out.get_or_insert((i, extreme));
-        }
-    }
-    let (effects, error_bound_rad) = options.fidelity.select(&bounds)?;
-    match (options.out_of_band, first_out) {
-        (OutOfBand::Reject, Some((path, beat_frequency_hz))) => {
-            Err(Error::BeatFrequencyOutOfBand {
-                path,
-                beat_frequency_hz,
-                sample_rate_hz: config.waveform().sample_rate_hz(),
-            })
-        }
-        (OutOfBand::Skip, _) => Ok((effects, error_bound_rad, outside)),
-        _ => Ok((effects, error_bound_rad, 0)),
-    }
-}
+pub(crate) use crate::screen::prepare;
 
 /// True when a path that passed [`screen_paths`] is to be synthesized under
 /// `policy` (only [`OutOfBand::Skip`] drops any).

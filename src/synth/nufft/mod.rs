@@ -28,7 +28,7 @@ use num_complex::Complex32;
 pub use engine::{Engine, Kernel, Point};
 
 use super::factored::Analysis;
-use super::phase::PhaseConstants;
+use super::phase::{OffsetPolynomial, PhaseConstants};
 use super::{rescale, scaled_gain};
 use crate::config::RadarConfig;
 use crate::effects::Effects;
@@ -80,9 +80,22 @@ pub struct Plan {
 /// Paths whose phases are formed per pass (their pair phases stay in L1).
 const PATH_CHUNK: usize = 256;
 
+/// The nearest 2⁻³² turn (modulo one turn) of a phase `|θ| < 2⁵¹` turns,
+/// without branches (vectorizable): the round-to-integer of `θ` by the
+/// 1.5·2⁵² addition, then that of the fractional part scaled by 2³² (both
+/// exact), read from the low mantissa bits. Equal to
+/// [`beatsim_kernels::turns_to_fixed32`] on that range.
+#[inline(always)]
+fn small_turns_to_fixed32(theta: f64) -> u32 {
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    let fraction = theta - ((theta + MAGIC) - MAGIC);
+    (fraction * 4_294_967_296.0 + MAGIC).to_bits() as u32
+}
+
 /// Per-chunk buffers of [`Plan::synthesize`].
 #[derive(Debug, Default)]
 struct Scratch {
+    polys: Vec<(OffsetPolynomial, f64)>,
     rx_offsets: Vec<f64>,
     words: Vec<u32>,
     rates: Vec<f64>,
@@ -198,7 +211,6 @@ impl Plan {
                 None => 0..num_tx,
             };
             let channels = txs.len() * num_rx;
-            let reference_tx = txs.start;
             // Slow-time step of this group's index j, and the chirp-time offset of Tx m.
             let step = if scheme == MimoScheme::Tdm {
                 num_tx as f64 * tp
@@ -218,10 +230,23 @@ impl Plan {
             let s = &mut self.scratch;
             for chunk in kept.chunks(PATH_CHUNK) {
                 // Pass 1: the point, and every pair's phase word and rate offset.
-                s.words.clear();
-                s.rates.clear();
-                for p in chunk {
-                    let reference = constants.offset_polynomial(p, reference_tx, 0.0);
+                let len = chunk.len() * pairs;
+                s.words.resize(len, 0);
+                s.rates.resize(len, 0.0);
+                let pair_slots = s
+                    .words
+                    .chunks_exact_mut(pairs)
+                    .zip(s.rates.chunks_exact_mut(pairs));
+                for (p, (words, rates)) in chunk.iter().zip(pair_slots) {
+                    s.polys.clear();
+                    s.polys.extend(txs.clone().map(|m| {
+                        (
+                            constants.offset_polynomial(p, m, slot_offset(m)),
+                            p.tx_offset_m(array, m),
+                        )
+                    }));
+                    // q₀ and the slow-time rate do not depend on the slot time.
+                    let reference = s.polys[0].0;
                     let x = reference.q0;
                     let point = Point {
                         fast: x,
@@ -232,38 +257,55 @@ impl Plan {
                     s.rx_offsets.clear();
                     s.rx_offsets
                         .extend((0..num_rx).map(|n| p.rx_offset_m(array, n)));
-                    for m in txs.clone() {
-                        let poly = constants.offset_polynomial(p, m, slot_offset(m));
-                        let tx_offset = p.tx_offset_m(array, m);
+                    let slots = words
+                        .chunks_exact_mut(num_rx)
+                        .zip(rates.chunks_exact_mut(num_rx));
+                    for ((poly, tx_offset), (words, rates)) in s.polys.iter().zip(slots) {
                         let eps0 = poly.q0 - x;
-                        for &rx_offset in &s.rx_offsets {
+                        for ((word, rate), &rx_offset) in
+                            words.iter_mut().zip(rates.iter_mut()).zip(&s.rx_offsets)
+                        {
                             let delta = tx_offset + rx_offset;
                             let eps = eps0 + poly.q1 * delta;
                             let theta = poly.theta0
                                 + delta * (poly.theta1 + delta * poly.theta2)
                                 + eps * k0
                                 + shift;
-                            s.words.push(beatsim_kernels::turns_to_fixed32(theta));
-                            s.rates.push(eps);
+                            *word = small_turns_to_fixed32(theta);
+                            *rate = eps;
                         }
                     }
                 }
                 // Pass 2: the phasors, vectorized.
-                let len = s.words.len();
                 s.sin.resize(len, 0.0);
                 s.cos.resize(len, 0.0);
                 beatsim_kernels::sincos_turns_fixed_slice(&s.words, &mut s.sin, &mut s.cos)?;
                 // Pass 3: strengths and their Taylor terms (j2πε)^t / t!.
-                for (i, p) in chunk.iter().enumerate() {
+                let first = self.strengths.len();
+                self.strengths
+                    .resize(first + len * terms, Complex32::new(0.0, 0.0));
+                let out_pairs = self.strengths[first..].chunks_exact_mut(pairs * terms);
+                for (i, (p, dst)) in chunk.iter().zip(out_pairs).enumerate() {
                     let a = p.amplitude_v * gain;
                     let a = Complex32::new(a.re as f32, a.im as f32);
-                    for q in i * pairs..(i + 1) * pairs {
-                        let mut c = a * Complex32::new(s.cos[q], s.sin[q]);
-                        self.strengths.push(c);
-                        let step = (core::f64::consts::TAU * s.rates[q]) as f32;
-                        for t in 1..terms {
+                    let range = i * pairs..(i + 1) * pairs;
+                    let phasors = s.cos[range.clone()].iter().zip(&s.sin[range.clone()]);
+                    if terms == 1 {
+                        for (o, (c, s)) in dst.iter_mut().zip(phasors) {
+                            *o = a * Complex32::new(*c, *s);
+                        }
+                        continue;
+                    }
+                    let slots = dst
+                        .chunks_exact_mut(terms)
+                        .zip(phasors.zip(&s.rates[range]));
+                    for (o, ((c, s), rate)) in slots {
+                        let mut c = a * Complex32::new(*c, *s);
+                        o[0] = c;
+                        let step = (core::f64::consts::TAU * rate) as f32;
+                        for (t, o) in o.iter_mut().enumerate().skip(1) {
                             c = Complex32::new(-c.im * step, c.re * step) * (1.0 / t as f32);
-                            self.strengths.push(c);
+                            *o = c;
                         }
                     }
                 }
@@ -326,4 +368,29 @@ fn group(
         tx,
         output: std::vec![Complex32::new(0.0, 0.0); j_len * channels * k_len],
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::small_turns_to_fixed32;
+
+    #[test]
+    fn small_turn_words_equal_the_kernel_conversion() {
+        let mut state = 0x5eed_u64;
+        let mut values = std::vec![0.0, -0.0, 0.5, -0.5, 1.0 / 8_589_934_592.0, 1e5 + 0.25];
+        for i in 0..100_000 {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            values.push(u * [1.0, 300.0, 4e5, 1e9][i % 4]);
+        }
+        for v in values {
+            assert_eq!(
+                small_turns_to_fixed32(v),
+                beatsim_kernels::turns_to_fixed32(v),
+                "{v:e}"
+            );
+        }
+    }
 }
