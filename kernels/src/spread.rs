@@ -170,11 +170,24 @@ impl SpreadKernel {
             return ([0.0; MAX_WIDTH], 0);
         }
         let half = 0.5 * self.width as f64;
-        let first = libm::ceil(position - half);
+        let first = ceil(position - half);
         let s = (first - position + half - 0.5) as f32;
         let mut out = [0.0_f32; MAX_WIDTH];
         active::spread::horner(&self.coefficients[..=self.degree], self.width, s, &mut out);
         (out, first as i64)
+    }
+}
+
+/// `⌈x⌉` for finite `x`: round to nearest by the 1.5·2⁵² addition (exact
+/// for `|x| < 2⁵¹`, no call into `libm`), then up if below.
+#[inline(always)]
+pub(crate) fn ceil(x: f64) -> f64 {
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    if libm::fabs(x) < 2_251_799_813_685_248.0 {
+        let r = (x + MAGIC) - MAGIC;
+        if r < x { r + 1.0 } else { r }
+    } else {
+        libm::ceil(x)
     }
 }
 

@@ -406,8 +406,8 @@ impl Engine {
             } else {
                 let x = crate::turns::frac(point.fast);
                 let half = 0.5 * w as f64;
-                let j0 = wrap(libm::ceil(y * self.n_j as f64 - half) as i64, self.n_j);
-                let k0 = wrap(libm::ceil(x * self.n_k as f64 - half) as i64, self.n_k);
+                let j0 = wrap((y * self.n_j as f64 - half).ceil() as i64, self.n_j);
+                let k0 = wrap((x * self.n_k as f64 - half).ceil() as i64, self.n_k);
                 (j0 * buckets_per_row + k0 / BUCKET_CELLS) as u32
             };
             self.keys.push(key);
