@@ -26,11 +26,11 @@ use super::factored::{self, Analysis, Variant};
 /// Seconds per path-sample of the direct method (tone kernel).
 const DIRECT_PER_PATH_SAMPLE: f64 = 1.9e-9;
 /// Seconds per path-sample of the factored method's pair variant.
-const PAIRS_PER_PATH_SAMPLE: f64 = 0.30e-9;
+const PAIRS_PER_PATH_SAMPLE: f64 = 0.48e-9;
 /// Seconds per path-sample and Taylor term of the factored method.
-const TAYLOR_PER_PATH_SAMPLE_TERM: f64 = 0.17e-9;
+const TAYLOR_PER_PATH_SAMPLE_TERM: f64 = 0.27e-9;
 /// Seconds per (path, row, chirp) coefficient of the factored method.
-const FACTORED_PER_COEFFICIENT: f64 = 12e-9;
+const FACTORED_PER_COEFFICIENT: f64 = 19e-9;
 /// Seconds per seeded fast-time sample (tone kernel) of the factored method.
 const FACTORED_PER_SEED_SAMPLE: f64 = 1.9e-9;
 /// Seconds per spread cell (kernel width² × channels × terms) of the NUFFT.
@@ -131,7 +131,14 @@ pub fn candidates(
     #[cfg(feature = "std")]
     {
         if super::nufft::is_eligible(effects, paths) {
-            if let Some(c) = nufft_candidate(config, &analysis, paths.len(), method_tolerance) {
+            let static_only = paths.iter().all(|p| p.range_rate_mps == 0.0);
+            if let Some(c) = nufft_candidate(
+                config,
+                &analysis,
+                paths.len(),
+                static_only,
+                method_tolerance,
+            ) {
                 let _ = out.push(c);
             }
         } else {
@@ -142,7 +149,7 @@ pub fn candidates(
                 let a_fixed = Analysis::new(config, effects, &fixed);
                 let a_moving = Analysis::new(config, effects, &moving);
                 if let (Some(n), Some(f)) = (
-                    nufft_candidate(config, &a_fixed, fixed.len(), method_tolerance),
+                    nufft_candidate(config, &a_fixed, fixed.len(), true, method_tolerance),
                     factored_candidate(config, &a_moving, moving.len(), method_tolerance),
                 ) {
                     if let (Method::Nufft { kernel, terms }, Method::Factored(settings)) =
@@ -206,12 +213,15 @@ fn factored_candidate(
     })
 }
 
-/// The NUFFT method for `count` (eligible) paths with this analysis.
+/// The NUFFT method for `count` (eligible) paths with this analysis;
+/// `static_only` when every path is static (only the fast-time line is
+/// transformed then, not the 2-D grid).
 #[cfg(feature = "std")]
 fn nufft_candidate(
     config: &RadarConfig,
     analysis: &Analysis,
     count: usize,
+    static_only: bool,
     method_tolerance: f64,
 ) -> Option<Candidate> {
     let shape = config.raw_shape();
@@ -220,10 +230,14 @@ fn nufft_candidate(
         super::nufft::terms_for(analysis, shape.samples, 0.5 * method_tolerance)?;
     let w = kernel.width as f64;
     let channels = config.array().virtual_channels() as f64;
-    let grid = 4.0 * (shape.samples * shape.chirps) as f64
-        / config
-            .mimo()
-            .virtual_interval_chirps(config.array().num_tx()) as f64;
+    let grid = if static_only {
+        2.0 * shape.samples as f64
+    } else {
+        4.0 * (shape.samples * shape.chirps) as f64
+            / config
+                .mimo()
+                .virtual_interval_chirps(config.array().num_tx()) as f64
+    };
     let log = libm::log2(grid.max(2.0));
     Some(Candidate {
         method: Method::Nufft { kernel, terms },

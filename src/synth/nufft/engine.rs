@@ -399,6 +399,7 @@ impl Engine {
         self.keys.clear();
         self.counts.fill(0);
         let line_key = (self.counts.len() - 1) as u32;
+        let mut moving = 0_usize;
         for point in points {
             let y = crate::turns::frac(point.slow);
             let key = if y == 0.0 {
@@ -408,6 +409,7 @@ impl Engine {
                 let half = 0.5 * w as f64;
                 let j0 = wrap((y * self.n_j as f64 - half).ceil() as i64, self.n_j);
                 let k0 = wrap((x * self.n_k as f64 - half).ceil() as i64, self.n_k);
+                moving += 1;
                 (j0 * buckets_per_row + k0 / BUCKET_CELLS) as u32
             };
             self.keys.push(key);
@@ -460,7 +462,12 @@ impl Engine {
             debug_assert!(spread.is_ok(), "{spread:?}");
         }
         self.order = order;
-        self.transform(out);
+        if moving > 0 {
+            self.transform(out);
+        } else {
+            // Only static points: the 2-D grid is empty.
+            out.fill(Complex32::new(0.0, 0.0));
+        }
         if self.line_used {
             self.transform_line(out);
         }
@@ -717,5 +724,33 @@ mod tests {
             );
         }
         assert!(Kernel::for_tolerance(1e-8).is_none());
+    }
+
+    #[test]
+    fn static_points_alone_skip_the_grid_and_still_match() {
+        let (k_len, j_len, d_len, t_len) = (48, 16, 2, 1);
+        let mut st = 9u64;
+        let points: Vec<Point> = (0..50)
+            .map(|i| Point {
+                fast: lcg(&mut st) * 0.6,
+                slow: (i % 3) as f64,
+            })
+            .collect();
+        let s: Vec<Complex32> = (0..50 * d_len)
+            .map(|_| Complex32::new(lcg(&mut st) as f32, lcg(&mut st) as f32))
+            .collect();
+        let want = direct(&points, &s, k_len, j_len, d_len, t_len);
+        let kernel = Kernel::for_tolerance(1e-5).unwrap();
+        let mut e = Engine::new(k_len, j_len, d_len, t_len, kernel).unwrap();
+        // A stale output must be overwritten.
+        let mut out = std::vec![Complex32::new(7.0, 7.0); want.len()];
+        e.execute(&points, &s, &mut out);
+        let (mut num, mut den) = (0.0, 0.0);
+        for (a, b) in out.iter().zip(&want) {
+            num += (Complex64::new(a.re as f64, a.im as f64) - b).norm_sqr();
+            den += b.norm_sqr();
+        }
+        let rel = libm::sqrt(num / den);
+        assert!(rel <= kernel.error_estimate(), "relative RMS error {rel}");
     }
 }
