@@ -1,0 +1,472 @@
+//! The scenario file as written: serde structs that mirror the TOML tables
+//! one to one. Every struct rejects unknown fields; optional fields have the
+//! defaults documented in `docs/SCENARIO.md` and applied by
+//! [`resolve`](super::resolve). No enums with serde tags are used, so every
+//! type error keeps the exact position of the offending value.
+
+use serde::{Deserialize, Serialize};
+
+/// A whole scenario file.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short name (used in reports).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// One-line description.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// Frames to simulate (default 1; `--frames` overrides).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frames: Option<u64>,
+    /// Noise seed (default 1; `--seed` overrides).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// The radar.
+    pub radar: Radar,
+    /// The radar's platform (default: at the origin, still, boresight +x).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub platform: Option<Platform>,
+    /// Point targets.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub targets: Vec<Target>,
+    /// Explicit propagation paths.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub paths: Vec<ExplicitPath>,
+    /// Signal processing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub processing: Option<Processing>,
+    /// Synthesis fidelity.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fidelity: Option<Fidelity>,
+    /// Which files to write.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outputs: Option<Outputs>,
+}
+
+/// `[radar]`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Radar {
+    /// `[radar.waveform]`.
+    pub waveform: Waveform,
+    /// `[radar.antennas]` (default SISO).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub antennas: Option<Antennas>,
+    /// `[radar.mimo]` (default TDM).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mimo: Option<Mimo>,
+    /// `[radar.receiver]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub receiver: Option<Receiver>,
+    /// `[radar.adc]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adc: Option<Adc>,
+}
+
+/// `[radar.waveform]`: exactly one of `slope_hz_per_s` and
+/// `ramp_bandwidth_hz`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Waveform {
+    /// Ramp start frequency, Hz.
+    pub start_frequency_hz: f64,
+    /// Ramp slope, Hz/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slope_hz_per_s: Option<f64>,
+    /// Bandwidth swept over the whole ramp, Hz.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ramp_bandwidth_hz: Option<f64>,
+    /// Ramp duration Tc, s.
+    pub chirp_duration_s: f64,
+    /// Chirp repetition interval Tp, s.
+    pub chirp_interval_s: f64,
+    /// ADC start delay after ramp start, s (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adc_start_delay_s: Option<f64>,
+    /// Complex ADC sample rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Samples per chirp.
+    pub samples_per_chirp: usize,
+    /// Chirps per frame, all Tx slots included.
+    pub chirps_per_frame: usize,
+    /// Frame period, s (default: the chirp train).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame_period_s: Option<f64>,
+    /// Propagation speed, m/s (default 299 792 458).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wave_speed_mps: Option<f64>,
+}
+
+/// `[radar.antennas]`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Antennas {
+    /// `siso`, `ula`, `planar` or `custom` (default `siso`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layout: Option<String>,
+    /// ULA: transmitters.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tx: Option<usize>,
+    /// ULA: receivers.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rx: Option<usize>,
+    /// Planar: transmitter columns (along +y).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tx_cols: Option<usize>,
+    /// Planar: transmitter rows (along +z).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tx_rows: Option<usize>,
+    /// Planar: receiver columns.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rx_cols: Option<usize>,
+    /// Planar: receiver rows.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rx_rows: Option<usize>,
+    /// Custom: transmitter positions, m, radar frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tx_positions_m: Option<Vec<[f64; 3]>>,
+    /// Custom: receiver positions, m, radar frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rx_positions_m: Option<Vec<[f64; 3]>>,
+    /// Transmit element pattern (default isotropic).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tx_pattern: Option<Pattern>,
+    /// Receive element pattern (default isotropic).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rx_pattern: Option<Pattern>,
+}
+
+/// An element gain pattern.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pattern {
+    /// `isotropic`, `field_of_view`, `patch` or `tabulated`.
+    pub kind: String,
+    /// Patch: peak gain, dBi.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_gain_dbi: Option<f64>,
+    /// Patch: half-power beamwidth in azimuth, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hpbw_azimuth_deg: Option<f64>,
+    /// Patch: half-power beamwidth in elevation, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hpbw_elevation_deg: Option<f64>,
+    /// Patch: back-lobe floor relative to the peak, dB.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub backlobe_db: Option<f64>,
+    /// Field of view: full azimuth width, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub azimuth_fov_deg: Option<f64>,
+    /// Field of view: full elevation width, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elevation_fov_deg: Option<f64>,
+    /// Field of view: gain inside, dBi (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gain_dbi: Option<f64>,
+    /// Tabulated: azimuth nodes, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub azimuth_deg: Option<Vec<f64>>,
+    /// Tabulated: elevation nodes, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elevation_deg: Option<Vec<f64>>,
+    /// Tabulated: gains, dBi, `[elevation][azimuth]` row-major.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gain_db: Option<Vec<f64>>,
+}
+
+/// `[radar.mimo]`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Mimo {
+    /// `tdm`, `ddm`, `bpm` or `fdm` (default `tdm`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scheme: Option<String>,
+    /// FDM carrier step between transmitters, Hz.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub carrier_step_hz: Option<f64>,
+}
+
+/// `[radar.receiver]`: front end and receiver noise.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Receiver {
+    /// Transmit power per transmitter, W (default 0.005).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tx_power_w: Option<f64>,
+    /// Receiver power gain, dB (default: thermal noise at
+    /// `radar.adc.noise_lsb_rms`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rx_gain_db: Option<f64>,
+    /// Noise figure, dB (default 12).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise_figure_db: Option<f64>,
+    /// Noise temperature, K (default 290).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise_temperature_k: Option<f64>,
+    /// Load resistance, Ω (default 50).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load_resistance_ohm: Option<f64>,
+    /// Add thermal noise (default true).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise: Option<bool>,
+}
+
+/// `[radar.adc]`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Adc {
+    /// Resolution, bits, 2 to 16 (default 16).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bits: Option<u32>,
+    /// Voltage of the most positive code (+full scale), V (default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub full_scale_v: Option<f64>,
+    /// Thermal-noise rms per I or Q rail in LSB that the default receiver
+    /// gain aims at (default 4).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise_lsb_rms: Option<f64>,
+}
+
+/// `[platform]`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Platform {
+    /// Position at t = 0, m (default origin); not with `waypoints`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position_m: Option<[f64; 3]>,
+    /// Velocity, m/s (default 0); not with `waypoints`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_mps: Option<[f64; 3]>,
+    /// Radar frame axes in the scene (default identity).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub orientation: Option<Orientation>,
+    /// Positions at increasing times, linearly interpolated.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub waypoints: Option<Vec<Waypoint>>,
+}
+
+/// One waypoint.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Waypoint {
+    /// Time, s.
+    pub time_s: f64,
+    /// Position, m.
+    pub position_m: [f64; 3],
+}
+
+/// An orientation: yaw/pitch/roll in degrees, or the body x and y axes in
+/// the parent frame.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Orientation {
+    /// Yaw about z, degrees (positive turns +x towards +y).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub yaw_deg: Option<f64>,
+    /// Pitch about the new y, degrees (positive tilts +x down).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pitch_deg: Option<f64>,
+    /// Roll about the new x, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roll_deg: Option<f64>,
+    /// Body x axis in the parent frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x_axis: Option<[f64; 3]>,
+    /// Body y axis in the parent frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y_axis: Option<[f64; 3]>,
+}
+
+/// `[[targets]]`: a point target.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Target {
+    /// Name (default `target N`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Position at t = 0, m, scene frame.
+    pub position_m: [f64; 3],
+    /// Velocity, m/s (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_mps: Option<[f64; 3]>,
+    /// Scattering phase, degrees (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scattering_phase_deg: Option<f64>,
+    /// Body axes (the RCS model's frame; default identity).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub orientation: Option<Orientation>,
+    /// RCS model.
+    pub rcs: Rcs,
+}
+
+/// An RCS model.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rcs {
+    /// `constant`, `sphere`, `flat_plate`, `trihedral`, `octahedral` or
+    /// `ellipsoid`.
+    pub model: String,
+    /// Constant: RCS, m².
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rcs_m2: Option<f64>,
+    /// Constant: RCS, dBsm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rcs_dbsm: Option<f64>,
+    /// Sphere: radius, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius_m: Option<f64>,
+    /// Flat plate: width along body y, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width_m: Option<f64>,
+    /// Flat plate: height along body z, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height_m: Option<f64>,
+    /// Trihedral / octahedral: edge, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge_m: Option<f64>,
+    /// Ellipsoid: semi-axis along body x, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub a_m: Option<f64>,
+    /// Ellipsoid: semi-axis along body y, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub b_m: Option<f64>,
+    /// Ellipsoid: semi-axis along body z, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub c_m: Option<f64>,
+}
+
+/// `[[paths]]`: an explicit far-field monostatic path.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExplicitPath {
+    /// Name (default `path N`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Range at t = 0, m.
+    pub range_m: f64,
+    /// Range rate, m/s (negative approaching; default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range_rate_mps: Option<f64>,
+    /// Azimuth in the radar frame, degrees (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub azimuth_deg: Option<f64>,
+    /// Elevation in the radar frame, degrees (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elevation_deg: Option<f64>,
+    /// Amplitude at the reference pair, V (exclusive with
+    /// `received_power_dbm`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub amplitude_v: Option<f64>,
+    /// Received power, dBm (amplitude √(P·R_load)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub received_power_dbm: Option<f64>,
+    /// Phase, degrees (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phase_deg: Option<f64>,
+}
+
+/// `[processing]`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Processing {
+    /// Fast-time window (default `hann`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range_window: Option<String>,
+    /// Slow-time window (default `hann`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub doppler_window: Option<String>,
+    /// Window across the virtual array (default `rectangular`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle_window: Option<String>,
+    /// Range FFT length (default: next power of two).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range_fft_len: Option<usize>,
+    /// Doppler FFT length (default: next power of two).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub doppler_fft_len: Option<usize>,
+    /// Range-angle map beamformer, `bartlett` or `capon` (default
+    /// `bartlett`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beamformer: Option<String>,
+    /// Capon diagonal loading, fraction of the channel power (default 0.01).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub capon_loading: Option<f64>,
+    /// Remove the TDM slot phase of each detection's velocity before its
+    /// angle estimate (default true).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tdm_compensation: Option<bool>,
+    /// `[processing.cfar]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cfar: Option<Cfar>,
+}
+
+/// `[processing.cfar]`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Cfar {
+    /// `ca` (default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<String>,
+    /// Guard cells on each side, `[range, doppler]` (default `[2, 2]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub guard_cells: Option<[usize; 2]>,
+    /// Training cells on each side beyond the guard, `[range, doppler]`
+    /// (default `[8, 4]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub training_cells: Option<[usize; 2]>,
+    /// Probability of false alarm per cell (default 1e-6).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pfa: Option<f64>,
+}
+
+/// `[fidelity]`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fidelity {
+    /// `auto` (default), `exact` or `custom`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mode: Option<String>,
+    /// `auto`: relative error tolerance (default 1e-4).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
+    /// `custom`: range–Doppler coupling.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range_doppler_coupling: Option<bool>,
+    /// `custom`: residual video phase.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub residual_video_phase: Option<bool>,
+    /// `custom`: range migration.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range_migration: Option<bool>,
+    /// `custom`: TDM slot timing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tdm_slot_timing: Option<bool>,
+    /// `custom`: aperture delay.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub aperture_delay: Option<bool>,
+    /// `reject` (default), `skip` or `alias`: paths beyond the ADC band.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub out_of_band: Option<String>,
+}
+
+/// `[outputs]`: which files to write (all default true).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Outputs {
+    /// `cube.npy`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cube: Option<bool>,
+    /// `virtual_cube.npy`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub virtual_cube: Option<bool>,
+    /// `adc.bin`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adc: Option<bool>,
+    /// `rdm.png`, `ram.png`, `microdoppler.png`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plots: Option<bool>,
+    /// `detections.csv`, `detections.json`, `truth.csv`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub detections: Option<bool>,
+}

@@ -1,0 +1,259 @@
+//! The resolved scenario: core types and settings with every default
+//! applied, ready to run.
+
+use beatsim::effects::Effects;
+use beatsim::geometry::{Orientation, Vec3};
+use beatsim::pattern::{FieldOfView, GainPattern, Isotropic, Patch, TabulatedPattern};
+use beatsim::processing::Window;
+use beatsim::target::{Platform, PointTarget};
+use beatsim::{Complex, OutOfBand, RadarConfig};
+
+use super::file;
+
+/// An element pattern with owned data.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PatternModel {
+    /// Gain 1 everywhere.
+    Isotropic,
+    /// Ideal field of view.
+    FieldOfView(FieldOfView),
+    /// Parametric patch.
+    Patch(Patch),
+    /// Tabulated grid (validated at resolve time), radians and dB.
+    Tabulated {
+        /// Azimuth nodes, rad.
+        azimuth_rad: Vec<f64>,
+        /// Elevation nodes, rad.
+        elevation_rad: Vec<f64>,
+        /// Gains, dBi.
+        gain_db: Vec<f64>,
+    },
+}
+
+impl PatternModel {
+    /// Calls `f` with the pattern as a [`GainPattern`].
+    pub fn with<R>(&self, f: impl FnOnce(&dyn GainPattern) -> R) -> R {
+        match self {
+            PatternModel::Isotropic => f(&Isotropic),
+            PatternModel::FieldOfView(p) => f(p),
+            PatternModel::Patch(p) => f(p),
+            PatternModel::Tabulated {
+                azimuth_rad,
+                elevation_rad,
+                gain_db,
+            } => match TabulatedPattern::new(azimuth_rad, elevation_rad, gain_db) {
+                Ok(p) => f(&p),
+                // Validated when the scenario was resolved.
+                Err(_) => f(&Isotropic),
+            },
+        }
+    }
+}
+
+/// The ADC.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AdcSettings {
+    /// Resolution, bits (2 to 16).
+    pub bits: u32,
+    /// Voltage of code `2^(bits−1)`, V.
+    pub full_scale_v: f64,
+    /// Receiver gain chosen, dB (given or derived from the noise target).
+    pub rx_gain_db: f64,
+    /// Thermal-noise rms per rail, LSB, that results.
+    pub noise_lsb_rms: f64,
+}
+
+impl AdcSettings {
+    /// One LSB, V: `full_scale_v / 2^(bits−1)`.
+    pub fn lsb_v(&self) -> f64 {
+        self.full_scale_v / (1u64 << (self.bits - 1)) as f64
+    }
+
+    /// Most negative and most positive code.
+    pub fn code_limits(&self) -> (i32, i32) {
+        let half = 1i32 << (self.bits - 1);
+        (-half, half - 1)
+    }
+}
+
+/// How the platform moves.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Motion {
+    /// Constant velocity from a start position.
+    Linear {
+        /// Position at t = 0, m.
+        position_m: Vec3,
+        /// Velocity, m/s.
+        velocity_mps: Vec3,
+    },
+    /// Piecewise-linear through waypoints `(time_s, position_m)`, strictly
+    /// increasing in time; held still before the first and after the last.
+    Waypoints(Vec<(f64, Vec3)>),
+}
+
+impl Motion {
+    /// Position and velocity at time `t_s`.
+    pub fn state(&self, t_s: f64) -> (Vec3, Vec3) {
+        match self {
+            Motion::Linear {
+                position_m,
+                velocity_mps,
+            } => (*position_m + *velocity_mps * t_s, *velocity_mps),
+            Motion::Waypoints(w) => {
+                let (Some(first), Some(last)) = (w.first(), w.last()) else {
+                    return (Vec3::ZERO, Vec3::ZERO);
+                };
+                if t_s <= first.0 || w.len() == 1 {
+                    return (first.1, Vec3::ZERO);
+                }
+                if t_s >= last.0 {
+                    return (last.1, Vec3::ZERO);
+                }
+                for pair in w.windows(2) {
+                    let ((t0, p0), (t1, p1)) = (pair[0], pair[1]);
+                    if t_s >= t0 && t_s < t1 {
+                        let v = (p1 - p0) * (1.0 / (t1 - t0));
+                        return (p0 + v * (t_s - t0), v);
+                    }
+                }
+                (last.1, Vec3::ZERO)
+            }
+        }
+    }
+}
+
+/// A named point target.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedTarget {
+    /// Name for reports.
+    pub name: String,
+    /// The target at t = 0.
+    pub target: PointTarget,
+}
+
+/// A named explicit path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedPath {
+    /// Name for reports.
+    pub name: String,
+    /// Range at t = 0, m.
+    pub range_m: f64,
+    /// Range rate, m/s.
+    pub range_rate_mps: f64,
+    /// Arrival direction, radar frame.
+    pub direction: Vec3,
+    /// Complex amplitude, V.
+    pub amplitude_v: Complex<f64>,
+}
+
+/// The map chain and detector.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProcessingSettings {
+    /// Fast-time window.
+    pub range_window: Window,
+    /// Slow-time window.
+    pub doppler_window: Window,
+    /// Window across the virtual array.
+    pub angle_window: Window,
+    /// Range FFT length.
+    pub range_fft_len: usize,
+    /// Doppler FFT length.
+    pub doppler_fft_len: usize,
+    /// Range-angle map beamformer: `None` Bartlett, `Some(loading)` Capon.
+    pub capon_loading: Option<f64>,
+    /// Remove the TDM slot phase before angle estimation.
+    pub tdm_compensation: bool,
+    /// Guard cells each side, `[range, doppler]`.
+    pub guard_cells: [usize; 2],
+    /// Training cells each side, `[range, doppler]`.
+    pub training_cells: [usize; 2],
+    /// False-alarm probability per cell.
+    pub pfa: f64,
+}
+
+/// Synthesis fidelity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FidelityMode {
+    /// The planner chooses effects and method for a tolerance.
+    Auto {
+        /// Relative error tolerance.
+        tolerance: f64,
+    },
+    /// Every effect, direct method.
+    Exact,
+    /// The given effects, direct method.
+    Custom(Effects),
+}
+
+/// Which files to write.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OutputSettings {
+    /// `cube.npy`.
+    pub cube: bool,
+    /// `virtual_cube.npy`.
+    pub virtual_cube: bool,
+    /// `adc.bin`.
+    pub adc: bool,
+    /// PNG plots.
+    pub plots: bool,
+    /// Detections and truth.
+    pub detections: bool,
+}
+
+/// A scenario ready to run.
+#[derive(Clone, Debug)]
+pub struct Resolved {
+    /// Name.
+    pub name: String,
+    /// Description.
+    pub description: String,
+    /// Frames to simulate.
+    pub frames: u64,
+    /// Noise seed.
+    pub seed: u64,
+    /// The radar.
+    pub config: RadarConfig,
+    /// Transmit element pattern.
+    pub tx_pattern: PatternModel,
+    /// Receive element pattern.
+    pub rx_pattern: PatternModel,
+    /// Whether thermal noise is added.
+    pub noise: bool,
+    /// The ADC.
+    pub adc: AdcSettings,
+    /// Platform motion.
+    pub motion: Motion,
+    /// Platform orientation.
+    pub orientation: Orientation,
+    /// Point targets.
+    pub targets: Vec<NamedTarget>,
+    /// Explicit paths.
+    pub paths: Vec<NamedPath>,
+    /// Processing.
+    pub processing: ProcessingSettings,
+    /// Fidelity.
+    pub fidelity: FidelityMode,
+    /// Out-of-band policy.
+    pub out_of_band: OutOfBand,
+    /// Outputs.
+    pub outputs: OutputSettings,
+    /// The scenario with every default written out (for the manifest).
+    pub file: file::Scenario,
+}
+
+impl Resolved {
+    /// The platform at time `t_s`.
+    pub fn platform_at(&self, t_s: f64) -> Platform {
+        let (position_m, velocity_mps) = self.motion.state(t_s);
+        Platform {
+            position_m,
+            velocity_mps,
+            orientation: self.orientation,
+        }
+    }
+
+    /// Start time of frame `frame`, s.
+    pub fn frame_time_s(&self, frame: u64) -> f64 {
+        frame as f64 * self.config.waveform().frame_period_s()
+    }
+}

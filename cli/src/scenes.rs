@@ -1,0 +1,269 @@
+//! Built-in scenes as scenario values: the S2 localization scene (the
+//! default) from the core's [`beatsim::scenes::S2Localization`], and the S1
+//! anechoic-chamber geometry with the TI IWR1642 configuration of S1
+//! Table II and a point target at Site a, c or d.
+
+use beatsim::scenes::S2Localization;
+use beatsim::waveform::Sweep;
+
+use crate::scenario::file::{
+    Adc, Antennas, Mimo, Orientation, Platform, Rcs, Receiver, Scenario, Target, Waveform,
+};
+
+/// A built-in scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BuiltIn {
+    /// Name for `beatsim scenes show NAME`.
+    pub name: &'static str,
+    /// One-line summary for `beatsim scenes`.
+    pub summary: &'static str,
+}
+
+/// The built-in scenes; the first is the default of `beatsim run`.
+pub const BUILT_IN: [BuiltIn; 4] = [
+    BuiltIn {
+        name: "s2-localization",
+        summary: "S2 indoor localization: 60 GHz SISO robot radar at (3, -2, 0.5) m moving at (1, 2, 0) m/s, five 0.2 m trihedral reflectors (S2 Tables 2.1, 2.2)",
+    },
+    BuiltIn {
+        name: "s1-site-a",
+        summary: "S1 chamber: TI IWR1642 (77 GHz, 30 MHz/us, 2 Tx x 4 Rx TDM) at 0.5 m height, point target at Site a, 3.3 m ahead (0 deg)",
+    },
+    BuiltIn {
+        name: "s1-site-c",
+        summary: "S1 chamber: as s1-site-a, target at Site c, 3.3 m ahead and 0.8 m to the right (-13.63 deg)",
+    },
+    BuiltIn {
+        name: "s1-site-d",
+        summary: "S1 chamber: as s1-site-a, target at Site d, 3.3 m ahead and 0.8 m to the left (+13.63 deg)",
+    },
+];
+
+/// The default scene's name.
+pub const DEFAULT_SCENE: &str = "s2-localization";
+
+/// The built-in scene called `name` as a scenario, `None` for an unknown
+/// name.
+pub fn scene(name: &str) -> Option<Scenario> {
+    match name {
+        "s2-localization" => s2_localization(),
+        "s1-site-a" => Some(s1_site("a", 0.0)),
+        "s1-site-c" => Some(s1_site("c", -0.8)),
+        "s1-site-d" => Some(s1_site("d", 0.8)),
+        _ => None,
+    }
+}
+
+/// A short comment block put above `scenes show` output.
+pub fn header(name: &str) -> String {
+    let summary = BUILT_IN
+        .iter()
+        .find(|b| b.name == name)
+        .map(|b| b.summary)
+        .unwrap_or("");
+    format!(
+        "# beatsim scenario `{name}`: {summary}\n\
+         # Units are SI (m, s, Hz, W, V, Ohm, K); angles in degrees. Every field is\n\
+         # documented in docs/SCENARIO.md. Save this to a file, edit it, and run it\n\
+         # with `beatsim run FILE.toml`.\n\n"
+    )
+}
+
+fn s2_localization() -> Option<Scenario> {
+    let core = S2Localization::new().ok()?;
+    let w = core.config.waveform();
+    let spec = w.spec();
+    let (slope, bandwidth) = match spec.sweep {
+        Sweep::Slope { hz_per_s } => (Some(hz_per_s), None),
+        Sweep::RampBandwidth { hz } => (None, Some(hz)),
+    };
+    let fe = core.config.front_end().spec();
+    let targets = core
+        .reflectors
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let edge_m = match r.rcs {
+                beatsim::RcsModel::Trihedral { edge_m } => edge_m,
+                _ => 0.2,
+            };
+            Target {
+                name: Some(format!("reflector {}", i + 1)),
+                position_m: r.position_m.to_array(),
+                velocity_mps: None,
+                scattering_phase_deg: None,
+                orientation: Some(Orientation {
+                    x_axis: Some(r.orientation.x_axis().to_array()),
+                    y_axis: Some(r.orientation.y_axis().to_array()),
+                    ..Default::default()
+                }),
+                rcs: Rcs {
+                    model: "trihedral".into(),
+                    edge_m: Some(edge_m),
+                    ..Default::default()
+                },
+            }
+        })
+        .collect();
+    Some(Scenario {
+        name: Some("s2-localization".into()),
+        description: Some(
+            "S2 section 2.4 / 3.1.2: robot radar in an L-shaped room with five corner reflectors"
+                .into(),
+        ),
+        frames: Some(1),
+        seed: Some(1),
+        radar: crate::scenario::file::Radar {
+            waveform: Waveform {
+                start_frequency_hz: spec.start_frequency_hz,
+                slope_hz_per_s: slope,
+                ramp_bandwidth_hz: bandwidth,
+                chirp_duration_s: spec.chirp_duration_s,
+                chirp_interval_s: spec.chirp_interval_s,
+                adc_start_delay_s: Some(spec.adc_start_delay_s),
+                sample_rate_hz: spec.sample_rate_hz,
+                samples_per_chirp: spec.samples_per_chirp,
+                chirps_per_frame: spec.chirps_per_frame,
+                frame_period_s: Some(spec.frame_period_s),
+                wave_speed_mps: Some(spec.wave_speed_mps),
+            },
+            antennas: Some(Antennas {
+                layout: Some("siso".into()),
+                ..Default::default()
+            }),
+            mimo: Some(Mimo {
+                scheme: Some("tdm".into()),
+                carrier_step_hz: None,
+            }),
+            receiver: Some(Receiver {
+                tx_power_w: Some(fe.tx_power_w),
+                rx_gain_db: None,
+                noise_figure_db: Some(fe.noise_figure_db),
+                noise_temperature_k: Some(fe.noise_temperature_k),
+                load_resistance_ohm: Some(fe.load_resistance_ohm),
+                noise: Some(true),
+            }),
+            adc: Some(Adc {
+                bits: Some(16),
+                full_scale_v: Some(1.0),
+                noise_lsb_rms: Some(4.0),
+            }),
+        },
+        platform: Some(Platform {
+            position_m: Some(core.platform.position_m.to_array()),
+            velocity_mps: Some(core.platform.velocity_mps.to_array()),
+            orientation: None,
+            waypoints: None,
+        }),
+        targets,
+        ..Default::default()
+    })
+}
+
+/// S1 Table II (TI IWR1642 evaluation module in the chamber): 77 GHz,
+/// 30 MHz/µs, 10 MHz complex sampling, 256 samples, 2 Tx × 4 Rx TDM with
+/// 128 chirps per Tx. The ramp timing (60 µs ramp, 100 µs repetition,
+/// 6 µs ADC start delay, 40 ms frame) is the core's S1 test configuration;
+/// the transmit power (12.5 dBm) and noise figure (15 dB) are typical
+/// IWR1642 data-sheet values, assumed.
+fn s1_site(site: &str, lateral_m: f64) -> Scenario {
+    Scenario {
+        name: Some(format!("s1-site-{site}")),
+        description: Some(format!(
+            "S1 section IV-B: TI IWR1642 at 0.5 m height in the anechoic chamber, 1 m² point target at Site {site}"
+        )),
+        frames: Some(1),
+        seed: Some(1),
+        radar: crate::scenario::file::Radar {
+            waveform: Waveform {
+                start_frequency_hz: 77e9,
+                slope_hz_per_s: Some(30e12),
+                ramp_bandwidth_hz: None,
+                chirp_duration_s: 60e-6,
+                chirp_interval_s: 100e-6,
+                adc_start_delay_s: Some(6e-6),
+                sample_rate_hz: 10e6,
+                samples_per_chirp: 256,
+                chirps_per_frame: 256,
+                frame_period_s: Some(40e-3),
+                wave_speed_mps: Some(beatsim::constants::SPEED_OF_LIGHT_MPS),
+            },
+            antennas: Some(Antennas {
+                layout: Some("ula".into()),
+                tx: Some(2),
+                rx: Some(4),
+                ..Default::default()
+            }),
+            mimo: Some(Mimo {
+                scheme: Some("tdm".into()),
+                carrier_step_hz: None,
+            }),
+            receiver: Some(Receiver {
+                tx_power_w: Some(0.0178),
+                rx_gain_db: None,
+                noise_figure_db: Some(15.0),
+                noise_temperature_k: Some(290.0),
+                load_resistance_ohm: Some(50.0),
+                noise: Some(true),
+            }),
+            adc: Some(Adc {
+                bits: Some(16),
+                full_scale_v: Some(1.0),
+                noise_lsb_rms: Some(4.0),
+            }),
+        },
+        platform: Some(Platform {
+            position_m: Some([0.0, 0.0, 0.5]),
+            velocity_mps: Some([0.0; 3]),
+            orientation: None,
+            waypoints: None,
+        }),
+        targets: vec![Target {
+            name: Some(format!("site {site}")),
+            position_m: [3.3, lateral_m, 0.5],
+            velocity_mps: Some([0.0; 3]),
+            scattering_phase_deg: None,
+            orientation: None,
+            rcs: Rcs {
+                model: "constant".into(),
+                rcs_m2: Some(1.0),
+                ..Default::default()
+            },
+        }],
+        ..Default::default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario;
+
+    #[test]
+    fn every_built_in_scene_round_trips_through_toml_and_resolves() {
+        for b in BUILT_IN {
+            let s = scene(b.name).unwrap();
+            let text = header(b.name) + &scenario::to_toml(&s).unwrap();
+            let back = scenario::parse_str(b.name, &text).unwrap();
+            assert_eq!(back, s, "{}", b.name);
+            let r = scenario::load_str(b.name, &text).unwrap();
+            assert_eq!(r.name, b.name);
+        }
+    }
+
+    #[test]
+    fn s1_sites_sit_at_their_azimuths() {
+        let lateral = (0.8f64 / 3.3).atan().to_degrees();
+        for (name, want) in [
+            ("s1-site-a", 0.0),
+            ("s1-site-c", -lateral),
+            ("s1-site-d", lateral),
+        ] {
+            let s = scene(name).unwrap();
+            let t = s.targets[0].position_m;
+            let az = t[1].atan2(t[0]).to_degrees();
+            assert!((az - want).abs() < 1e-9, "{name}: {az}");
+            assert!((want.abs() - 13.63).abs() < 0.005 || want == 0.0);
+        }
+    }
+}
