@@ -1,1 +1,158 @@
-fn main() {}
+//! `beatsim`: run scenarios, list and show built-in scenes, design chirps
+//! and print link budgets. Exit codes: 0 success, 2 bad usage or bad
+//! scenario, 1 failure while running.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use beatsim_cli::CliError;
+use beatsim_cli::run::{RunOptions, run};
+use beatsim_cli::scenario::{self, ScenarioError};
+use beatsim_cli::scenes::{self, BUILT_IN, DEFAULT_SCENE};
+use beatsim_cli::tools::{self, BudgetArgs, DesignArgs};
+use clap::{Parser, Subcommand};
+
+/// FMCW MIMO radar simulator: from a scenario file to ADC captures, numpy
+/// cubes, range-Doppler and range-angle maps and detections.
+#[derive(Parser)]
+#[command(name = "beatsim", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Simulate a scenario (default: the built-in S2 localization scene)
+    /// and write cube.npy, virtual_cube.npy, adc.bin, plots, detections,
+    /// truth and manifest.json.
+    Run {
+        /// Scenario file (TOML); see `beatsim scenes show NAME` and
+        /// docs/SCENARIO.md. Without it the default scene runs.
+        scenario: Option<PathBuf>,
+        /// Output directory.
+        #[arg(long, default_value = "beatsim-out")]
+        out: PathBuf,
+        /// Frames to simulate (overrides the scenario's `frames`).
+        #[arg(long)]
+        frames: Option<u64>,
+        /// Noise seed (overrides the scenario's `seed`).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// No progress bar and no report on standard output.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// List the built-in scenes, or print one as a scenario file.
+    Scenes {
+        #[command(subcommand)]
+        action: Option<ScenesAction>,
+    },
+    /// Derive a chirp configuration from requirements (S2 section 2.3).
+    #[command(after_help = tools::DESIGN_EXAMPLE)]
+    Design(DesignArgs),
+    /// Print the link budget of the radar range equation (S2 section 2.4).
+    #[command(after_help = tools::BUDGET_EXAMPLE)]
+    Budget(BudgetArgs),
+    // `beatsim bench` (issue 3) goes here.
+}
+
+#[derive(Subcommand)]
+enum ScenesAction {
+    /// Print a built-in scene as a scenario file to copy and edit.
+    Show {
+        /// Scene name, as listed by `beatsim scenes`.
+        name: String,
+    },
+}
+
+fn unknown_scene(name: &str) -> CliError {
+    let names: Vec<&str> = BUILT_IN.iter().map(|b| b.name).collect();
+    let hint = match scenario::nearest(name, &names) {
+        Some(n) => format!(" (did you mean `{n}`?)"),
+        None => String::new(),
+    };
+    CliError::Usage(format!(
+        "no built-in scene `{name}`{hint}; the scenes are: {}",
+        names.join(", ")
+    ))
+}
+
+fn execute(cli: Cli) -> Result<(), CliError> {
+    let mut stdout = std::io::stdout().lock();
+    match cli.command {
+        Command::Run {
+            scenario: file,
+            out,
+            frames,
+            seed,
+            quiet,
+        } => {
+            let (resolved, source) = match file {
+                Some(path) => {
+                    let name = path.display().to_string();
+                    let text = std::fs::read_to_string(&path).map_err(|e| {
+                        CliError::Scenario(ScenarioError {
+                            file: name.clone(),
+                            line: 1,
+                            column: 1,
+                            message: format!("cannot read the scenario: {e}"),
+                            help: None,
+                            source_line: String::new(),
+                        })
+                    })?;
+                    (scenario::load_str(&name, &text)?, name)
+                }
+                None => {
+                    let s =
+                        scenes::scene(DEFAULT_SCENE).ok_or_else(|| unknown_scene(DEFAULT_SCENE))?;
+                    let text = scenario::to_toml(&s).map_err(CliError::Run)?;
+                    let name = format!("built-in {DEFAULT_SCENE}");
+                    (scenario::load_str(&name, &text)?, name)
+                }
+            };
+            let opts = RunOptions {
+                out_dir: out,
+                frames,
+                seed,
+                quiet,
+                source,
+            };
+            run(resolved, &opts, &mut stdout)?;
+            Ok(())
+        }
+        Command::Scenes { action: None } => {
+            let width = BUILT_IN.iter().map(|b| b.name.len()).max().unwrap_or(0);
+            for b in BUILT_IN {
+                let default = if b.name == DEFAULT_SCENE {
+                    " (default)"
+                } else {
+                    ""
+                };
+                println!("{:<width$}  {}{default}", b.name, b.summary);
+            }
+            Ok(())
+        }
+        Command::Scenes {
+            action: Some(ScenesAction::Show { name }),
+        } => {
+            let s = scenes::scene(&name).ok_or_else(|| unknown_scene(&name))?;
+            let text = scenario::to_toml(&s).map_err(CliError::Run)?;
+            print!("{}{text}", scenes::header(&name));
+            Ok(())
+        }
+        Command::Design(args) => tools::design(&args, &mut stdout),
+        Command::Budget(args) => tools::budget(&args, &mut stdout),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match execute(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("{e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}

@@ -1,1 +1,96 @@
-//! x
+//! Physics checks before any work: beat frequencies against the ADC band,
+//! radial velocities against the unambiguous interval. (A TDM/CDM chirp
+//! count that is not a multiple of the Tx count is rejected while
+//! resolving, at its position in the file.)
+
+use beatsim::{MimoScheme, OutOfBand, Path};
+
+use super::model::Resolved;
+
+/// What the checks found.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Findings {
+    /// Violations that stop the run (exit code 2).
+    pub errors: Vec<String>,
+    /// Clearly worded warnings; the run goes on.
+    pub warnings: Vec<String>,
+}
+
+/// The lowest and highest beat frequency of `path` over one frame, Hz:
+/// `f_b = (2/c)(μ R(t) + v (f₀ + μ t̃))` at the first and last ADC sample of
+/// the first and last chirp (range–Doppler coupling included).
+pub fn beat_frequency_span_hz(r: &Resolved, path: &Path) -> (f64, f64) {
+    let w = r.config.waveform();
+    let (c, mu, f0) = (
+        w.wave_speed_mps(),
+        w.slope_hz_per_s(),
+        w.start_frequency_hz(),
+    );
+    let (t_first, t_last) = (w.adc_start_delay_s(), w.last_sample_time_s());
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for chirp_start in [0.0, r.config.last_chirp_start_s()] {
+        for t in [t_first, t_last] {
+            let range = path.range_at_m(chirp_start + t);
+            let fb = 2.0 / c * (mu * range + path.range_rate_mps * (f0 + mu * t));
+            lo = lo.min(fb);
+            hi = hi.max(fb);
+        }
+    }
+    (lo, hi)
+}
+
+/// Checks every path of every frame (`frames[f]` = `(name, path)` pairs).
+pub fn check(r: &Resolved, frames: &[Vec<(String, Path)>]) -> Findings {
+    let mut found = Findings::default();
+    let w = r.config.waveform();
+    let fs = w.sample_rate_hz();
+    let vel = r.config.velocity();
+    let nyq = vel.nyquist_speed_mps();
+    let m = r.config.array().num_tx();
+    let scheme = match r.config.mimo() {
+        MimoScheme::Tdm => "TDM",
+        MimoScheme::Ddm => "DDM",
+        MimoScheme::Bpm => "BPM",
+        MimoScheme::Fdm { .. } => "FDM",
+    };
+    for (frame, paths) in frames.iter().enumerate() {
+        for (name, p) in paths {
+            let (lo, hi) = beat_frequency_span_hz(r, p);
+            if lo < 0.0 || hi >= fs {
+                let bad = if hi >= fs { hi } else { lo };
+                let message = format!(
+                    "{name} (frame {frame}, range {:.3} m): beat frequency {:.4} MHz is outside the ADC band \
+                     [0, {:.4}) MHz of complex sampling at {:.4} MHz; at this slope the largest range \
+                     without aliasing is {:.3} m. Move the target, raise radar.waveform.sample_rate_hz \
+                     or lower the slope, or set fidelity.out_of_band = \"skip\" (drop the path) or \"alias\"",
+                    p.range_m,
+                    bad / 1e6,
+                    fs / 1e6,
+                    fs / 1e6,
+                    w.max_range_m()
+                );
+                match r.out_of_band {
+                    OutOfBand::Reject => found.errors.push(message),
+                    OutOfBand::Skip => found
+                        .warnings
+                        .push(format!("{message} (it will be skipped)")),
+                    OutOfBand::Alias => found.warnings.push(format!("{message} (it will alias)")),
+                }
+            }
+            let v = p.range_rate_mps;
+            if v < -nyq || v >= nyq {
+                found.warnings.push(format!(
+                    "{name} (frame {frame}): radial velocity {v:.4} m/s is outside the unambiguous interval \
+                     [{:.4}, {:.4}) m/s of the virtual channels ({scheme}, {m} Tx, {:.1} µs between the chirps \
+                     of a channel); it will appear at {:.4} m/s",
+                    -nyq,
+                    nyq,
+                    r.config.virtual_chirp_interval_s() * 1e6,
+                    vel.alias_mps(v)
+                ));
+            }
+        }
+    }
+    found
+}

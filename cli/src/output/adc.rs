@@ -1,0 +1,148 @@
+//! ADC quantization and the TI DCA1000 capture layout (`adc.bin`).
+//!
+//! # Quantization
+//! Each rail (I and Q) of a sample `x` (volts at the ADC) becomes the code
+//! `round(x / LSB)` clamped to `[−2^(b−1), 2^(b−1) − 1]`, with
+//! `LSB = full_scale_v / 2^(b−1)`; a sample is *clipped* when either rail
+//! hit a limit. Codes are stored as int16 whatever `b` (as the DCA1000 does
+//! for 12- and 14-bit captures: sign-extended to 16 bits).
+//!
+//! # Layout (xWR16xx complex capture through the DCA1000, two LVDS lanes)
+//! Little-endian int16; frames, then chirps in time order, then receivers
+//! (raw channels) with each receiver's `Ns` samples contiguous. Within a
+//! receiver the samples go in pairs on the two lanes, stored
+//! `I0 I1 Q0 Q1 I2 I3 Q2 Q3 …` (TI's `readDCA1000` reads it as
+//! `LVDS(1:2:end) = d(1,:) + j·d(3,:)`, `LVDS(2:2:end) = d(2,:) + j·d(4,:)`
+//! of the 4-row reshape). `Ns` must be even.
+
+use num_complex::Complex32;
+
+/// The ADC's resolution and scale.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Quantizer {
+    /// Bits, 2 to 16.
+    pub bits: u32,
+    /// One LSB, V.
+    pub lsb_v: f64,
+}
+
+impl Quantizer {
+    /// The code of one rail and whether it clipped.
+    pub fn code(&self, x: f32) -> (i16, bool) {
+        let half = (1i32 << (self.bits - 1)) as f64;
+        let q = (x as f64 / self.lsb_v).round();
+        if q < -half {
+            (-half as i16, true)
+        } else if q > half - 1.0 {
+            ((half - 1.0) as i16, true)
+        } else {
+            (q as i16, false)
+        }
+    }
+
+    /// The voltage of a code.
+    pub fn volts(&self, code: i16) -> f32 {
+        (code as f64 * self.lsb_v) as f32
+    }
+
+    /// Quantizes `cube` into `codes` (I, Q interleaved per sample) and
+    /// returns the number of clipped samples.
+    pub fn quantize(&self, cube: &[Complex32], codes: &mut Vec<[i16; 2]>) -> u64 {
+        let mut clipped = 0;
+        codes.clear();
+        codes.extend(cube.iter().map(|x| {
+            let (i, ci) = self.code(x.re);
+            let (q, cq) = self.code(x.im);
+            clipped += u64::from(ci || cq);
+            [i, q]
+        }));
+        clipped
+    }
+}
+
+/// Appends the samples of one frame (`[chirp][rx][sample]` codes) in the
+/// DCA1000 layout to `out`.
+///
+/// # Errors
+/// A message when `samples` is odd or the codes do not fill whole rows.
+pub fn write_dca1000(codes: &[[i16; 2]], samples: usize, out: &mut Vec<u8>) -> Result<(), String> {
+    if samples % 2 != 0 || samples == 0 || codes.len() % samples != 0 {
+        return Err(format!(
+            "DCA1000 layout needs whole rows of an even sample count, got {samples}"
+        ));
+    }
+    out.reserve(codes.len() * 4);
+    for row in codes.chunks_exact(samples) {
+        for pair in row.chunks_exact(2) {
+            for v in [pair[0][0], pair[1][0], pair[0][1], pair[1][1]] {
+                out.extend_from_slice(&v.to_le_bytes());
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Reads a DCA1000 complex two-lane capture back into `[I, Q]` codes in
+/// `[frame][chirp][rx][sample]` order: the inverse of [`write_dca1000`],
+/// written from TI's description of the layout.
+///
+/// # Errors
+/// A message when the byte count is not a whole number of rows.
+pub fn read_dca1000(bytes: &[u8], samples: usize) -> Result<Vec<[i16; 2]>, String> {
+    if samples % 2 != 0 || samples == 0 || bytes.len() % (4 * samples) != 0 {
+        return Err(format!(
+            "{} bytes are not whole rows of {samples} complex int16 samples",
+            bytes.len()
+        ));
+    }
+    let words: Vec<i16> = bytes
+        .chunks_exact(2)
+        .map(|b| i16::from_le_bytes([b[0], b[1]]))
+        .collect();
+    let mut out = Vec::with_capacity(words.len() / 2);
+    for quad in words.chunks_exact(4) {
+        out.push([quad[0], quad[2]]);
+        out.push([quad[1], quad[3]]);
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantizer_rounds_saturates_and_counts_clipping() {
+        let q = Quantizer {
+            bits: 4,
+            lsb_v: 0.5,
+        };
+        assert_eq!(q.code(1.24), (2, false));
+        assert_eq!(q.code(-1.26), (-3, false));
+        assert_eq!(q.code(3.5), (7, false));
+        assert_eq!(q.code(3.8), (7, true));
+        assert_eq!(q.code(-4.0), (-8, false));
+        assert_eq!(q.code(-4.3), (-8, true));
+        let mut codes = Vec::new();
+        let n = q.quantize(
+            &[Complex32::new(0.0, 10.0), Complex32::new(0.1, 0.2)],
+            &mut codes,
+        );
+        assert_eq!(n, 1);
+        assert_eq!(codes, vec![[0, 7], [0, 0]]);
+    }
+
+    #[test]
+    fn layout_puts_lane_pairs_as_i0_i1_q0_q1() {
+        let codes = [[1, -1], [2, -2], [3, -3], [4, -4]];
+        let mut bytes = Vec::new();
+        write_dca1000(&codes, 4, &mut bytes).unwrap();
+        let words: Vec<i16> = bytes
+            .chunks_exact(2)
+            .map(|b| i16::from_le_bytes([b[0], b[1]]))
+            .collect();
+        assert_eq!(words, vec![1, 2, -1, -2, 3, 4, -3, -4]);
+        assert_eq!(read_dca1000(&bytes, 4).unwrap(), codes.to_vec());
+        assert!(write_dca1000(&codes, 3, &mut bytes).is_err());
+    }
+}

@@ -1,0 +1,158 @@
+//! `manifest.json`: the resolved configuration, seed, version, synthesis
+//! choice and bound, ADC figures, file shapes with axis order and units,
+//! and the timings per stage (the last entry: the only part that changes
+//! from run to run).
+
+use serde::Serialize;
+use serde_json::{Value, json};
+
+use super::SynthesisChoice;
+use crate::scenario::Resolved;
+
+/// What the manifest is built from.
+pub struct Inputs<'a> {
+    pub r: &'a Resolved,
+    pub source: &'a str,
+    pub choices: &'a [SynthesisChoice],
+    pub clipped: u64,
+    pub raw_dims: &'a [usize],
+    pub virt_dims: &'a [usize],
+    pub files: &'a [String],
+    pub warnings: &'a [String],
+    pub detections: usize,
+    pub matched: usize,
+    pub ram_written: bool,
+    pub timings: &'a [(&'static str, f64)],
+}
+
+#[derive(Serialize)]
+struct EffectsJson {
+    range_doppler_coupling: bool,
+    residual_video_phase: bool,
+    range_migration: bool,
+    tdm_slot_timing: bool,
+    aperture_delay: bool,
+}
+
+fn choice_json(c: &SynthesisChoice) -> Value {
+    let e = c.effects;
+    json!({
+        "method": c.method,
+        "error_bound": c.error_bound,
+        "model_error_bound": c.model_error_bound,
+        "effects": EffectsJson {
+            range_doppler_coupling: e.range_doppler_coupling,
+            residual_video_phase: e.residual_video_phase,
+            range_migration: e.range_migration,
+            tdm_slot_timing: e.tdm_slot_timing,
+            aperture_delay: e.aperture_delay,
+        },
+        "skipped_paths": c.skipped_paths,
+    })
+}
+
+fn axes(frames: u64, inner: [&str; 3]) -> Vec<&str> {
+    let mut v = Vec::new();
+    if frames > 1 {
+        v.push("frame");
+    }
+    v.extend(inner);
+    v
+}
+
+/// Builds the manifest.
+pub fn build(i: Inputs<'_>) -> Value {
+    let r = i.r;
+    let c = &r.config;
+    let w = c.waveform();
+    let vel = c.velocity();
+    let bound = i.choices.iter().map(|c| c.error_bound).fold(0.0, f64::max);
+    let mut synthesis = choice_json(&i.choices[0]);
+    synthesis["error_bound_all_frames"] = json!(bound);
+    if i.choices.iter().any(|c| c.method != i.choices[0].method) {
+        synthesis["per_frame"] = Value::Array(i.choices.iter().map(choice_json).collect());
+    }
+    let mut files = serde_json::Map::new();
+    for f in i.files {
+        let entry = match f.as_str() {
+            "cube.npy" => json!({
+                "dtype": "complex64", "shape": i.raw_dims,
+                "axes": axes(r.frames, ["chirp", "receiver", "sample"]),
+                "units": "V at the ADC input after receiver gain, with thermal noise, before quantization",
+                "note": "raw channels: receivers (Tx x Rx pairs for FDM); chirps in time order, all Tx slots",
+            }),
+            "virtual_cube.npy" => json!({
+                "dtype": "complex64", "shape": i.virt_dims,
+                "axes": axes(r.frames, ["virtual_chirp", "virtual_channel", "sample"]),
+                "units": "V, decoded from the quantized ADC samples",
+                "note": "virtual channel m*N_rx + n is Tx m -> Rx n",
+            }),
+            "adc.bin" => json!({
+                "format": "TI DCA1000 capture, complex, 2 LVDS lanes: little-endian int16; frames, chirps, receivers, each receiver's samples contiguous as I0 I1 Q0 Q1 I2 I3 Q2 Q3 ...",
+                "samples_per_chirp": w.samples_per_chirp(), "receivers": c.raw_shape().channels,
+                "chirps_per_frame": w.chirps_per_frame(), "frames": r.frames,
+                "volts_per_code": r.adc.lsb_v(),
+            }),
+            "rdm.png" => {
+                json!({"content": "range-Doppler power of frame 0, summed over virtual channels", "x": "range (m)", "y": "radial velocity (m/s)", "colour": "dB"})
+            }
+            "ram.png" => {
+                json!({"content": "range-angle power of frame 0", "x": "azimuth (deg)", "y": "range (m)", "colour": "dB"})
+            }
+            "microdoppler.png" => {
+                json!({"content": "Doppler profile summed over range, per frame", "x": "time (s)", "y": "radial velocity (m/s)", "colour": "dB"})
+            }
+            "detections.csv" | "detections.json" => {
+                json!({"columns": ["frame", "range_m", "radial_velocity_mps", "azimuth_deg", "snr_db", "power_db", "range_bin", "doppler_bin"]})
+            }
+            "truth.csv" => {
+                json!({"columns": ["frame", "name", "range_m", "radial_velocity_mps", "apparent_velocity_mps", "azimuth_deg", "elevation_deg", "received_power_dbm"]})
+            }
+            _ => json!({}),
+        };
+        files.insert(f.clone(), entry);
+    }
+    let timings: serde_json::Map<String, Value> = i
+        .timings
+        .iter()
+        .map(|(k, v)| (k.to_string(), json!(v)))
+        .collect();
+    json!({
+        "beatsim_version": env!("CARGO_PKG_VERSION"),
+        "scenario_source": i.source,
+        "seed": r.seed,
+        "frames": r.frames,
+        "scenario": r.file,
+        "radar": {
+            "range_resolution_m": w.range_resolution_m(),
+            "max_range_m": w.max_range_m(),
+            "centre_frequency_hz": w.centre_frequency_hz(),
+            "wavelength_m": w.wavelength_m(),
+            "sampled_bandwidth_hz": w.sampled_bandwidth_hz(),
+            "velocity_resolution_mps": vel.resolution_mps(),
+            "unambiguous_velocity_mps": [-vel.nyquist_speed_mps(), vel.nyquist_speed_mps()],
+            "virtual_chirp_interval_s": c.virtual_chirp_interval_s(),
+            "raw_shape": [c.raw_shape().chirps, c.raw_shape().channels, c.raw_shape().samples],
+            "virtual_shape": [c.virtual_shape().chirps, c.virtual_shape().channels, c.virtual_shape().samples],
+        },
+        "synthesis": synthesis,
+        "adc": {
+            "bits": r.adc.bits,
+            "full_scale_v": r.adc.full_scale_v,
+            "volts_per_code": r.adc.lsb_v(),
+            "rx_gain_db": r.adc.rx_gain_db,
+            "noise_lsb_rms_per_rail": r.adc.noise_lsb_rms,
+            "clipped_samples": i.clipped,
+            "clipped_definition": "complex samples with the I or Q code at a limit of the code range",
+        },
+        "detection": {
+            "method": "two-dimensional CA-CFAR on the range-Doppler power map (beatsim-cli; alpha = N(P_fa^(-1/N) - 1)), 3x3 local maxima, parabolic interpolation in log power",
+            "detections": i.detections,
+            "targets_matched": i.matched,
+            "ram_written": i.ram_written,
+        },
+        "files": files,
+        "warnings": i.warnings,
+        "timings_s": timings,
+    })
+}

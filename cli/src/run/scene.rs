@@ -1,0 +1,86 @@
+//! The scene at each frame: paths from the targets and explicit paths, and
+//! the truth the detections are compared with.
+
+use beatsim::target::{NearField, PointTarget};
+use beatsim::{Path, PathGeometry};
+use serde::Serialize;
+
+use crate::error::CliError;
+use crate::scenario::Resolved;
+
+/// One row of `truth.csv`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Truth {
+    /// Frame index.
+    pub frame: u64,
+    /// Target or path name.
+    pub name: String,
+    /// Range at the frame start, m (Tx 0 → Rx 0 half path).
+    pub range_m: f64,
+    /// Radial velocity, m/s (negative approaching).
+    pub radial_velocity_mps: f64,
+    /// Radial velocity folded into the unambiguous interval, m/s: where the
+    /// Doppler FFT shows it.
+    pub apparent_velocity_mps: f64,
+    /// Azimuth of arrival, degrees (positive towards +y, left).
+    pub azimuth_deg: f64,
+    /// Elevation of arrival, degrees.
+    pub elevation_deg: f64,
+    /// Received power at the reference pair before receiver gain, dBm.
+    pub received_power_dbm: f64,
+}
+
+/// The paths of frame `frame` with their names.
+///
+/// # Errors
+/// [`CliError::Run`] when a target's path cannot be formed (e.g. it sits on
+/// an antenna).
+pub fn frame_paths(r: &Resolved, frame: u64) -> Result<Vec<(String, Path)>, CliError> {
+    let t = r.frame_time_s(frame);
+    let platform = r.platform_at(t);
+    let mut out = Vec::with_capacity(r.targets.len() + r.paths.len());
+    for nt in &r.targets {
+        let moved = PointTarget {
+            position_m: nt.target.position_m + nt.target.velocity_mps * t,
+            ..nt.target
+        };
+        let path = r.tx_pattern.with(|tx| {
+            r.rx_pattern
+                .with(|rx| moved.path(&platform, &r.config, tx, rx, NearField::default()))
+        });
+        let path = path.map_err(|e| CliError::run(&format!("{} (frame {frame})", nt.name), e))?;
+        out.push((nt.name.clone(), path));
+    }
+    for p in &r.paths {
+        let path = Path {
+            range_m: (p.range_m + p.range_rate_mps * t).max(0.0),
+            range_rate_mps: p.range_rate_mps,
+            amplitude_v: p.amplitude_v,
+            direction: p.direction,
+            geometry: PathGeometry::FarField,
+        };
+        path.validate()
+            .map_err(|e| CliError::run(&format!("{} (frame {frame})", p.name), e))?;
+        out.push((p.name.clone(), path));
+    }
+    Ok(out)
+}
+
+/// The truth rows of one frame.
+pub fn truth(r: &Resolved, frame: u64, paths: &[(String, Path)]) -> Vec<Truth> {
+    let vel = r.config.velocity();
+    let load = r.config.front_end().load_resistance_ohm();
+    paths
+        .iter()
+        .map(|(name, p)| Truth {
+            frame,
+            name: name.clone(),
+            range_m: p.range_m,
+            radial_velocity_mps: p.range_rate_mps,
+            apparent_velocity_mps: vel.alias_mps(p.range_rate_mps),
+            azimuth_deg: p.direction.azimuth_rad().to_degrees(),
+            elevation_deg: p.direction.elevation_rad().to_degrees(),
+            received_power_dbm: 10.0 * (p.amplitude_v.norm_sqr() / load * 1e3).log10(),
+        })
+        .collect()
+}
