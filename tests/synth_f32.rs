@@ -272,3 +272,117 @@ mod nufft_method {
         assert!(Plan::new(&cfg, Kernel::with_width(6), 0).is_err());
     }
 }
+
+mod streaming {
+    use super::*;
+    use beatsim::noise::add_thermal_noise_f32;
+    use beatsim::synth::stream::ChirpStream;
+
+    /// Streamed chirp by chirp, a frame is bit-identical to the frame API,
+    /// with and without noise, for every scheme.
+    #[test]
+    fn streamed_frames_equal_the_frame_api_bit_for_bit() {
+        for scheme in [
+            MimoScheme::Tdm,
+            MimoScheme::Bpm,
+            MimoScheme::Fdm {
+                carrier_step_hz: 1e9,
+            },
+        ] {
+            let cfg = small_radar(100, 8, 2, 4, scheme);
+            let paths: Vec<Path> = (0..40)
+                .map(|i| {
+                    Path::far_field(
+                        1.0 + i as f64,
+                        -10.0 + 0.5 * i as f64,
+                        Complex::from_polar(1e-3, i as f64),
+                        Vec3::from_az_el(-1.0 + 0.05 * i as f64, 0.0),
+                    )
+                    .unwrap()
+                })
+                .collect();
+            let opts = SynthesisOptions {
+                fidelity: Fidelity::Exact,
+                out_of_band: OutOfBand::Reject,
+            };
+            let mut frame = vec![Complex32::new(0.0, 0.0); cfg.raw_shape().len()];
+            synthesize_raw_f32(&cfg, &paths, opts, &mut frame).unwrap();
+            add_thermal_noise_f32(&cfg, 3, 2, &mut frame).unwrap();
+            let mut stream = ChirpStream::new(&cfg, &paths, opts)
+                .unwrap()
+                .with_noise(3, 2);
+            let mut chirp = vec![Complex32::new(0.0, 0.0); stream.chirp_len()];
+            let mut streamed = Vec::new();
+            while let Some(i) = stream.next_chirp(&mut chirp).unwrap() {
+                assert_eq!(i, streamed.len() / chirp.len());
+                streamed.extend_from_slice(&chirp);
+            }
+            assert_eq!(streamed.len(), frame.len());
+            assert!(
+                streamed
+                    .iter()
+                    .zip(&frame)
+                    .all(|(a, b)| a.re.to_bits() == b.re.to_bits()
+                        && a.im.to_bits() == b.im.to_bits())
+            );
+            assert_eq!(stream.next_chirp(&mut chirp).unwrap(), None);
+            let mut short = vec![Complex32::new(0.0, 0.0); 3];
+            assert!(stream.next_chirp(&mut short).is_err());
+        }
+    }
+}
+
+mod hybrid_method {
+    use super::*;
+    use beatsim::synth::plan::{self, Method};
+
+    /// Static paths through the NUFFT and moving ones factored: the sum
+    /// matches the exact reference within the larger of the two bounds.
+    #[test]
+    fn hybrid_meets_its_bound_on_a_mixed_scene() {
+        let cfg = small_radar(64, 32, 2, 4, MimoScheme::Tdm);
+        let paths: Vec<Path> = (0..300)
+            .map(|i| {
+                let v = if i % 5 == 0 {
+                    -8.0 + 0.1 * i as f64
+                } else {
+                    0.0
+                };
+                Path::far_field(
+                    0.7 + 0.14 * i as f64,
+                    v,
+                    Complex::from_polar(1e-3, 0.37 * i as f64),
+                    Vec3::from_az_el(-1.0 + 0.0067 * i as f64, 0.1),
+                )
+                .unwrap()
+            })
+            .collect();
+        for tolerance in [1e-3, 1e-6] {
+            let mut p = plan::plan(&cfg, &paths, tolerance).unwrap();
+            let hybrid = plan::candidates(&cfg, p.effects, &paths, tolerance - p.model_error_bound)
+                .into_iter()
+                .find(|c| matches!(c.method, Method::Hybrid { .. }))
+                .expect("a hybrid candidate for a mixed scene");
+            p.choice = hybrid;
+            let mut got = vec![Complex32::new(0.0, 0.0); cfg.raw_shape().len()];
+            plan::run(&cfg, &paths, p, OutOfBand::Reject, &mut got).unwrap();
+            let mut want = vec![Complex::new(0.0, 0.0); got.len()];
+            synthesize_raw(
+                &cfg,
+                &paths,
+                SynthesisOptions {
+                    fidelity: Fidelity::Exact,
+                    out_of_band: OutOfBand::Reject,
+                },
+                &mut want,
+            )
+            .unwrap();
+            let (rel, _) = errors(&got, &want);
+            assert!(
+                rel <= p.error_bound(),
+                "tolerance {tolerance}: rel {rel} > {}",
+                p.error_bound()
+            );
+        }
+    }
+}

@@ -17,7 +17,8 @@
 //! | NUFFT | `nufft` (`std`) | the cube as a batched 2-D type-1 non-uniform FFT (exponential-of-semicircle kernel), for paths without migration and coupling curvature |
 //!
 //! [`plan`] picks the fastest method that meets a tolerance and reports
-//! its choice and error bound.
+//! its choice and error bound; [`stream`] produces a frame chirp by chirp
+//! into caller buffers (firmware harnesses).
 
 pub mod direct;
 pub mod factored;
@@ -25,6 +26,7 @@ pub mod factored;
 pub mod nufft;
 mod phase;
 pub mod plan;
+pub mod stream;
 
 use core::ops::Range;
 
@@ -72,7 +74,7 @@ pub fn quadratic_phase_turns(
     let (ta, ts) = (w.adc_start_delay_s(), w.sample_interval_s());
     // The carrier part f·τ₀ is ~10⁵ turns; reduce it before adding the rest.
     let carrier = f * tau0;
-    let p0 = (carrier - libm::round(carrier)) + (a0 - carrier) + a1 * ta + a2 * ta * ta;
+    let p0 = frac(carrier) + (a0 - carrier) + a1 * ta + a2 * ta * ta;
     let p1 = (a1 + 2.0 * a2 * ta) * ts;
     let p2 = a2 * ts * ts;
     (p0, p1, p2)
@@ -87,9 +89,51 @@ pub(crate) fn row_sources(config: &RadarConfig, channel: usize) -> (Range<usize>
     }
 }
 
-/// Fractional part `x − round(x)`, in `[-0.5, 0.5]`.
-pub(crate) fn frac(x: f64) -> f64 {
-    x - libm::round(x)
+/// Power-of-two scaling of the f32 arithmetic: the receiver's voltage gain
+/// times `internal` brings the largest path amplitude into `[½, 1)`, and the
+/// f32 result is multiplied by `output` (exact) at the end. Amplitudes from
+/// 10⁻³⁰ to 10¹⁰ V thus never meet f32 subnormals or overflow inside the
+/// kernels. Returns `(scaled gain, output multiplier)`.
+pub(crate) fn scaled_gain(config: &RadarConfig, paths: &[Path]) -> (f64, f32) {
+    let gain = config.front_end().rx_voltage_gain();
+    let largest = paths
+        .iter()
+        .map(|p| p.amplitude_v.norm() * gain)
+        .fold(0.0_f64, f64::max);
+    if !(largest > 0.0 && largest.is_finite()) {
+        return (gain, 1.0);
+    }
+    let (_, exponent) = libm::frexp(largest);
+    let exponent = exponent.clamp(-120, 120);
+    (
+        gain * libm::ldexp(1.0, -exponent),
+        libm::ldexpf(1.0, exponent),
+    )
+}
+
+/// Multiplies the cube by the output multiplier of [`scaled_gain`].
+pub(crate) fn rescale(out: &mut [num_complex::Complex32], multiplier: f32) {
+    if multiplier != 1.0 {
+        for z in out.iter_mut() {
+            *z *= multiplier;
+        }
+    }
+}
+
+pub(crate) use crate::turns::frac;
+
+/// Rate `q₀` (turns/sample at the chirp-time origin), carrier phase
+/// `c₀ + c₁t` coefficients and the constant rest `r₀` of a pair's phase
+/// (see the factored method); for exports and tests.
+pub(crate) fn phase_terms(
+    config: &RadarConfig,
+    effects: Effects,
+    path: &Path,
+    tx: usize,
+    delta: f64,
+) -> (f64, f64, f64, f64) {
+    let (q0, _, _, ph) = phase::rate_terms(config, effects, path, tx, delta);
+    (q0, ph.carrier0, ph.carrier1, ph.rest0)
 }
 
 #[cfg(test)]
