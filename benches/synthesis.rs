@@ -23,7 +23,12 @@ fn methods(c: &mut Criterion, name: &str, paths: &[beatsim::Path], tolerance: f6
     group.throughput(Throughput::Elements((paths.len() * cube.len()) as u64));
     group.measurement_time(Duration::from_secs(3));
     group.sample_size(10);
-    let candidates = plan::candidates(&config, planned.effects, paths, tolerance - planned.model_error_bound);
+    let candidates = plan::candidates(
+        &config,
+        planned.effects,
+        paths,
+        tolerance - planned.model_error_bound,
+    );
     for candidate in candidates {
         if candidate.predicted_s > 2.0 {
             continue;
@@ -38,14 +43,28 @@ fn methods(c: &mut Criterion, name: &str, paths: &[beatsim::Path], tolerance: f6
             candidate.method.name().to_string()
         };
         group.bench_function(label, |b| {
-            b.iter(|| plan::run(&config, black_box(paths), run, OutOfBand::Reject, black_box(&mut cube)).expect("runs"))
+            b.iter(|| {
+                plan::run(
+                    &config,
+                    black_box(paths),
+                    run,
+                    OutOfBand::Reject,
+                    black_box(&mut cube),
+                )
+                .expect("runs")
+            })
         });
     }
     group.finish();
 }
 
 fn firmware(c: &mut Criterion) {
-    methods(c, "firmware_16_paths_1e-5", &firmware_paths().expect("valid"), 1e-5);
+    methods(
+        c,
+        "firmware_16_paths_1e-5",
+        &firmware_paths().expect("valid"),
+        1e-5,
+    );
 }
 
 fn s1_subset(c: &mut Criterion) {
@@ -62,7 +81,8 @@ fn noise(c: &mut Criterion) {
     group.bench_function("add_thermal_noise_f32", |b| {
         b.iter(|| {
             frame += 1;
-            beatsim::noise::add_thermal_noise_f32(&config, 1, frame, black_box(&mut cube)).expect("runs")
+            beatsim::noise::add_thermal_noise_f32(&config, 1, frame, black_box(&mut cube))
+                .expect("runs")
         })
     });
     group.finish();

@@ -167,19 +167,23 @@ impl Heatmap<'_> {
     }
 }
 
-/// The colour range of a dB map: from `dynamic_db` below its maximum to the
-/// maximum, rounded outwards to whole dB (NaN and −∞ cells ignored).
+/// The colour range of a dB map: up to the maximum (rounded up to whole
+/// dB), down to `dynamic_db` below it or 6 dB under the median (the noise
+/// floor of a sparse map), whichever is higher; NaN and −∞ cells ignored.
 pub fn db_range(values_db: &[f32], dynamic_db: f32) -> (f32, f32) {
-    let max = values_db
+    let mut finite: Vec<f32> = values_db
         .iter()
         .copied()
         .filter(|v| v.is_finite())
-        .fold(f32::NEG_INFINITY, f32::max);
-    if !max.is_finite() {
+        .collect();
+    if finite.is_empty() {
         return (0.0, 1.0);
     }
-    let hi = max.ceil();
-    (hi - dynamic_db, hi)
+    finite.sort_by(f32::total_cmp);
+    let hi = finite[finite.len() - 1].ceil();
+    let median = finite[finite.len() / 2];
+    let lo = (hi - dynamic_db).max((median - 6.0).floor()).min(hi - 1.0);
+    (lo, hi)
 }
 
 #[cfg(test)]

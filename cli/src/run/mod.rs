@@ -410,7 +410,31 @@ pub fn run(
     let t = Instant::now();
     let mut ram_written = false;
     if r.outputs.plots {
-        if let Some((db, range_axis, vel_axis)) = &first_rdm {
+        if let Some((full_db, full_range_axis, vel_axis)) = &first_rdm {
+            // Show the ranges that matter: 1.5 times the farthest target or
+            // detection of frame 0, at least a fifth of the map.
+            let farthest = truth
+                .iter()
+                .filter(|t| t.frame == 0)
+                .map(|t| t.range_m)
+                .chain(
+                    detections
+                        .iter()
+                        .filter(|d| d.frame == 0)
+                        .map(|d| d.range_m),
+                )
+                .fold(0.0, f64::max);
+            let nr_all = full_range_axis.len();
+            let step = full_range_axis.get(1).copied().unwrap_or(1.0) - full_range_axis[0];
+            let shown = ((1.5 * farthest / step).ceil() as usize + 1)
+                .max(nr_all / 5)
+                .clamp(2, nr_all);
+            let range_axis = &full_range_axis[..shown];
+            let db: Vec<f32> = full_db
+                .chunks_exact(nr_all)
+                .flat_map(|row| row[..shown].iter().copied())
+                .collect();
+            let db = &db;
             let (lo, hi) = plot::db_range(db, 60.0);
             let h = Heatmap {
                 title: format!("{}: range-Doppler map, frame 0", r.name),
@@ -462,7 +486,7 @@ pub fn run(
                     x: (ram.azimuth_deg[0], ram.azimuth_deg[naz - 1]),
                     y: (range_axis[0], range_axis[range_axis.len() - 1]),
                     cols: naz,
-                    rows: ram.range_bins,
+                    rows: shown,
                     values_db: &db,
                     db_range: (lo, hi),
                 };
@@ -477,6 +501,7 @@ pub fn run(
             if r.frames > 1 {
                 let nd = vel_axis.len();
                 let frames = r.frames as usize;
+                let train_s = w.chirps_per_frame() as f64 * w.chirp_interval_s();
                 // Rows = Doppler bins, columns = frames.
                 let mut db = vec![0.0f32; nd * frames];
                 for f in 0..frames {
@@ -491,7 +516,8 @@ pub fn run(
                     x_label: "time (s)".into(),
                     y_label: "radial velocity (m/s)".into(),
                     colorbar_label: "dB".into(),
-                    x: (0.0, r.frame_time_s(r.frames - 1)),
+                    // Each column at the middle of its frame's chirp train.
+                    x: (0.5 * train_s, r.frame_time_s(r.frames - 1) + 0.5 * train_s),
                     y: (vel_axis[0], vel_axis[nd - 1]),
                     cols: frames,
                     rows: nd,
