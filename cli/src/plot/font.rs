@@ -167,6 +167,6 @@ mod tests {
             assert!(GLYPHS.iter().any(|(g, _)| *g == c), "{c:?} missing");
         }
         assert!(lit('A', 0, 1) && !lit('A', 0, 0));
-        assert!(lit('\u{1F600}', 0, 0) && lit('\u{1F600}', 2, 3) == false);
+        assert!(lit('\u{1F600}', 0, 0) && !lit('\u{1F600}', 2, 3));
     }
 }

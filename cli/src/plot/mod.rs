@@ -39,7 +39,10 @@ pub struct Heatmap<'a> {
 /// "Nice" tick positions (1, 2 or 5 × 10ᵏ apart) inside `[lo, hi]`, about
 /// `target` of them, and the decimals their labels need.
 pub fn ticks(lo: f64, hi: f64, target: usize) -> (Vec<f64>, usize) {
-    if !(hi > lo) || !lo.is_finite() || !hi.is_finite() {
+    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater)
+        || !lo.is_finite()
+        || !hi.is_finite()
+    {
         return (vec![lo], 0);
     }
     let raw = (hi - lo) / target.max(1) as f64;
