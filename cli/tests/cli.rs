@@ -622,3 +622,52 @@ fn design_reproduces_s2_table_2_1_and_its_waveform_runs() {
     ]));
     assert!(stdout.contains("1 detection"), "{stdout}");
 }
+
+#[test]
+fn every_cfar_kind_of_the_scenario_detects_the_s1_target() {
+    let dir = scratch("cfar");
+    for kind in ["ca", "go", "so", "os"] {
+        let text = format!(
+            "{}\n[processing.cfar]\nkind = \"{kind}\"\npfa = 1e-5\n",
+            show("s1-site-c")
+        );
+        let file = dir.join(format!("{kind}.toml"));
+        std::fs::write(&file, text).unwrap();
+        let out_dir = dir.join(kind);
+        ok(&run(&[
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+            "-q",
+        ]));
+        let m = json(&out_dir.join("manifest.json"));
+        assert_eq!(
+            m["detection"]["targets_matched"].as_u64(),
+            Some(1),
+            "{kind}"
+        );
+        assert!(
+            m["detection"]["method"]
+                .as_str()
+                .unwrap()
+                .starts_with(&kind.to_uppercase()),
+            "{kind}"
+        );
+    }
+    let text = format!(
+        "{}\n[processing.cfar]\nkind = \"ca\"\nos_rank = 3\n",
+        show("s1-site-c")
+    );
+    let file = dir.join("rank.toml");
+    std::fs::write(&file, &text).unwrap();
+    let line = text.lines().position(|l| l.starts_with("os_rank")).unwrap() + 1;
+    fails_with(
+        &file,
+        2,
+        &[
+            &format!("rank.toml:{line}:11:"),
+            "only kind = \"os\" has a rank",
+        ],
+    );
+}

@@ -1,17 +1,15 @@
-//! Detection on the power range-Doppler map: a two-dimensional
-//! cell-averaging CFAR with the scenario's guard and training cells, local
-//! maxima, and parabolic interpolation of each peak.
-//!
-//! This is the CLI's own CA-CFAR, kept until the kernels' CFAR family
-//! (`beatsim_kernels::cfar`) is available on the main branch, which will
-//! replace it. For `N` training cells with exponentially distributed noise
-//! power (square-law detector), the threshold factor
-//! `α = N·(P_fa^(−1/N) − 1)` (S2 eq 4.5) on the training mean gives the
-//! false-alarm probability `P_fa` per cell. The Doppler axis is cyclic; at
-//! the range edges only the cells inside the map train (N shrinks and α is
-//! recomputed).
+//! Detection on the power range-Doppler map with the kernels' CFAR
+//! family ([`beatsim_kernels::cfar`]): CA, GO, SO or OS over a 2-D window of
+//! the scenario's guard and training cells, the Doppler axis cyclic and the
+//! range axis truncated at the map's ends (the threshold factor re-solved
+//! for the cells that remain, so `P_fa` holds everywhere), peaks grouped to
+//! the maxima of their 3 × 3 neighbourhood, and each peak refined by a
+//! parabola through the log powers of its neighbours.
 
+use beatsim_kernels::cfar::{AxisWindow, Cfar2d, CfarKind, Detections, EdgePolicy, MapShape};
 use serde::Serialize;
+
+use crate::error::CliError;
 
 /// One detection.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -37,6 +35,8 @@ pub struct Detection {
 /// CFAR parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CfarParams {
+    /// The detector.
+    pub kind: CfarKind,
     /// Guard cells each side, `[range, doppler]`.
     pub guard: [usize; 2],
     /// Training cells each side, `[range, doppler]`.
@@ -45,78 +45,50 @@ pub struct CfarParams {
     pub pfa: f64,
 }
 
-/// The CA-CFAR threshold factor `α = N(P_fa^(−1/N) − 1)` for `n` training
-/// cells (S2 eq 4.5).
-pub fn ca_alpha(n: usize, pfa: f64) -> f64 {
-    let n = n as f64;
-    n * (pfa.powf(-1.0 / n) - 1.0)
+/// Training cells of the full 2-D window:
+/// `(2(g_r+t_r)+1)(2(g_d+t_d)+1) − (2g_r+1)(2g_d+1)`.
+pub fn training_cells(guard: [usize; 2], training: [usize; 2]) -> usize {
+    let side = |g: usize, t: usize| 2 * (g + t) + 1;
+    side(guard[0], training[0]) * side(guard[1], training[1])
+        - (2 * guard[0] + 1) * (2 * guard[1] + 1)
 }
 
 /// A detected peak cell: `(doppler bin, range bin, power, noise estimate)`.
 pub type Peak = (usize, usize, f32, f64);
 
-/// CA-CFAR over `power[d·nr + r]` (`nd` Doppler rows, `nr` range bins),
-/// keeping the detected cells that are maxima of their 3 × 3 neighbourhood.
-pub fn ca_cfar_peaks(power: &[f32], nd: usize, nr: usize, p: CfarParams) -> Vec<Peak> {
-    let [gr, gd] = p.guard;
-    let [tr, td] = p.training;
-    let (wr, wd) = (gr + tr, gd + td);
-    // Prefix sums along range per Doppler row: sum of [a, b) = s[b] − s[a].
-    let mut prefix = vec![0.0f64; nd * (nr + 1)];
-    for d in 0..nd {
-        let row = &power[d * nr..(d + 1) * nr];
-        let s = &mut prefix[d * (nr + 1)..(d + 1) * (nr + 1)];
-        for (i, &v) in row.iter().enumerate() {
-            s[i + 1] = s[i] + v as f64;
-        }
-    }
-    let span = |d: usize, a: usize, b: usize| prefix[d * (nr + 1) + b] - prefix[d * (nr + 1) + a];
-    let at = |d: usize, r: usize| power[d * nr + r];
-    let mut peaks = Vec::new();
-    for d in 0..nd {
-        for r in 0..nr {
-            let (lo, hi) = (r.saturating_sub(wr), (r + wr + 1).min(nr));
-            let (glo, ghi) = (r.saturating_sub(gr), (r + gr + 1).min(nr));
-            let mut sum = 0.0;
-            let mut n = 0usize;
-            for k in 0..=2 * wd {
-                let dd = (d + nd + k - wd) % nd;
-                sum += span(dd, lo, hi);
-                n += hi - lo;
-                if k >= td && k <= td + 2 * gd {
-                    sum -= span(dd, glo, ghi);
-                    n -= ghi - glo;
-                }
-            }
-            if n == 0 {
-                continue;
-            }
-            let noise = sum / n as f64;
-            let v = at(d, r);
-            if (v as f64) <= ca_alpha(n, p.pfa) * noise {
-                continue;
-            }
-            // Local maximum of the 3 × 3 neighbourhood (Doppler cyclic).
-            let mut is_max = true;
-            for dd in [nd - 1, 0, 1] {
-                for dr in [-1i64, 0, 1] {
-                    let rr = r as i64 + dr;
-                    if (dd == 0 && dr == 0) || rr < 0 || rr >= nr as i64 {
-                        continue;
-                    }
-                    let w = at((d + dd) % nd, rr as usize);
-                    // Ties go to the lower index, so a flat top yields one peak.
-                    if w > v || (w == v && ((d + dd) % nd, rr as usize) < (d, r)) {
-                        is_max = false;
-                    }
-                }
-            }
-            if is_max {
-                peaks.push((d, r, v, noise));
-            }
-        }
-    }
-    peaks
+/// Most detections kept per frame; more are counted as dropped.
+pub const MAX_DETECTIONS: usize = 2048;
+
+/// CFAR over `power[d·nr + r]` (`nd` Doppler rows, `nr` range bins),
+/// keeping the detected cells that are maxima of their 3 × 3 neighbourhood;
+/// also returns how many detections did not fit [`MAX_DETECTIONS`].
+///
+/// # Errors
+/// [`CliError::Run`] if the kernel rejects the window or the map.
+pub fn cfar_peaks(
+    power: &[f32],
+    nd: usize,
+    nr: usize,
+    p: CfarParams,
+) -> Result<(Vec<Peak>, usize), CliError> {
+    let windows = [
+        AxisWindow::new(p.guard[1], p.training[1], EdgePolicy::Cyclic),
+        AxisWindow::new(p.guard[0], p.training[0], EdgePolicy::Truncated),
+    ];
+    let cfar = Cfar2d::new(p.kind, windows, p.pfa)
+        .map_err(|e| CliError::run("CFAR", e))?
+        .with_peak_grouping([1, 1]);
+    let shape = MapShape::new(nd, nr);
+    let mut scratch = vec![0.0f64; cfar.scratch_len(shape)];
+    let mut hits = Box::new(Detections::<2, MAX_DETECTIONS>::new());
+    cfar.detect(power, shape, &mut scratch, &mut hits)
+        .map_err(|e| CliError::run("CFAR", e))?;
+    let peaks = hits
+        .as_slice()
+        .iter()
+        .map(|d| (d.cell[0], d.cell[1], d.cut_power, d.noise_power as f64))
+        .collect();
+    Ok((peaks, hits.dropped()))
 }
 
 /// Offset in `[−½, ½]` of the vertex of the parabola through
@@ -139,31 +111,23 @@ mod tests {
     use super::*;
 
     #[test]
-    fn alpha_gives_the_false_alarm_probability_of_eq_4_5() {
-        // P_fa = (1 + α/N)^(−N) for CA-CFAR on exponential noise.
-        for n in [8, 32, 200] {
-            let a = ca_alpha(n, 1e-6);
-            let pfa = (1.0 + a / n as f64).powf(-(n as f64));
-            assert!((pfa / 1e-6 - 1.0).abs() < 1e-9, "{n}: {pfa}");
-        }
-    }
-
-    #[test]
     fn a_single_strong_cell_is_found_and_flat_noise_is_not() {
         let (nd, nr) = (16, 64);
         let mut power = vec![1.0f32; nd * nr];
         let p = CfarParams {
+            kind: CfarKind::CellAveraging,
             guard: [1, 1],
             training: [4, 2],
             pfa: 1e-4,
         };
-        assert!(ca_cfar_peaks(&power, nd, nr, p).is_empty());
+        assert!(cfar_peaks(&power, nd, nr, p).unwrap().0.is_empty());
         power[5 * nr + 20] = 1e4;
         power[5 * nr + 21] = 1e2;
-        let peaks = ca_cfar_peaks(&power, nd, nr, p);
-        assert_eq!(peaks.len(), 1);
+        let (peaks, dropped) = cfar_peaks(&power, nd, nr, p).unwrap();
+        assert_eq!((peaks.len(), dropped), (1, 0));
         assert_eq!((peaks[0].0, peaks[0].1), (5, 20));
         assert!((peaks[0].3 - 1.0).abs() < 1e-9);
+        assert_eq!(training_cells([1, 1], [4, 2]), 11 * 7 - 9);
     }
 
     #[test]

@@ -20,6 +20,7 @@ pub struct Inputs<'a> {
     pub files: &'a [String],
     pub warnings: &'a [String],
     pub detections: usize,
+    pub dropped_detections: u64,
     pub matched: usize,
     pub ram_written: bool,
     pub timings: &'a [(&'static str, f64)],
@@ -58,6 +59,17 @@ fn axes(frames: u64, inner: [&str; 3]) -> Vec<&str> {
     }
     v.extend(inner);
     v
+}
+
+/// A short name of a CFAR kind.
+pub fn cfar_name(kind: beatsim_kernels::cfar::CfarKind) -> String {
+    use beatsim_kernels::cfar::CfarKind;
+    match kind {
+        CfarKind::CellAveraging => "CA".into(),
+        CfarKind::GreatestOf => "GO".into(),
+        CfarKind::SmallestOf => "SO".into(),
+        CfarKind::OrderStatistic { rank } => format!("OS (rank {rank})"),
+    }
 }
 
 /// Builds the manifest.
@@ -146,8 +158,14 @@ pub fn build(i: Inputs<'_>) -> Value {
             "clipped_definition": "complex samples with the I or Q code at a limit of the code range",
         },
         "detection": {
-            "method": "two-dimensional CA-CFAR on the range-Doppler power map (beatsim-cli; alpha = N(P_fa^(-1/N) - 1)), 3x3 local maxima, parabolic interpolation in log power",
+            "method": format!(
+                "{} CFAR (beatsim_kernels::cfar) on the range-Doppler power map: Doppler axis cyclic, range axis truncated; \
+                 3x3 peak grouping; parabolic interpolation in log power; azimuth by a 0.1 deg Bartlett scan of the peak cell",
+                cfar_name(r.processing.cfar_kind)
+            ),
+            "training_cells": crate::run::detect::training_cells(r.processing.guard_cells, r.processing.training_cells),
             "detections": i.detections,
+            "dropped_detections": i.dropped_detections,
             "targets_matched": i.matched,
             "ram_written": i.ram_written,
         },

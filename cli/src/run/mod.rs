@@ -5,8 +5,8 @@
 //!   ─► thermal noise (seed, frame) ─► ADC quantization (bits, full scale, clipping)
 //!   ─► adc.bin (DCA1000 layout) and cube.npy (volts before quantization)
 //!   ─► dequantized codes ─► MIMO decode ─► virtual_cube.npy
-//!   ─► range-Doppler maps ─► CA-CFAR ─► peaks (interpolated) ─► azimuth per detection
-//!   ─► range-angle map, micro-Doppler ─► PNGs; truth matching ─► CSV, JSON, manifest
+//!   ─► range-Doppler maps ─► CFAR (kernels) ─► peaks (interpolated) ─► azimuth per detection
+//!   ─► range-angle map, time-Doppler map ─► PNGs; truth matching ─► CSV, JSON, manifest
 //! ```
 
 pub mod angle;
@@ -23,6 +23,9 @@ use beatsim::mimo::{TdmCompensation, decode};
 use beatsim::noise::add_thermal_noise_f32;
 use beatsim::processing::Symmetry;
 use beatsim::processing::maps::{MapOptions, RangeDopplerCube};
+use beatsim::processing::microdoppler::{
+    FrameLayout, RangeSelection, TimeDopplerMap, TimeDopplerOptions,
+};
 use beatsim::reference::SynthesisOptions;
 use beatsim::synth::plan::{DIRECT_ERROR, synthesize};
 use beatsim::synth::synthesize_raw_f32;
@@ -221,6 +224,7 @@ pub fn run(
         .fill(Symmetry::Symmetric, &mut angle_weights)
         .map_err(|e| CliError::run("angle window", e))?;
     let cfar = detect::CfarParams {
+        kind: p.cfar_kind,
         guard: p.guard_cells,
         training: p.training_cells,
         pfa: p.pfa,
@@ -233,10 +237,11 @@ pub fn run(
     let mut adc_bytes: Vec<u8> = Vec::new();
     let mut clipped = 0u64;
     let mut detections = Vec::new();
+    let mut dropped_detections = 0u64;
     let mut choices: Vec<SynthesisChoice> = Vec::new();
     let mut first_rdm: Option<(Vec<f32>, Vec<f64>, Vec<f64>)> = None;
     let mut first_virtual: Vec<Complex32> = Vec::new();
-    let mut micro: Vec<f32> = Vec::new();
+    let keep_virtual = r.outputs.virtual_cube || (r.outputs.plots && r.frames > 1);
     let mut codes = Vec::new();
     let mut cube = vec![Complex32::new(0.0, 0.0); raw.len()];
     let mut dequantized = vec![Complex32::new(0.0, 0.0); raw.len()];
@@ -312,7 +317,7 @@ pub fn run(
             w.chirp_interval_s(),
         )
         .map_err(|e| CliError::run("MIMO decoding", e))?;
-        if r.outputs.virtual_cube {
+        if keep_virtual {
             virtual_all.extend_from_slice(&virtual_cube);
         }
         timings.add("decode", t);
@@ -324,7 +329,9 @@ pub fn run(
         timings.add("range-Doppler", t);
         let t = Instant::now();
         let (ra, va) = (rd.range_axis(), rd.velocity_axis());
-        for (d, rb, pw, noise) in detect::ca_cfar_peaks(&map.power, nd, nr, cfar) {
+        let (peaks, dropped) = detect::cfar_peaks(&map.power, nd, nr, cfar)?;
+        dropped_detections += dropped as u64;
+        for (d, rb, pw, noise) in peaks {
             let at = |dd: usize, rr: usize| map.power[dd * nr + rr];
             let dr = if rb > 0 && rb + 1 < nr {
                 detect::parabolic_offset(at(d, rb - 1), pw, at(d, rb + 1))
@@ -358,10 +365,6 @@ pub fn run(
             });
         }
         timings.add("detection", t);
-        // Micro-Doppler column: Doppler profile summed over range.
-        for d in 0..nd {
-            micro.push(map.power[d * nr..(d + 1) * nr].iter().sum::<f32>());
-        }
         if first_rdm.is_none() {
             first_rdm = Some((
                 map.power_db(),
@@ -499,26 +502,40 @@ pub fn run(
                 ram_written = true;
             }
             if r.frames > 1 {
-                let nd = vel_axis.len();
-                let frames = r.frames as usize;
-                let train_s = w.chirps_per_frame() as f64 * w.chirp_interval_s();
-                // Rows = Doppler bins, columns = frames.
+                let layout = FrameLayout::virtual_frames(&config);
+                let options = TimeDopplerOptions {
+                    range_window: p.range_window,
+                    doppler_window: p.doppler_window,
+                    symmetry: Symmetry::Symmetric,
+                    range_fft_len: Some(p.range_fft_len),
+                    doppler_fft_len: Some(p.doppler_fft_len),
+                    gate: RangeSelection::All,
+                    neighbours: 1,
+                };
+                let td = TimeDopplerMap::compute(&layout, &virtual_all, &options)
+                    .map_err(|e| CliError::run("time-Doppler map", e))?;
+                let (frames, nd) = (td.columns(), td.axes.velocity.len);
+                let column_db = td.power_db();
+                // Rows = velocity bins, columns = frames.
                 let mut db = vec![0.0f32; nd * frames];
                 for f in 0..frames {
                     for d in 0..nd {
-                        db[d * frames + f] =
-                            10.0 * micro[f * nd + d].max(f32::MIN_POSITIVE).log10();
+                        db[d * frames + f] = column_db[f * nd + d];
                     }
                 }
                 let (lo, hi) = plot::db_range(&db, 50.0);
+                let time = td.axes.time;
+                let vel = td.axes.velocity;
                 let h = Heatmap {
-                    title: format!("{}: micro-Doppler (power summed over range)", r.name),
+                    title: format!("{}: time-Doppler map at the strongest range bin", r.name),
                     x_label: "time (s)".into(),
                     y_label: "radial velocity (m/s)".into(),
                     colorbar_label: "dB".into(),
-                    // Each column at the middle of its frame's chirp train.
-                    x: (0.5 * train_s, r.frame_time_s(r.frames - 1) + 0.5 * train_s),
-                    y: (vel_axis[0], vel_axis[nd - 1]),
+                    x: (
+                        time.first_s,
+                        time.first_s + (frames - 1) as f64 * time.frame_period_s,
+                    ),
+                    y: (vel.value(0), vel.value(nd - 1)),
                     cols: frames,
                     rows: nd,
                     values_db: &db,
@@ -584,6 +601,7 @@ pub fn run(
         files: &files,
         warnings: &findings.warnings,
         detections: detections.len(),
+        dropped_detections,
         matched: matches.iter().filter(|m| m.detection.is_some()).count(),
         ram_written,
         timings: &stage_times,
@@ -642,10 +660,19 @@ pub fn run(
         print(
             report,
             format!(
-                "  {} detection{} (CA-CFAR, P_fa {:.0e})\n\n",
+                "  {} detection{} ({} CFAR, P_fa {:.0e}){}\n\n",
                 detections.len(),
                 if detections.len() == 1 { "" } else { "s" },
-                p.pfa
+                manifest::cfar_name(p.cfar_kind),
+                p.pfa,
+                if dropped_detections > 0 {
+                    format!(
+                        ", {dropped_detections} more beyond {} per frame dropped",
+                        detect::MAX_DETECTIONS
+                    )
+                } else {
+                    String::new()
+                }
             ),
         )?;
         print(

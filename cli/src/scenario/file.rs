@@ -405,7 +405,7 @@ pub struct Processing {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Cfar {
-    /// `ca` (default).
+    /// `ca` (default), `go`, `so` or `os`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub kind: Option<String>,
     /// Guard cells on each side, `[range, doppler]` (default `[2, 2]`).
@@ -418,6 +418,10 @@ pub struct Cfar {
     /// Probability of false alarm per cell (default 1e-6).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pfa: Option<f64>,
+    /// OS: 1-based rank of the noise statistic (default ¾ of the training
+    /// cells).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub os_rank: Option<usize>,
 }
 
 /// `[fidelity]`.

@@ -163,6 +163,8 @@ pub struct ProcessingSettings {
     pub capon_loading: Option<f64>,
     /// Remove the TDM slot phase before angle estimation.
     pub tdm_compensation: bool,
+    /// CFAR detector.
+    pub cfar_kind: beatsim_kernels::cfar::CfarKind,
     /// Guard cells each side, `[range, doppler]`.
     pub guard_cells: [usize; 2],
     /// Training cells each side, `[range, doppler]`.

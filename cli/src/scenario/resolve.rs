@@ -12,6 +12,7 @@ use beatsim::rcs::RcsModel;
 use beatsim::target::PointTarget;
 use beatsim::waveform::Sweep;
 use beatsim::{AntennaArray, Complex, MimoScheme, OutOfBand, RadarConfig, WaveformSpec};
+use beatsim_kernels::cfar::CfarKind;
 
 use super::check::{Ctx, KeyPath, join};
 use super::error::ScenarioError;
@@ -787,7 +788,11 @@ fn processing(
     let cbase = join(&base, &[F("cfar")]);
     let cf = p.cfar.clone().unwrap_or_default();
     let kind = cf.kind.clone().unwrap_or_else(|| "ca".into());
-    ctx.one_of(&join(&cbase, &[F("kind")]), &kind, &["ca"])?;
+    let kind_i = ctx.one_of(
+        &join(&cbase, &[F("kind")]),
+        &kind,
+        &["ca", "go", "so", "os"],
+    )?;
     let guard = cf.guard_cells.unwrap_or([2, 2]);
     let training = cf.training_cells.unwrap_or([8, 4]);
     for (i, (g, n)) in guard.iter().zip(training).enumerate() {
@@ -825,6 +830,27 @@ fn processing(
         0.5,
         "",
     )?;
+    let n_train = crate::run::detect::training_cells(guard, training);
+    let os_rank = if kind_i == 3 {
+        let rank = cf
+            .os_rank
+            .unwrap_or(((3 * n_train) as f64 / 4.0).round().max(1.0) as usize);
+        Some(ctx.count(&join(&cbase, &[F("os_rank")]), rank, 1, n_train)?)
+    } else {
+        ctx.forbidden(
+            &cbase,
+            "os_rank",
+            &cf.os_rank,
+            "only kind = \"os\" has a rank",
+        )?;
+        None
+    };
+    let cfar_kind = match (kind_i, os_rank) {
+        (1, _) => CfarKind::GreatestOf,
+        (2, _) => CfarKind::SmallestOf,
+        (3, Some(rank)) => CfarKind::OrderStatistic { rank },
+        _ => CfarKind::CellAveraging,
+    };
     let settings = ProcessingSettings {
         range_window: rw,
         doppler_window: dw,
@@ -833,6 +859,7 @@ fn processing(
         doppler_fft_len: nd,
         capon_loading: capon.then_some(loading),
         tdm_compensation: tdm_comp,
+        cfar_kind,
         guard_cells: guard,
         training_cells: training,
         pfa,
@@ -851,6 +878,7 @@ fn processing(
             guard_cells: Some(guard),
             training_cells: Some(training),
             pfa: Some(pfa),
+            os_rank,
         }),
     };
     Ok((settings, out))
