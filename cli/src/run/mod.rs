@@ -43,6 +43,9 @@ use crate::plot::{self, Heatmap};
 use crate::scenario::model::FidelityMode;
 use crate::scenario::{Resolved, physics};
 
+/// Most bytes of cubes a run may keep in memory (8 GiB).
+pub const MAX_HELD_BYTES: u64 = 8 << 30;
+
 /// Options of `beatsim run`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunOptions {
@@ -181,6 +184,28 @@ pub fn run(
     r.file.seed = Some(r.seed);
     let mut timings = Timings::default();
 
+    let config = r.config.clone();
+    let raw = config.raw_shape();
+    let virt = config.virtual_shape();
+    // The run keeps every frame's cubes for the output files: refuse runs
+    // that would not fit in memory before doing any work.
+    let keep_virtual = r.outputs.virtual_cube || (r.outputs.plots && r.frames > 1);
+    let per_frame = 8 * raw.len() as u64 * u64::from(r.outputs.cube)
+        + 8 * virt.len() as u64 * u64::from(keep_virtual)
+        + 4 * raw.len() as u64 * u64::from(r.outputs.adc);
+    let held = per_frame.saturating_mul(r.frames) + 48 * raw.len().max(virt.len()) as u64;
+    if held > MAX_HELD_BYTES {
+        return Err(CliError::Usage(format!(
+            "{} frames of {} x {} x {} would hold {:.1} GiB of cubes in memory, more than the {} GiB limit; \
+             lower --frames, or set outputs.cube / outputs.virtual_cube / outputs.adc = false",
+            r.frames,
+            raw.chirps,
+            raw.channels,
+            raw.samples,
+            held as f64 / (1u64 << 30) as f64,
+            MAX_HELD_BYTES >> 30
+        )));
+    }
     // Scene and physics checks, before any work.
     let t = Instant::now();
     let mut frame_paths = Vec::with_capacity(r.frames as usize);
@@ -200,9 +225,6 @@ pub fn run(
     timings.add("scene and checks", t);
 
     std::fs::create_dir_all(&opts.out_dir).map_err(|e| CliError::io(&opts.out_dir, e))?;
-    let config = r.config.clone();
-    let raw = config.raw_shape();
-    let virt = config.virtual_shape();
     let array = config.array();
     let w = config.waveform();
     let quantizer = Quantizer {

@@ -40,9 +40,45 @@ pub fn beat_frequency_span_hz(r: &Resolved, path: &Path) -> (f64, f64) {
     (lo, hi)
 }
 
-/// Checks every path of every frame (`frames[f]` = `(name, path)` pairs).
+/// One kind of finding for one target: the message of its first frame,
+/// the last frame and the number of frames it holds in.
+struct Finding {
+    message: String,
+    last: usize,
+    count: usize,
+    error: bool,
+}
+
+fn record(
+    list: &mut Vec<(String, u8, Finding)>,
+    name: &str,
+    kind: u8,
+    frame: usize,
+    error: bool,
+    message: impl FnOnce() -> String,
+) {
+    match list.iter_mut().find(|(n, k, _)| n == name && *k == kind) {
+        Some((_, _, f)) => {
+            f.last = frame;
+            f.count += 1;
+        }
+        None => list.push((
+            name.to_string(),
+            kind,
+            Finding {
+                message: message(),
+                last: frame,
+                count: 1,
+                error,
+            },
+        )),
+    }
+}
+
+/// Checks every path of every frame (`frames[f]` = `(name, path)` pairs);
+/// each target is reported once per kind of finding, at its first frame,
+/// with the number of frames it holds in.
 pub fn check(r: &Resolved, frames: &[Vec<(String, Path)>]) -> Findings {
-    let mut found = Findings::default();
     let w = r.config.waveform();
     let fs = w.sample_rate_hz();
     let vel = r.config.velocity();
@@ -54,42 +90,70 @@ pub fn check(r: &Resolved, frames: &[Vec<(String, Path)>]) -> Findings {
         MimoScheme::Bpm => "BPM",
         MimoScheme::Fdm { .. } => "FDM",
     };
+    let mut list = Vec::new();
     for (frame, paths) in frames.iter().enumerate() {
         for (name, p) in paths {
             let (lo, hi) = beat_frequency_span_hz(r, p);
             if lo < 0.0 || hi >= fs {
                 let bad = if hi >= fs { hi } else { lo };
-                let message = format!(
-                    "{name} (frame {frame}, range {:.3} m): beat frequency {:.4} MHz is outside the ADC band \
-                     [0, {:.4}) MHz of complex sampling at {:.4} MHz; at this slope the largest range \
-                     without aliasing is {:.3} m. Move the target, raise radar.waveform.sample_rate_hz \
-                     or lower the slope, or set fidelity.out_of_band = \"skip\" (drop the path) or \"alias\"",
-                    p.range_m,
-                    bad / 1e6,
-                    fs / 1e6,
-                    fs / 1e6,
-                    w.max_range_m()
+                let policy = match r.out_of_band {
+                    OutOfBand::Reject => "",
+                    OutOfBand::Skip => " (it will be skipped)",
+                    OutOfBand::Alias => " (it will alias)",
+                };
+                record(
+                    &mut list,
+                    name,
+                    0,
+                    frame,
+                    r.out_of_band == OutOfBand::Reject,
+                    || {
+                        format!(
+                            "{name} (frame {frame}, range {:.3} m): beat frequency {:.4} MHz is outside the ADC band \
+                         [0, {:.4}) MHz of complex sampling at {:.4} MHz; at this slope the largest range \
+                         without aliasing is {:.3} m. Move the target, raise radar.waveform.sample_rate_hz \
+                         or lower the slope, or set fidelity.out_of_band = \"skip\" (drop the path) or \"alias\"{policy}",
+                            p.range_m,
+                            bad / 1e6,
+                            fs / 1e6,
+                            fs / 1e6,
+                            w.max_range_m()
+                        )
+                    },
                 );
-                match r.out_of_band {
-                    OutOfBand::Reject => found.errors.push(message),
-                    OutOfBand::Skip => found
-                        .warnings
-                        .push(format!("{message} (it will be skipped)")),
-                    OutOfBand::Alias => found.warnings.push(format!("{message} (it will alias)")),
-                }
             }
             let v = p.range_rate_mps;
             if v < -nyq || v >= nyq {
-                found.warnings.push(format!(
-                    "{name} (frame {frame}): radial velocity {v:.4} m/s is outside the unambiguous interval \
-                     [{:.4}, {:.4}) m/s of the virtual channels ({scheme}, {m} Tx, {:.1} µs between the chirps \
-                     of a channel); it will appear at {:.4} m/s",
-                    -nyq,
-                    nyq,
-                    r.config.virtual_chirp_interval_s() * 1e6,
-                    vel.alias_mps(v)
-                ));
+                record(&mut list, name, 1, frame, false, || {
+                    format!(
+                        "{name} (frame {frame}): radial velocity {v:.4} m/s is outside the unambiguous interval \
+                         [{:.4}, {:.4}) m/s of the virtual channels ({scheme}, {m} Tx, {:.1} µs between the chirps \
+                         of a channel); it will appear at {:.4} m/s",
+                        -nyq,
+                        nyq,
+                        r.config.virtual_chirp_interval_s() * 1e6,
+                        vel.alias_mps(v)
+                    )
+                });
             }
+        }
+    }
+    let mut found = Findings::default();
+    for (_, _, f) in list {
+        let message = if f.count > 1 {
+            format!(
+                "{} [and in {} more frames up to frame {}]",
+                f.message,
+                f.count - 1,
+                f.last
+            )
+        } else {
+            f.message
+        };
+        if f.error {
+            found.errors.push(message);
+        } else {
+            found.warnings.push(message);
         }
     }
     found
