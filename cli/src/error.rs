@@ -12,7 +12,8 @@ pub enum CliError {
     /// A scenario file that does not parse or validate (exit code 2).
     Scenario(ScenarioError),
     /// A scenario that violates a physical limit (exit code 2); each entry
-    /// states the limit and the value.
+    /// is a full message (`file:line:column: error: …`) stating the limit
+    /// and the value.
     Physics(Vec<String>),
     /// Reading or writing a file failed (exit code 1).
     Io {
@@ -59,7 +60,7 @@ impl fmt::Display for CliError {
                     if i > 0 {
                         writeln!(f)?;
                     }
-                    write!(f, "error: {m}")?;
+                    write!(f, "{m}")?;
                 }
                 Ok(())
             }

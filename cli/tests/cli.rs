@@ -443,20 +443,38 @@ fn bad_scenarios_exit_2_with_file_line_and_column() {
     );
     fails_with(&f, 2, &[&format!("syntax.toml:{line}:")]);
     // A target beyond the ADC band: a physics error stating limit and value.
-    let (f, _) = mutated(
+    let (f, line) = mutated(
         &dir,
         "far.toml",
         "position_m = [3.3, 0.0, 0.5]",
         "position_m = [60.0, 0.0, 0.5]",
     );
-    fails_with(
+    let err = fails_with(
         &f,
         2,
         &[
-            "beat frequency",
+            &format!("far.toml:{line}:14: error:"),
+            "beat frequency 12.0083 MHz",
             "outside the ADC band [0, 10.0000) MHz",
             "largest range without aliasing is 49.965 m",
         ],
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+    // Over several frames the target is reported once, with its frame count.
+    let out = run(&[
+        "run",
+        f.to_str().unwrap(),
+        "--frames",
+        "3",
+        "--out",
+        dir.join("far3").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("[and in 2 more frames up to frame 2]"),
+        "{err}"
     );
     // A missing file is a bad scenario too.
     fails_with(&dir.join("missing.toml"), 2, &["missing.toml:1:1:"]);

@@ -220,7 +220,7 @@ pub fn run(
         return Err(CliError::Physics(findings.errors));
     }
     for w in &findings.warnings {
-        eprintln!("warning: {w}");
+        eprintln!("{w}");
     }
     timings.add("scene and checks", t);
 

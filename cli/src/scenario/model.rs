@@ -241,6 +241,9 @@ pub struct Resolved {
     pub outputs: OutputSettings,
     /// The scenario with every default written out (for the manifest).
     pub file: file::Scenario,
+    /// The file name and text it was read from (for positions in physics
+    /// findings).
+    pub source: (String, String),
 }
 
 impl Resolved {

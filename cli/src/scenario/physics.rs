@@ -5,14 +5,43 @@
 
 use beatsim::{MimoScheme, OutOfBand, Path};
 
+use super::locate::{Key, line_column, locate};
 use super::model::Resolved;
+
+/// `file:line:column: ` of the `index`-th path source (targets first, then
+/// explicit paths) in the scenario text, or nothing if it cannot be found.
+fn position(r: &Resolved, index: usize) -> String {
+    let (file, text) = (&r.source.0, &r.source.1);
+    let path = if index < r.targets.len() {
+        [
+            Key::Field("targets"),
+            Key::Index(index),
+            Key::Field("position_m"),
+        ]
+    } else {
+        [
+            Key::Field("paths"),
+            Key::Index(index - r.targets.len()),
+            Key::Field("range_m"),
+        ]
+    };
+    match locate(text, &path) {
+        Some(span) => {
+            let (line, column) = line_column(text, span.start);
+            format!("{file}:{line}:{column}: ")
+        }
+        None => String::new(),
+    }
+}
 
 /// What the checks found.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Findings {
-    /// Violations that stop the run (exit code 2).
+    /// Violations that stop the run (exit code 2), each
+    /// `file:line:column: error: …` at the target's position.
     pub errors: Vec<String>,
-    /// Clearly worded warnings; the run goes on.
+    /// Clearly worded warnings, `file:line:column: warning: …`; the run
+    /// goes on.
     pub warnings: Vec<String>,
 }
 
@@ -43,6 +72,7 @@ pub fn beat_frequency_span_hz(r: &Resolved, path: &Path) -> (f64, f64) {
 /// One kind of finding for one target: the message of its first frame,
 /// the last frame and the number of frames it holds in.
 struct Finding {
+    position: String,
     message: String,
     last: usize,
     count: usize,
@@ -51,8 +81,7 @@ struct Finding {
 
 fn record(
     list: &mut Vec<(String, u8, Finding)>,
-    name: &str,
-    kind: u8,
+    (name, kind, position): (&str, u8, &dyn Fn() -> String),
     frame: usize,
     error: bool,
     message: impl FnOnce() -> String,
@@ -66,6 +95,7 @@ fn record(
             name.to_string(),
             kind,
             Finding {
+                position: position(),
                 message: message(),
                 last: frame,
                 count: 1,
@@ -92,7 +122,7 @@ pub fn check(r: &Resolved, frames: &[Vec<(String, Path)>]) -> Findings {
     };
     let mut list = Vec::new();
     for (frame, paths) in frames.iter().enumerate() {
-        for (name, p) in paths {
+        for (index, (name, p)) in paths.iter().enumerate() {
             let (lo, hi) = beat_frequency_span_hz(r, p);
             if lo < 0.0 || hi >= fs {
                 let bad = if hi >= fs { hi } else { lo };
@@ -103,8 +133,7 @@ pub fn check(r: &Resolved, frames: &[Vec<(String, Path)>]) -> Findings {
                 };
                 record(
                     &mut list,
-                    name,
-                    0,
+                    (name, 0, &|| position(r, index)),
                     frame,
                     r.out_of_band == OutOfBand::Reject,
                     || {
@@ -124,17 +153,23 @@ pub fn check(r: &Resolved, frames: &[Vec<(String, Path)>]) -> Findings {
             }
             let v = p.range_rate_mps;
             if v < -nyq || v >= nyq {
-                record(&mut list, name, 1, frame, false, || {
-                    format!(
-                        "{name} (frame {frame}): radial velocity {v:.4} m/s is outside the unambiguous interval \
+                record(
+                    &mut list,
+                    (name, 1, &|| position(r, index)),
+                    frame,
+                    false,
+                    || {
+                        format!(
+                            "{name} (frame {frame}): radial velocity {v:.4} m/s is outside the unambiguous interval \
                          [{:.4}, {:.4}) m/s of the virtual channels ({scheme}, {m} Tx, {:.1} µs between the chirps \
                          of a channel); it will appear at {:.4} m/s",
-                        -nyq,
-                        nyq,
-                        r.config.virtual_chirp_interval_s() * 1e6,
-                        vel.alias_mps(v)
-                    )
-                });
+                            -nyq,
+                            nyq,
+                            r.config.virtual_chirp_interval_s() * 1e6,
+                            vel.alias_mps(v)
+                        )
+                    },
+                );
             }
         }
     }
@@ -151,9 +186,11 @@ pub fn check(r: &Resolved, frames: &[Vec<(String, Path)>]) -> Findings {
             f.message
         };
         if f.error {
-            found.errors.push(message);
+            found.errors.push(format!("{}error: {message}", f.position));
         } else {
-            found.warnings.push(message);
+            found
+                .warnings
+                .push(format!("{}warning: {message}", f.position));
         }
     }
     found

@@ -562,6 +562,7 @@ pub fn resolve(ctx: &Ctx<'_>, s: &file::Scenario) -> Result<Resolved, ScenarioEr
         out_of_band,
         outputs,
         file: out_file,
+        source: (ctx.file.to_string(), ctx.text.to_string()),
     })
 }
 
