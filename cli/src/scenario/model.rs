@@ -103,7 +103,7 @@ impl Motion {
                 let (Some(first), Some(last)) = (w.first(), w.last()) else {
                     return (Vec3::ZERO, Vec3::ZERO);
                 };
-                if t_s <= first.0 || w.len() == 1 {
+                if t_s < first.0 || w.len() == 1 {
                     return (first.1, Vec3::ZERO);
                 }
                 if t_s >= last.0 {
@@ -260,5 +260,28 @@ impl Resolved {
     /// Start time of frame `frame`, s.
     pub fn frame_time_s(&self, frame: u64) -> f64 {
         frame as f64 * self.config.waveform().frame_period_s()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn waypoints_interpolate_and_hold_outside_their_times() {
+        let m = Motion::Waypoints(vec![
+            (0.0, Vec3::new(0.0, 0.0, 0.0)),
+            (2.0, Vec3::new(2.0, 4.0, 0.0)),
+            (3.0, Vec3::new(2.0, 4.0, 1.0)),
+        ]);
+        // At the first waypoint the platform already moves along the first segment.
+        assert_eq!(m.state(0.0), (Vec3::ZERO, Vec3::new(1.0, 2.0, 0.0)));
+        assert_eq!(
+            m.state(1.0),
+            (Vec3::new(1.0, 2.0, 0.0), Vec3::new(1.0, 2.0, 0.0))
+        );
+        assert_eq!(m.state(2.5).1, Vec3::new(0.0, 0.0, 1.0));
+        assert_eq!(m.state(-1.0), (Vec3::ZERO, Vec3::ZERO));
+        assert_eq!(m.state(5.0), (Vec3::new(2.0, 4.0, 1.0), Vec3::ZERO));
     }
 }
