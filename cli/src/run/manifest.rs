@@ -118,7 +118,10 @@ pub fn build(i: Inputs<'_>) -> Value {
                 json!({"columns": ["frame", "range_m", "radial_velocity_mps", "azimuth_deg", "snr_db", "power_db", "range_bin", "doppler_bin"]})
             }
             "truth.csv" => {
-                json!({"columns": ["frame", "name", "range_m", "radial_velocity_mps", "apparent_velocity_mps", "azimuth_deg", "elevation_deg", "received_power_dbm"]})
+                json!({
+                    "columns": ["frame", "name", "range_m", "radial_velocity_mps", "apparent_velocity_mps", "azimuth_deg", "elevation_deg", "received_power_dbm"],
+                    "note": "geometry at the frame's reference time (start of its first chirp), Tx 0 -> Rx 0; apparent velocity folded into the unambiguous interval",
+                })
             }
             _ => json!({}),
         };
