@@ -6,12 +6,12 @@ use beatsim::angle::{
     Beamformer, RangeAngleOptions, Steering, range_angle_map, range_angle_scratch_len,
 };
 use beatsim::mimo::CubeShape;
+use beatsim::processing::detect::log_parabolic_offset;
 use beatsim::processing::maps::range_fft;
 use beatsim::processing::{FftPlan, Symmetry, Window};
 use beatsim::{Complex, MimoScheme, RadarConfig};
 use num_complex::Complex32;
 
-use super::detect::parabolic_offset;
 use crate::error::CliError;
 
 /// Azimuth grid of the detection scan, degrees.
@@ -72,7 +72,7 @@ pub fn detection_azimuth_deg(
     }
     let k = (0..n).max_by(|&i, &j| power[i].total_cmp(&power[j]))?;
     let offset = if k > 0 && k + 1 < n {
-        parabolic_offset(power[k - 1], power[k], power[k + 1])
+        log_parabolic_offset(power[k - 1], power[k], power[k + 1])
     } else {
         0.0
     };

@@ -1,12 +1,16 @@
-//! Detection on the power range-Doppler map with the kernels' CFAR
-//! family ([`beatsim_kernels::cfar`]): CA, GO, SO or OS over a 2-D window of
-//! the scenario's guard and training cells, the Doppler axis cyclic and the
-//! range axis truncated at the map's ends (the threshold factor re-solved
-//! for the cells that remain, so `P_fa` holds everywhere), peaks grouped to
-//! the maxima of their 3 × 3 neighbourhood, and each peak refined by a
-//! parabola through the log powers of its neighbours.
+//! Detection on the power range-Doppler map through the core's detect layer
+//! ([`beatsim::processing::detect`]): the kernels' CFAR family (CA, GO, SO
+//! or OS) over a 2-D window of the scenario's guard and training cells, the
+//! Doppler axis cyclic and the range axis truncated at the map's ends (the
+//! threshold factor re-solved for the cells that remain, so `P_fa` holds
+//! everywhere), peaks grouped to the maxima of their 3 × 3 neighbourhood,
+//! and each peak located in metres and m/s with the core's log-power
+//! parabola through its neighbours (docs/MODEL.md §14).
 
-use beatsim_kernels::cfar::{AxisWindow, Cfar2d, CfarKind, Detections, EdgePolicy, MapShape};
+use beatsim::processing::detect::{
+    AxisWindow, CfarKind, DetectOptions, Detections, EdgePolicy, PhysicalDetection,
+};
+use beatsim::processing::maps::RangeDopplerMap;
 use serde::Serialize;
 
 use crate::error::CliError;
@@ -32,6 +36,24 @@ pub struct Detection {
     pub power_db: f64,
 }
 
+impl Detection {
+    /// The row of frame `frame` for a located detection and its azimuth.
+    pub fn new(frame: u64, p: &PhysicalDetection, azimuth_deg: Option<f64>) -> Self {
+        let power = f64::from(p.power);
+        let noise = f64::from(p.noise_power).max(f64::MIN_POSITIVE);
+        Detection {
+            frame,
+            range_bin: p.range_bin,
+            doppler_bin: p.doppler_bin,
+            range_m: p.refined_range_m,
+            radial_velocity_mps: p.refined_radial_velocity_mps,
+            azimuth_deg,
+            snr_db: 10.0 * (power / noise).log10(),
+            power_db: 10.0 * power.max(f64::from(f32::MIN_POSITIVE)).log10(),
+        }
+    }
+}
+
 /// CFAR parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CfarParams {
@@ -45,6 +67,20 @@ pub struct CfarParams {
     pub pfa: f64,
 }
 
+impl CfarParams {
+    /// The core's detector options: Doppler cyclic, range truncated, peak
+    /// grouping over ±1 cell.
+    pub fn options(&self) -> DetectOptions {
+        DetectOptions {
+            kind: self.kind,
+            doppler_window: AxisWindow::new(self.guard[1], self.training[1], EdgePolicy::Cyclic),
+            range_window: AxisWindow::new(self.guard[0], self.training[0], EdgePolicy::Truncated),
+            false_alarm_probability: self.pfa,
+            peak_grouping: [1, 1],
+        }
+    }
+}
+
 /// Training cells of the full 2-D window:
 /// `(2(g_r+t_r)+1)(2(g_d+t_d)+1) − (2g_r+1)(2g_d+1)`.
 pub fn training_cells(guard: [usize; 2], training: [usize; 2]) -> usize {
@@ -53,88 +89,86 @@ pub fn training_cells(guard: [usize; 2], training: [usize; 2]) -> usize {
         - (2 * guard[0] + 1) * (2 * guard[1] + 1)
 }
 
-/// A detected peak cell: `(doppler bin, range bin, power, noise estimate)`.
-pub type Peak = (usize, usize, f32, f64);
-
 /// Most detections kept per frame; more are counted as dropped.
 pub const MAX_DETECTIONS: usize = 2048;
 
-/// CFAR over `power[d·nr + r]` (`nd` Doppler rows, `nr` range bins),
-/// keeping the detected cells that are maxima of their 3 × 3 neighbourhood;
-/// also returns how many detections did not fit [`MAX_DETECTIONS`].
+/// CFAR on `map` and the physical coordinates of each peak
+/// ([`RangeDopplerMap::detect_into`]), in raster order (Doppler row, then
+/// range); also returns how many detections did not fit
+/// [`MAX_DETECTIONS`].
 ///
 /// # Errors
-/// [`CliError::Run`] if the kernel rejects the window or the map.
-pub fn cfar_peaks(
-    power: &[f32],
-    nd: usize,
-    nr: usize,
+/// [`CliError::Run`] if the core rejects the window or the map.
+pub fn detect_peaks(
+    map: &RangeDopplerMap,
     p: CfarParams,
-) -> Result<(Vec<Peak>, usize), CliError> {
-    let windows = [
-        AxisWindow::new(p.guard[1], p.training[1], EdgePolicy::Cyclic),
-        AxisWindow::new(p.guard[0], p.training[0], EdgePolicy::Truncated),
-    ];
-    let cfar = Cfar2d::new(p.kind, windows, p.pfa)
-        .map_err(|e| CliError::run("CFAR", e))?
-        .with_peak_grouping([1, 1]);
-    let shape = MapShape::new(nd, nr);
-    let mut scratch = vec![0.0f64; cfar.scratch_len(shape)];
+) -> Result<(Vec<PhysicalDetection>, usize), CliError> {
     let mut hits = Box::new(Detections::<2, MAX_DETECTIONS>::new());
-    cfar.detect(power, shape, &mut scratch, &mut hits)
+    let found = map
+        .detect_into(&p.options(), &mut hits)
         .map_err(|e| CliError::run("CFAR", e))?;
-    let peaks = hits
-        .as_slice()
-        .iter()
-        .map(|d| (d.cell[0], d.cell[1], d.cut_power, d.noise_power as f64))
-        .collect();
-    Ok((peaks, hits.dropped()))
-}
-
-/// Offset in `[−½, ½]` of the vertex of the parabola through
-/// `(−1, l), (0, c), (1, r)`, fitted to the logarithms of three powers.
-pub fn parabolic_offset(l: f32, c: f32, r: f32) -> f64 {
-    let (l, c, r) = (
-        (l.max(f32::MIN_POSITIVE) as f64).ln(),
-        (c.max(f32::MIN_POSITIVE) as f64).ln(),
-        (r.max(f32::MIN_POSITIVE) as f64).ln(),
-    );
-    let den = l - 2.0 * c + r;
-    if den >= 0.0 || !den.is_finite() {
-        return 0.0;
-    }
-    (0.5 * (l - r) / den).clamp(-0.5, 0.5)
+    Ok((found, hits.dropped()))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn map(nd: usize, nr: usize) -> RangeDopplerMap {
+        RangeDopplerMap {
+            power: vec![1.0f32; nd * nr],
+            range_axis_m: (0..nr).map(|i| 0.1 * i as f64).collect(),
+            velocity_axis_mps: (0..nd)
+                .map(|i| 0.5 * (i as f64 - (nd / 2) as f64))
+                .collect(),
+        }
+    }
+
     #[test]
     fn a_single_strong_cell_is_found_and_flat_noise_is_not() {
         let (nd, nr) = (16, 64);
-        let mut power = vec![1.0f32; nd * nr];
+        let mut m = map(nd, nr);
         let p = CfarParams {
             kind: CfarKind::CellAveraging,
             guard: [1, 1],
             training: [4, 2],
             pfa: 1e-4,
         };
-        assert!(cfar_peaks(&power, nd, nr, p).unwrap().0.is_empty());
-        power[5 * nr + 20] = 1e4;
-        power[5 * nr + 21] = 1e2;
-        let (peaks, dropped) = cfar_peaks(&power, nd, nr, p).unwrap();
+        assert!(detect_peaks(&m, p).unwrap().0.is_empty());
+        m.power[5 * nr + 20] = 1e4;
+        m.power[5 * nr + 21] = 1e2;
+        let (peaks, dropped) = detect_peaks(&m, p).unwrap();
         assert_eq!((peaks.len(), dropped), (1, 0));
-        assert_eq!((peaks[0].0, peaks[0].1), (5, 20));
-        assert!((peaks[0].3 - 1.0).abs() < 1e-9);
+        assert_eq!((peaks[0].doppler_bin, peaks[0].range_bin), (5, 20));
+        assert!((f64::from(peaks[0].noise_power) - 1.0).abs() < 1e-6);
         assert_eq!(training_cells([1, 1], [4, 2]), 11 * 7 - 9);
+        // The log-power parabola through (1, 10⁴, 10²) along range:
+        // δ = ½·(0 − ln 10²)/(0 − 2 ln 10⁴ + ln 10²) = 1/6 bin; flat along
+        // Doppler.
+        assert!((peaks[0].range_offset_bins - 1.0 / 6.0).abs() < 1e-12);
+        assert_eq!(peaks[0].doppler_offset_bins, 0.0);
+        let d = Detection::new(3, &peaks[0], None);
+        assert!((d.range_m - 0.1 * (20.0 + 1.0 / 6.0)).abs() < 1e-12);
+        assert!((d.radial_velocity_mps - 0.5 * (5.0 - 8.0)).abs() < 1e-12);
+        assert!((d.snr_db - 40.0).abs() < 1e-4);
+        assert!((d.power_db - 40.0).abs() < 1e-9);
+        assert_eq!((d.frame, d.range_bin, d.doppler_bin), (3, 20, 5));
     }
 
     #[test]
-    fn parabolic_offset_recovers_a_gaussian_peak_exactly() {
-        // A Gaussian is a parabola in log power: the vertex is exact.
-        let g = |x: f64| (-(x - 0.3) * (x - 0.3)).exp() as f32;
-        assert!((parabolic_offset(g(-1.0), g(0.0), g(1.0)) - 0.3).abs() < 1e-6);
-        assert_eq!(parabolic_offset(1.0, 1.0, 1.0), 0.0);
+    fn the_options_carry_the_scenario_windows() {
+        let p = CfarParams {
+            kind: CfarKind::GreatestOf,
+            guard: [2, 1],
+            training: [8, 4],
+            pfa: 1e-5,
+        };
+        let o = p.options();
+        assert_eq!(o.range_window, AxisWindow::new(2, 8, EdgePolicy::Truncated));
+        assert_eq!(o.doppler_window, AxisWindow::new(1, 4, EdgePolicy::Cyclic));
+        assert_eq!(
+            o.cfar().unwrap().training_cells(),
+            training_cells(p.guard, p.training)
+        );
     }
 }

@@ -5,7 +5,7 @@
 //!   ─► thermal noise (seed, frame) ─► ADC quantization (bits, full scale, clipping)
 //!   ─► adc.bin (DCA1000 layout) and cube.npy (volts before quantization)
 //!   ─► dequantized codes ─► MIMO decode ─► virtual_cube.npy
-//!   ─► range-Doppler maps ─► CFAR (kernels) ─► peaks (interpolated) ─► azimuth per detection
+//!   ─► range-Doppler maps ─► CFAR and sub-bin location (processing::detect) ─► azimuth per detection
 //!   ─► range-angle map, time-Doppler map ─► PNGs; truth matching ─► CSV, JSON, manifest
 //! ```
 
@@ -347,21 +347,13 @@ pub fn run(
         let rd = RangeDopplerCube::compute(&config, &virtual_cube, &map_options)
             .map_err(|e| CliError::run("range-Doppler map", e))?;
         let map = rd.power_map();
-        let (nd, nr) = (map.doppler_bins(), map.range_bins());
+        let nr = map.range_bins();
         timings.add("range-Doppler", t);
         let t = Instant::now();
-        let (ra, va) = (rd.range_axis(), rd.velocity_axis());
-        let (peaks, dropped) = detect::cfar_peaks(&map.power, nd, nr, cfar)?;
+        let (peaks, dropped) = detect::detect_peaks(&map, cfar)?;
         dropped_detections += dropped as u64;
-        for (d, rb, pw, noise) in peaks {
-            let at = |dd: usize, rr: usize| map.power[dd * nr + rr];
-            let dr = if rb > 0 && rb + 1 < nr {
-                detect::parabolic_offset(at(d, rb - 1), pw, at(d, rb + 1))
-            } else {
-                0.0
-            };
-            let dd = detect::parabolic_offset(at((d + nd - 1) % nd, rb), pw, at((d + 1) % nd, rb));
-            let velocity = va.first + (d as f64 + dd) * va.step;
+        for peak in &peaks {
+            let (d, rb) = (peak.doppler_bin, peak.range_bin);
             let az = if azimuth {
                 let snapshot: Vec<Complex32> = (0..virt.channels)
                     .map(|c| rd.data()[(d * virt.channels + c) * nr + rb])
@@ -370,21 +362,13 @@ pub fn run(
                     &config,
                     &snapshot,
                     &angle_weights,
-                    p.tdm_compensation.then_some(velocity),
+                    p.tdm_compensation
+                        .then_some(peak.refined_radial_velocity_mps),
                 )
             } else {
                 None
             };
-            detections.push(Detection {
-                frame: f,
-                range_bin: rb,
-                doppler_bin: d,
-                range_m: ra.first + (rb as f64 + dr) * ra.step,
-                radial_velocity_mps: velocity,
-                azimuth_deg: az,
-                snr_db: 10.0 * (pw as f64 / noise.max(f64::MIN_POSITIVE)).log10(),
-                power_db: 10.0 * (pw.max(f32::MIN_POSITIVE) as f64).log10(),
-            });
+            detections.push(Detection::new(f, peak, az));
         }
         timings.add("detection", t);
         if first_rdm.is_none() {
