@@ -13,11 +13,14 @@
 //!   capture layout, CSV, JSON);
 //! - [`plot`]: heat maps with axes and a colour bar drawn with a built-in
 //!   bitmap font and encoded as PNG, so plots render without system fonts;
-//! - [`tools`]: the `design` and `budget` commands.
+//! - [`tools`]: the `design` and `budget` commands;
+//! - [`bench`]: the `bench` command, the synthesis methods' speed against
+//!   their error ([`beatsim::bench::report`]).
 
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 
+pub mod bench;
 pub mod error;
 pub mod output;
 pub mod plot;

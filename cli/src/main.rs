@@ -1,11 +1,12 @@
-//! `beatsim`: run scenarios, list and show built-in scenes, design chirps
-//! and print link budgets. Exit codes: 0 success, 2 bad usage or bad
+//! `beatsim`: run scenarios, list and show built-in scenes, design chirps,
+//! print link budgets and benchmark the synthesis methods. Exit codes: 0 success, 2 bad usage or bad
 //! scenario, 1 failure while running.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use beatsim_cli::CliError;
+use beatsim_cli::bench::{self, BenchArgs};
 use beatsim_cli::run::{RunOptions, run};
 use beatsim_cli::scenario::{self, ScenarioError};
 use beatsim_cli::scenes::{self, BUILT_IN, DEFAULT_SCENE};
@@ -54,8 +55,22 @@ enum Command {
     /// Print the link budget of the radar range equation (S2 section 2.4).
     #[command(after_help = tools::BUDGET_EXAMPLE)]
     Budget(BudgetArgs),
-    // `beatsim bench` (issue 3) goes here.
+    /// Time every synthesis method against the f64 reference (S1 chamber
+    /// radar, S1-frame subsets and the firmware scene) and mark the
+    /// planner's pick; progress on standard error.
+    #[command(after_help = BENCH_EXAMPLE)]
+    Bench(BenchArgs),
 }
+
+/// Help text of `beatsim bench`.
+const BENCH_EXAMPLE: &str = "\
+Examples:
+
+  beatsim bench --paths 16 --tolerance 1e-3
+  beatsim bench --paths 256 --paths 4096 --tolerance 1e-5 --json --out bench.jsonl
+
+Without --paths and --tolerance the whole report runs (path counts 1, 16,
+256, 4096, 40000; tolerances 1e-3, 1e-5, 1e-6), which takes minutes.";
 
 #[derive(Subcommand)]
 enum ScenesAction {
@@ -143,6 +158,7 @@ fn execute(cli: Cli) -> Result<(), CliError> {
         }
         Command::Design(args) => tools::design(&args, &mut stdout),
         Command::Budget(args) => tools::budget(&args, &mut stdout),
+        Command::Bench(args) => bench::bench(&args, &mut stdout),
     }
 }
 

@@ -13,6 +13,9 @@ use beatsim_cli::scenes::BUILT_IN;
 use num_complex::Complex32;
 use serde_json::Value;
 
+mod common;
+use common::ok;
+
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_beatsim"))
 }
@@ -26,17 +29,6 @@ fn scratch(name: &str) -> PathBuf {
 
 fn run(args: &[&str]) -> Output {
     bin().args(args).output().unwrap()
-}
-
-fn ok(out: &Output) -> String {
-    assert!(
-        out.status.success(),
-        "exit {:?}\nstdout:\n{}\nstderr:\n{}",
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
 fn show(name: &str) -> String {
