@@ -19,8 +19,19 @@ use crate::error::CliError;
 /// Most paths a case can have: the S1 frame's 40 000.
 pub const MAX_PATHS: usize = PATH_COUNTS[PATH_COUNTS.len() - 1];
 
+/// Help text of `beatsim bench`.
+pub const BENCH_EXAMPLE: &str = "\
+Examples:
+
+  beatsim bench --paths 16 --tolerance 1e-3
+  beatsim bench --paths 256 --paths 4096 --tolerance 1e-5 --json --out bench.jsonl
+
+Each (P, T) pair is one run of the report. Without --paths and --tolerance
+the whole report runs (path counts 1, 16, 256, 4096, 40000; tolerances
+1e-3, 1e-5, 1e-6), which takes minutes.";
+
 /// Options of `beatsim bench`.
-#[derive(Args, Clone, Debug, Default, PartialEq)]
+#[derive(Args, Clone, Debug, PartialEq)]
 pub struct BenchArgs {
     /// Path count of a case: the first P paths of the S1 frame, 1 to 40000;
     /// 16 also runs the firmware scene. Repeat for more; default 1, 16,
@@ -231,7 +242,8 @@ mod tests {
             paths: paths.iter().map(|s| s.to_string()).collect(),
             tolerance: tolerance.iter().map(|s| s.to_string()).collect(),
             budget: "1".into(),
-            ..BenchArgs::default()
+            json: false,
+            out: None,
         }
     }
 

@@ -1,6 +1,6 @@
 //! `beatsim`: run scenarios, list and show built-in scenes, design chirps,
-//! print link budgets and benchmark the synthesis methods. Exit codes: 0 success, 2 bad usage or bad
-//! scenario, 1 failure while running.
+//! print link budgets and benchmark the synthesis methods. Exit codes: 0
+//! success, 2 bad usage or bad scenario, 1 failure while running.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -58,19 +58,9 @@ enum Command {
     /// Time every synthesis method against the f64 reference (S1 chamber
     /// radar, S1-frame subsets and the firmware scene) and mark the
     /// planner's pick; progress on standard error.
-    #[command(after_help = BENCH_EXAMPLE)]
+    #[command(after_help = bench::BENCH_EXAMPLE)]
     Bench(BenchArgs),
 }
-
-/// Help text of `beatsim bench`.
-const BENCH_EXAMPLE: &str = "\
-Examples:
-
-  beatsim bench --paths 16 --tolerance 1e-3
-  beatsim bench --paths 256 --paths 4096 --tolerance 1e-5 --json --out bench.jsonl
-
-Without --paths and --tolerance the whole report runs (path counts 1, 16,
-256, 4096, 40000; tolerances 1e-3, 1e-5, 1e-6), which takes minutes.";
 
 #[derive(Subcommand)]
 enum ScenesAction {
