@@ -14,7 +14,7 @@
 //! - [`plot`]: heat maps with axes and a colour bar drawn with a built-in
 //!   bitmap font and encoded as PNG, so plots render without system fonts;
 //! - [`tools`]: the `design` and `budget` commands;
-//! - [`bench`]: the `bench` command, the synthesis methods' speed against
+//! - [`bench`](mod@bench): the `bench` command, the synthesis methods' speed against
 //!   their error ([`beatsim::bench::report`]).
 
 #![deny(missing_docs)]
