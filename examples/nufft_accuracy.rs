@@ -1,4 +1,14 @@
-//! Accuracy probe (not part of the report): NUFFT error on the S1 frame per kernel width.
+//! The NUFFT's measured error on the S1 frame (S1 eq 21 model) per kernel
+//! width, against the f64 reference: the figures behind `MEASURED_ERROR` in
+//! `src/synth/nufft/engine.rs`. Run after changing the kernel or the
+//! spreading:
+//!
+//! ```text
+//! cargo run --release --example nufft_accuracy -- [PATHS]
+//! ```
+//!
+//! Measured 2026-12-13, 40 000 paths: w 5 6.2e-5, w 6 7.3e-6, w 7 8.3e-7,
+//! w 8 2.7e-7 (the f32 floor from here on).
 fn main() {
     use beatsim::synth::nufft::{Kernel, Plan};
     let cfg = beatsim::bench::scenes::s1_chamber_radar().unwrap();
