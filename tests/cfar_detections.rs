@@ -7,7 +7,6 @@
 
 mod common;
 
-use beatsim::mimo::{TdmCompensation, decode};
 use beatsim::noise::add_thermal_noise_f32;
 use beatsim::processing::detect::{
     DetectOptions, Detections, MAP_DETECTION_CAPACITY, PhysicalDetection,
@@ -18,7 +17,7 @@ use beatsim::reference::SynthesisOptions;
 use beatsim::synth::synthesize_raw_f32;
 use beatsim::{Complex, Error, MimoScheme, Path, RadarConfig, Vec3};
 use beatsim_kernels::KernelError;
-use common::small_radar;
+use common::{apparent_position, decode_virtual_f32, small_radar};
 use num_complex::Complex32;
 
 const ZERO: Complex32 = Complex32::new(0.0, 0.0);
@@ -56,33 +55,7 @@ fn virtual_cube(cfg: &RadarConfig, targets: &[Target], seed: Option<u64>) -> Vec
     if let Some(seed) = seed {
         add_thermal_noise_f32(cfg, seed, 0, &mut raw).unwrap();
     }
-    let a = cfg.array();
-    let mut virt = vec![ZERO; cfg.virtual_shape().len()];
-    decode(
-        cfg.mimo(),
-        a.num_tx(),
-        a.num_rx(),
-        w.chirps_per_frame(),
-        w.samples_per_chirp(),
-        &raw,
-        &mut virt,
-        TdmCompensation::None,
-        w.wavelength_m(),
-        w.chirp_interval_s(),
-    )
-    .unwrap();
-    virt
-}
-
-/// Where the target's energy sits (as in `tests/processing_maps.rs`): the
-/// beat frequency carries the Doppler shift and the range at mid-frame, and
-/// the slow-time frequency is `2v f_c/c` while the axis uses λ₀.
-fn apparent(cfg: &RadarConfig, range_m: f64, rate_mps: f64) -> (f64, f64) {
-    let w = cfg.waveform();
-    let fc = w.centre_frequency_hz();
-    let mid_frame_s = 0.5 * cfg.last_chirp_start_s();
-    let r = range_m + rate_mps * (fc / w.slope_hz_per_s() + mid_frame_s);
-    (r, rate_mps * fc / w.start_frequency_hz())
+    decode_virtual_f32(cfg, &raw)
 }
 
 /// Errors of a detection against the apparent position, in bins: (range at
@@ -97,7 +70,7 @@ fn errors_bins(
     let axes = map.axes().unwrap();
     let (dr, dv) = (axes.range.step, axes.velocity.step);
     let span = dv * axes.velocity.len as f64;
-    let (r, v) = apparent(cfg, t.range_m, t.rate_mps);
+    let (r, v) = apparent_position(cfg, t.range_m, t.rate_mps);
     let wrap = |x: f64| x - span * (x / span).round();
     [
         (d.range_m - r) / dr,

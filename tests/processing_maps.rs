@@ -4,7 +4,7 @@
 
 mod common;
 
-use beatsim::mimo::{CubeShape, TdmCompensation, decode};
+use beatsim::mimo::CubeShape;
 use beatsim::processing::maps::{
     self, AngleSpectrum, MapOptions, RangeDopplerCube, RangeDopplerMap, angle_axis, range_axis,
     velocity_axis,
@@ -16,7 +16,7 @@ use beatsim::{
     AntennaArray, Complex, Error, FrontEnd, FrontEndSpec, MimoScheme, Path, RadarConfig, Vec3,
 };
 use beatsim_kernels::KernelError;
-use common::small_radar;
+use common::{apparent_position, decode_virtual_f32, small_radar};
 use num_complex::Complex32;
 
 const ZERO: Complex32 = Complex32::new(0.0, 0.0);
@@ -32,37 +32,14 @@ fn virtual_cube(cfg: &RadarConfig, range_m: f64, rate_mps: f64, az_rad: f64) -> 
     .unwrap();
     let mut raw = vec![ZERO; cfg.raw_shape().len()];
     synthesize_raw_f32(cfg, &[p], SynthesisOptions::default(), &mut raw).unwrap();
-    let a = cfg.array();
-    let w = cfg.waveform();
-    let mut virt = vec![ZERO; cfg.virtual_shape().len()];
-    decode(
-        cfg.mimo(),
-        a.num_tx(),
-        a.num_rx(),
-        w.chirps_per_frame(),
-        w.samples_per_chirp(),
-        &raw,
-        &mut virt,
-        TdmCompensation::None,
-        w.wavelength_m(),
-        w.chirp_interval_s(),
-    )
-    .unwrap();
-    virt
+    decode_virtual_f32(cfg, &raw)
 }
 
-/// Where the target's energy sits: the beat frequency carries the Doppler
-/// shift (range–Doppler coupling, `f_b = 2μR/c + 2v f_c/c`) and the range at
-/// mid-frame; the slow-time frequency is `2v f_c/c` while the axis uses λ₀.
+/// Where the target's energy sits ([`common::apparent_position`]), with the
+/// velocity aliased into the unambiguous interval.
 fn apparent(cfg: &RadarConfig, range_m: f64, rate_mps: f64) -> (f64, f64) {
-    let w = cfg.waveform();
-    let fc = w.centre_frequency_hz();
-    let mid_frame_s = 0.5 * cfg.last_chirp_start_s();
-    let r = range_m + rate_mps * (fc / w.slope_hz_per_s() + mid_frame_s);
-    let v = cfg
-        .velocity()
-        .alias_mps(rate_mps * fc / w.start_frequency_hz());
-    (r, v)
+    let (r, v) = apparent_position(cfg, range_m, rate_mps);
+    (r, cfg.velocity().alias_mps(v))
 }
 
 #[test]

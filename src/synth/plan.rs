@@ -12,7 +12,9 @@
 //! Deterministic (the same inputs always choose the same method, so outputs
 //! are bit-identical from run to run): per-operation costs measured once on
 //! the development machine (AMD EPYC, AVX2 + FMA, one core; see
-//! docs/PERFORMANCE.md) and kept as constants. Only their ratios matter.
+//! docs/PERFORMANCE.md) and kept as constants. Only their ratios matter;
+//! they were last refitted on 2026-12-13 from one report run, normalised to
+//! the direct method's 1.9 ns per path-sample.
 
 use crate::config::RadarConfig;
 use crate::effects::{Effects, Fidelity};
@@ -26,13 +28,14 @@ use super::factored::{self, Analysis, Variant};
 /// Seconds per path-sample of the direct method (tone kernel).
 const DIRECT_PER_PATH_SAMPLE: f64 = 1.9e-9;
 /// Seconds per path-sample of the factored method's pair variant.
-const PAIRS_PER_PATH_SAMPLE: f64 = 0.48e-9;
+const PAIRS_PER_PATH_SAMPLE: f64 = 0.42e-9;
 /// Seconds per path-sample and Taylor term of the factored method.
-const TAYLOR_PER_PATH_SAMPLE_TERM: f64 = 0.27e-9;
+const TAYLOR_PER_PATH_SAMPLE_TERM: f64 = 0.19e-9;
 /// Seconds per (path, row, chirp) coefficient of the factored method.
 const FACTORED_PER_COEFFICIENT: f64 = 19e-9;
-/// Seconds per seeded fast-time sample (tone kernel) of the factored method.
-const FACTORED_PER_SEED_SAMPLE: f64 = 1.9e-9;
+/// Seconds per seeded fast-time sample (tone kernel and tiling) of the
+/// factored method.
+const FACTORED_PER_SEED_SAMPLE: f64 = 3.9e-9;
 /// Seconds per spread cell (kernel width² × channels × terms) of the NUFFT.
 #[cfg(feature = "std")]
 const NUFFT_PER_SPREAD_CELL: f64 = 0.5e-9;
@@ -42,6 +45,10 @@ const NUFFT_PER_FFT_POINT_LOG: f64 = 0.7e-9;
 /// Seconds per output sample (deconvolution, placement) of the NUFFT.
 #[cfg(feature = "std")]
 const NUFFT_PER_OUTPUT: f64 = 3e-9;
+/// Seconds per output sample and Taylor term of planning one NUFFT
+/// (allocating and zeroing the grid and buffers, FFT plans, deconvolution).
+#[cfg(feature = "std")]
+const NUFFT_SETUP_PER_OUTPUT_TERM: f64 = 1.0e-9;
 
 /// A synthesis method with its parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -245,7 +252,8 @@ fn nufft_candidate(
             * analysis.sources_per_row as f64,
         predicted_s: NUFFT_PER_SPREAD_CELL * count as f64 * w * w * channels * terms as f64
             + NUFFT_PER_FFT_POINT_LOG * grid * channels * terms as f64 * log
-            + NUFFT_PER_OUTPUT * shape.len() as f64,
+            + NUFFT_PER_OUTPUT * shape.len() as f64
+            + NUFFT_SETUP_PER_OUTPUT_TERM * (shape.len() * terms) as f64,
     })
 }
 

@@ -75,3 +75,37 @@ pub fn max_abs_diff(a: &[Complex<f64>], b: &[Complex<f64>]) -> f64 {
         .map(|(x, y)| (x - y).norm())
         .fold(0.0, f64::max)
 }
+
+/// The virtual cube `[chirp][channel][sample]` of an f32 raw cube, decoded
+/// without TDM motion compensation.
+pub fn decode_virtual_f32(cfg: &RadarConfig, raw: &[Complex<f32>]) -> Vec<Complex<f32>> {
+    let (a, w) = (cfg.array(), cfg.waveform());
+    let mut virt = vec![Complex::new(0.0_f32, 0.0); cfg.virtual_shape().len()];
+    beatsim::mimo::decode(
+        cfg.mimo(),
+        a.num_tx(),
+        a.num_rx(),
+        w.chirps_per_frame(),
+        w.samples_per_chirp(),
+        raw,
+        &mut virt,
+        beatsim::mimo::TdmCompensation::None,
+        w.wavelength_m(),
+        w.chirp_interval_s(),
+    )
+    .unwrap();
+    virt
+}
+
+/// Where a target's energy sits in a range-Doppler map: the beat frequency
+/// carries the Doppler shift (range–Doppler coupling,
+/// `f_b = 2μR/c + 2v f_c/c`) and the range at mid-frame; the slow-time
+/// frequency is `2v f_c/c` while the velocity axis uses λ₀. Returns the
+/// apparent range (m) and the apparent velocity before aliasing (m/s).
+pub fn apparent_position(cfg: &RadarConfig, range_m: f64, rate_mps: f64) -> (f64, f64) {
+    let w = cfg.waveform();
+    let fc = w.centre_frequency_hz();
+    let mid_frame_s = 0.5 * cfg.last_chirp_start_s();
+    let r = range_m + rate_mps * (fc / w.slope_hz_per_s() + mid_frame_s);
+    (r, rate_mps * fc / w.start_frequency_hz())
+}
