@@ -58,6 +58,7 @@ fn main() -> ExitCode {
         print!("{}", report.json_lines());
     } else {
         println!("CPU: {}; kernels backend: {}", report.cpu, report.backend);
+        println!("cube write floor: {:.3} ms", report.cube_write_s * 1e3);
         print!("{}", report.table());
         println!(
             "noise generator: {:.3} ms per cube, {:.2e} complex samples/s",
@@ -226,6 +227,16 @@ mod docs {
             .filter(|r| r.scene == "firmware" && r.chosen)
         {
             writeln!(md, "- tolerance {:.0e}: {} at {:.3} ms per cube = {:.2e} path-samples/s (relative RMS error {:.2e}).", r.tolerance, r.method, r.median_s * 1e3, r.path_samples_per_s, r.rel_rms_error).ok();
+        }
+        let cube_samples = 256.0 * 128.0 * 8.0;
+        let write_bound = 16.0 * cube_samples / report.cube_write_s;
+        writeln!(md, "- Writing the cube alone (one fill of the caller's 2 MiB buffer) takes {:.3} ms (median): no method can exceed {:.2e} path-samples/s on 16 paths.", report.cube_write_s * 1e3, write_bound).ok();
+        if let Some(fw) = report
+            .rows
+            .iter()
+            .find(|r| r.scene == "firmware" && r.chosen && r.tolerance == 1e-5)
+        {
+            writeln!(md, "- At 1e-5 the planner's pick reaches {:.1} % of that bound (target: 5e9 path-samples/s).", 100.0 * fw.path_samples_per_s / write_bound).ok();
         }
         writeln!(md, "\n### Thermal noise\n").ok();
         writeln!(md, "- {:.3} ms per cube, {:.2e} complex samples/s (ChaCha8 words, vectorized polar Box–Muller).", report.noise.median_s * 1e3, report.noise.samples_per_s).ok();

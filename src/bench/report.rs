@@ -58,6 +58,9 @@ pub struct Report {
     pub cpu: String,
     /// SIMD backend of the kernels.
     pub backend: &'static str,
+    /// Median time to write the standard cube once (a fill of the caller's
+    /// buffer), s: the floor under any synthesis method.
+    pub cube_write_s: f64,
 }
 
 /// Runs the report; `progress` receives one line per step.
@@ -140,6 +143,14 @@ pub fn run(request: &Request, mut progress: impl FnMut(&str)) -> Result<Report, 
         frame_index += 1;
         crate::noise::add_thermal_noise_f32(&config, 1, frame_index, &mut cube)
     })?;
+    // The cube-write floor: every method writes each output sample once.
+    let mut value = 0.0_f32;
+    let (cube_write_s, _) = time_median(request.budget_s, || {
+        value += 1.0;
+        cube.fill(Complex32::new(value, -value));
+        core::hint::black_box(&mut cube);
+        Ok(())
+    })?;
     Ok(Report {
         rows,
         noise: NoiseFigures {
@@ -148,6 +159,7 @@ pub fn run(request: &Request, mut progress: impl FnMut(&str)) -> Result<Report, 
         },
         cpu: super::cpu_name(),
         backend: beatsim_kernels::backend(),
+        cube_write_s,
     })
 }
 
