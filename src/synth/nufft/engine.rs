@@ -344,6 +344,11 @@ impl Engine {
         })
     }
 
+    /// Length of the output `[j][d][k]`, `J·D·K`.
+    pub fn output_len(&self) -> usize {
+        self.j_len * self.channels * self.k_len
+    }
+
     /// The kernel in use.
     pub fn kernel(&self) -> Kernel {
         self.kernel

@@ -125,10 +125,7 @@ impl Plan {
         match config.mimo() {
             MimoScheme::Tdm => {
                 let j_len = shape.chirps / num_tx;
-                let mut g = group(k_len, j_len, num_tx * num_rx, terms, kernel, None)?;
-                // TDM transforms straight into the raw cube.
-                g.output = Vec::new();
-                groups.push(g);
+                groups.push(group(k_len, j_len, num_tx * num_rx, terms, kernel, None)?);
             }
             MimoScheme::Ddm | MimoScheme::Bpm => {
                 groups.push(group(
@@ -316,6 +313,8 @@ impl Plan {
                 g.engine.execute_shifted(&self.points, &self.strengths, out);
                 continue;
             }
+            let output_len = g.engine.output_len();
+            g.output.resize(output_len, Complex32::new(0.0, 0.0));
             g.engine
                 .execute_shifted(&self.points, &self.strengths, &mut g.output);
             // Place the group's channels into the raw cube.
@@ -366,7 +365,8 @@ fn group(
     Ok(Group {
         engine: Engine::new(k_len, j_len, channels, terms, kernel)?,
         tx,
-        output: std::vec![Complex32::new(0.0, 0.0); j_len * channels * k_len],
+        // Allocated on first use: TDM transforms straight into the raw cube.
+        output: Vec::new(),
     })
 }
 
