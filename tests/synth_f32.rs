@@ -204,6 +204,158 @@ mod factored_method {
     }
 }
 
+mod oscillator_method {
+    use super::*;
+    use beatsim::synth::oscillator::{self, Analysis, Settings};
+
+    fn run(
+        cfg: &RadarConfig,
+        paths: &[Path],
+        fid: Fidelity,
+        settings: Settings,
+    ) -> (Vec<Complex32>, Vec<Complex<f64>>) {
+        let opts = SynthesisOptions {
+            fidelity: fid,
+            out_of_band: OutOfBand::Reject,
+        };
+        // Garbage in the output: the method must overwrite every sample.
+        let mut a = vec![Complex32::new(7.0, -7.0); cfg.raw_shape().len()];
+        let mut b = vec![Complex::new(0.0, 0.0); cfg.raw_shape().len()];
+        oscillator::synthesize(cfg, paths, opts, settings, &mut a).unwrap();
+        synthesize_raw(cfg, paths, opts, &mut b).unwrap();
+        (a, b)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 24, .. ProptestConfig::default() })]
+
+        /// Every scheme and effect set, static and moving paths mixed: the
+        /// oscillator method meets the bound its settings promise.
+        #[test]
+        fn oscillator_meets_its_bound(
+            ranges in prop::collection::vec(0.5f64..45.0, 1..8),
+            rates in prop::collection::vec(-30.0f64..30.0, 8),
+            still in prop::collection::vec(any::<bool>(), 8),
+            azs in prop::collection::vec(-1.2f64..1.2, 8),
+            scheme_index in 0usize..4,
+            exact in any::<bool>(),
+            tol_exp in -6.0f64..-3.0,
+        ) {
+            let scheme = [MimoScheme::Tdm, MimoScheme::Ddm, MimoScheme::Bpm, MimoScheme::Fdm { carrier_step_hz: 1e9 }][scheme_index];
+            let cfg = small_radar(64, 32, 2, 4, scheme);
+            let paths: Vec<Path> = ranges.iter().enumerate().map(|(i, &r)| {
+                let v = if still[i] { 0.0 } else { rates[i] };
+                Path::far_field(r, v, Complex::from_polar(1e-3, azs[i] * 3.0), Vec3::from_az_el(azs[i], -0.2)).unwrap()
+            }).collect();
+            let fid = if exact { Fidelity::Exact } else { Fidelity::Custom(Effects { aperture_delay: false, ..Effects::NONE }) };
+            let (effects, _) = fid.resolve(&cfg, &paths).unwrap();
+            let analysis = Analysis::new(&cfg, effects, &paths);
+            let tolerance = 10f64.powf(tol_exp);
+            let (settings, bound) = Settings::for_tolerance(&analysis, tolerance).unwrap();
+            prop_assert!(bound <= tolerance);
+            let (a, b) = run(&cfg, &paths, fid, settings);
+            let total: f64 = paths.iter().map(|p| p.amplitude_v.norm()).sum();
+            let (rel, max) = errors(&a, &b);
+            prop_assert!(max <= bound * total, "max {max} > bound {bound}·{total} ({settings:?})");
+            prop_assert!(rel <= tolerance, "rel {rel}");
+        }
+    }
+
+    /// Seeding every step, one segment for the whole frame, more moving
+    /// paths than one bank holds, only static paths, and the residual video
+    /// phase's curvature under fast migration: all within their bounds.
+    #[test]
+    fn extreme_settings_stay_within_their_bounds() {
+        for scheme in [MimoScheme::Tdm, MimoScheme::Bpm] {
+            let cfg = small_radar(128, 64, 2, 4, scheme);
+            let make = |n: usize, moving: bool| -> Vec<Path> {
+                (0..n)
+                    .map(|i| {
+                        let az = -1.0 + 2.0 * (i as f64 + 0.5) / n as f64;
+                        let v = if moving { -25.0 + 50.0 * i as f64 / n as f64 } else { 0.0 };
+                        Path::far_field(
+                            2.0 + 40.0 * i as f64 / n as f64,
+                            v,
+                            Complex::from_polar(1.0, i as f64),
+                            Vec3::from_az_el(az, 0.0),
+                        )
+                        .unwrap()
+                    })
+                    .collect()
+            };
+            let mut mixed = make(150, true);
+            mixed.extend(make(5, false));
+            for (paths, label) in [(mixed, "150 moving + 5 static"), (make(7, false), "static only")] {
+                let (effects, _) = Fidelity::Exact.resolve(&cfg, &paths).unwrap();
+                let analysis = Analysis::new(&cfg, effects, &paths);
+                for reseed_steps in [1, 5, 64] {
+                    let settings = Settings { reseed_steps };
+                    let (a, b) = run(&cfg, &paths, Fidelity::Exact, settings);
+                    let bound = settings.error_bound(&analysis);
+                    let total: f64 = paths.iter().map(|p| p.amplitude_v.norm()).sum();
+                    let (_, max) = errors(&a, &b);
+                    assert!(
+                        max <= bound * total,
+                        "{scheme:?} {label} {settings:?}: {max} > {bound}·{total}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// A long frame (1 ms chirps) with fast movers: the residual video
+    /// phase of the migrating delay, `−½μ(2vt/c)²`, bends the row constant
+    /// by ~0.03 turn over the frame, which the segment chord must follow.
+    #[test]
+    fn the_chord_follows_the_residual_video_phase_curvature() {
+        let spec = WaveformSpec {
+            start_frequency_hz: 77e9,
+            sweep: Sweep::Slope { hz_per_s: 100e12 },
+            chirp_duration_s: 30e-6,
+            chirp_interval_s: 1e-3,
+            adc_start_delay_s: 4e-6,
+            sample_rate_hz: 10e6,
+            samples_per_chirp: 64,
+            chirps_per_frame: 64,
+            frame_period_s: 0.1,
+            wave_speed_mps: SPEED_OF_LIGHT_MPS,
+        };
+        let w = Waveform::new(spec).unwrap();
+        let a = AntennaArray::ula(2, 2, w.wavelength_m()).unwrap();
+        let cfg = RadarConfig::new(w, a, MimoScheme::Tdm, FrontEnd::new(FrontEndSpec::default()).unwrap()).unwrap();
+        let paths: Vec<Path> = [(5.0, 60.0), (9.0, -55.0), (4.0, 0.0)]
+            .iter()
+            .map(|&(r, v)| Path::far_field(r, v, Complex::new(1e-3, 0.0), Vec3::X).unwrap())
+            .collect();
+        let (effects, _) = Fidelity::Exact.resolve(&cfg, &paths).unwrap();
+        let analysis = Analysis::new(&cfg, effects, &paths);
+        // r₂ = ½μ(2v/c)² ≈ 8 turns/s² for 60 m/s.
+        assert!(analysis.max_phase_curvature > 5.0, "{analysis:?}");
+        for tolerance in [1e-3, 1e-5] {
+            let (settings, bound) = Settings::for_tolerance(&analysis, tolerance).unwrap();
+            let (a, b) = run(&cfg, &paths, Fidelity::Exact, settings);
+            let (rel, max) = errors(&a, &b);
+            assert!(max <= bound * 3e-3 && rel <= tolerance, "{settings:?}: max {max}, bound {bound}, rel {rel}");
+        }
+    }
+
+    /// No paths: zeros; a wrong scratch length or zero re-seed interval: a
+    /// typed error, the output untouched.
+    #[test]
+    fn empty_frames_and_bad_arguments() {
+        let cfg = small_radar(32, 8, 2, 2, MimoScheme::Tdm);
+        let mut a = vec![Complex32::new(1.0, 1.0); cfg.raw_shape().len()];
+        let opts = SynthesisOptions::default();
+        oscillator::synthesize(&cfg, &[], opts, Settings { reseed_steps: 4 }, &mut a).unwrap();
+        assert!(a.iter().all(|z| *z == Complex32::new(0.0, 0.0)));
+        let err = oscillator::synthesize(&cfg, &[], opts, Settings { reseed_steps: 0 }, &mut a);
+        assert!(matches!(err, Err(beatsim::Error::ZeroCount { .. })));
+        let mut short = vec![Complex32::new(0.0, 0.0); 3];
+        let err = oscillator::synthesize(&cfg, &[], opts, Settings { reseed_steps: 4 }, &mut short);
+        assert!(matches!(err, Err(beatsim::Error::BufferSize { .. })));
+    }
+}
+
 mod nufft_method {
     use super::*;
     use beatsim::synth::factored::Analysis;

@@ -297,25 +297,7 @@ pub fn tones_to_tiled(
     }
     re.fill(0.0);
     im.fill(0.0);
-    /// Samples converted per kernel call (on-stack buffer).
-    const CHUNK: usize = 256;
-    let mut buf = [Complex32::new(0.0, 0.0); CHUNK];
-    let count = tones.len();
-    for (p, tone) in tones.iter().enumerate() {
-        let mut start = 0;
-        while start < samples {
-            let len = CHUNK.min(samples - start);
-            let chunk = &mut buf[..len];
-            chunk.fill(Complex32::new(0.0, 0.0));
-            crate::tone::accumulate_tones_from(core::slice::from_ref(tone), start as u64, chunk);
-            for (i, z) in chunk.iter().enumerate() {
-                let at = tiled_index(count, p, start + i);
-                re[at] = z.re;
-                im[at] = z.im;
-            }
-            start += len;
-        }
-    }
+    active::tones_to_tiled(tones, samples, re, im);
     Ok(())
 }
 

@@ -20,8 +20,9 @@
 //!   truncated or skipped edges) with threshold factors from the design
 //!   false-alarm probability, into fixed-capacity detection lists, masks or
 //!   threshold maps.
-//! - [`factored`], [`noise`]: the factored synthesis products and the
-//!   complex Gaussian transform.
+//! - [`factored`], [`oscillator`], [`noise`]: the factored synthesis
+//!   products, slow-time oscillator banks and the complex Gaussian
+//!   transform.
 //!
 //! # FFT convention
 //! Forward transforms are **unscaled** with a negative exponent,
@@ -88,6 +89,7 @@ pub mod factored;
 pub mod fft;
 pub mod metrics;
 pub mod noise;
+pub mod oscillator;
 mod simd;
 pub mod spread;
 pub mod tone;

@@ -14,6 +14,7 @@
 //! |---|---|---|
 //! | direct | [`direct`] | every path and row through the kernels' exact fixed-point phase recurrence and f32 sin/cos |
 //! | factored | [`factored`] | per chirp, one fast-time vector per path shared by all rows, advanced from chirp to chirp by a rotating phasor with periodic exact re-seeding; rows are complex matrix products over paths with exact per-pair offset vectors or a Taylor correction |
+//! | oscillator | [`oscillator`] | per pair, one fast-time vector per path carried from chirp to chirp by a fixed per-sample phasor (one complex multiplication per path and sample), exact seeds every `R` chirps; static paths summed once |
 //! | NUFFT | `nufft` (`std`) | the cube as a batched 2-D type-1 non-uniform FFT (exponential-of-semicircle kernel), for paths without migration and coupling curvature |
 //!
 //! [`plan`] picks the fastest method that meets a tolerance and reports
@@ -24,6 +25,7 @@ pub mod direct;
 pub mod factored;
 #[cfg(feature = "std")]
 pub mod nufft;
+pub mod oscillator;
 mod phase;
 pub mod plan;
 pub mod stream;

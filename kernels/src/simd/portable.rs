@@ -28,6 +28,7 @@
 
 pub mod factored;
 pub mod noise;
+pub mod oscillator;
 pub mod spread;
 
 use bytemuck::cast;
@@ -307,6 +308,28 @@ pub fn accumulate_tones_from(tones: &[QuadraticTone], first_sample: u64, out: &m
         let state = &mut state[..chunk.len()];
         for block in out.chunks_mut(TILE) {
             tile(state, block);
+        }
+    }
+}
+
+/// See [`crate::factored::tones_to_tiled`]; lengths already checked, planes
+/// already zeroed. Each tone's 8-sample blocks are its tiles, written in
+/// place with the operations of [`ToneLanes::accumulate`] on zeros, so the
+/// values equal [`super::scalar::tones_to_tiled`] bit for bit.
+pub fn tones_to_tiled(tones: &[QuadraticTone], samples: usize, re: &mut [f32], im: &mut [f32]) {
+    let count = tones.len();
+    for (p, tone) in tones.iter().enumerate() {
+        let mut st = ToneLanes::new(tone, 0);
+        for t in 0..crate::factored::tiles(samples) {
+            let (s, c) = sincos_turns_i32(st.phase.hi);
+            let zr = f32x8::ZERO + (st.amp_re * c - st.amp_im * s);
+            let zi = f32x8::ZERO + (st.amp_re * s + st.amp_im * c);
+            st.phase = st.phase.add(st.step.hi, st.step.lo());
+            st.step = st.step.add(st.step_step_hi, st.step_step_lo);
+            let at = (t * count + p) * LANES;
+            let lanes = LANES.min(samples - t * LANES);
+            re[at..at + lanes].copy_from_slice(&zr.as_array_ref()[..lanes]);
+            im[at..at + lanes].copy_from_slice(&zi.as_array_ref()[..lanes]);
         }
     }
 }

@@ -9,6 +9,7 @@
 
 pub mod factored;
 pub mod noise;
+pub mod oscillator;
 pub mod spread;
 
 use num_complex::Complex32;
@@ -142,6 +143,13 @@ pub fn sincos_turns_fixed_slice(h: &[u32], sin: &mut [f32], cos: &mut [f32]) {
 /// ```
 pub fn accumulate_tones_from(tones: &[QuadraticTone], first_sample: u64, out: &mut [Complex32]) {
     for tone in tones {
+        tone_into(tone, first_sample, out);
+    }
+}
+
+/// One tone added to `out` (see [`accumulate_tones_from`]).
+fn tone_into(tone: &QuadraticTone, first_sample: u64, out: &mut [Complex32]) {
+    {
         let mut phase = tone.phase_at(first_sample);
         // d_k = ψ(k+1) − ψ(k) = p1 + p2 (2k + 1); d_{k+1} = d_k + 2 p2.
         let mut step = tone.rate.wrapping_add(
@@ -156,6 +164,31 @@ pub fn accumulate_tones_from(tones: &[QuadraticTone], first_sample: u64, out: &m
             o.im += ar * s + ai * c;
             phase = phase.wrapping_add(step);
             step = step.wrapping_add(step_step);
+        }
+    }
+}
+
+/// See [`crate::factored::tones_to_tiled`]; lengths already checked, planes
+/// already zeroed: each tone is evaluated as [`accumulate_tones_from`] adds
+/// it to zeros.
+pub fn tones_to_tiled(tones: &[QuadraticTone], samples: usize, re: &mut [f32], im: &mut [f32]) {
+    /// Samples converted per pass (on-stack buffer).
+    const CHUNK: usize = 256;
+    let mut buf = [Complex32::new(0.0, 0.0); CHUNK];
+    let count = tones.len();
+    for (p, tone) in tones.iter().enumerate() {
+        let mut start = 0;
+        while start < samples {
+            let len = CHUNK.min(samples - start);
+            let chunk = &mut buf[..len];
+            chunk.fill(Complex32::new(0.0, 0.0));
+            tone_into(tone, start as u64, chunk);
+            for (i, z) in chunk.iter().enumerate() {
+                let at = crate::factored::tiled_index(count, p, start + i);
+                re[at] = z.re;
+                im[at] = z.im;
+            }
+            start += len;
         }
     }
 }

@@ -1,0 +1,300 @@
+//! Slow-time oscillator banks: a complex vector per path rotated from one
+//! output row to the next by a fixed per-sample phasor, the rows summed over
+//! paths.
+//!
+//! When a path's contribution to a chain of rows (the chirps one Tx–Rx pair
+//! is active in) is `z(j)[k] = z(0)[k]·w[k]ʲ` — the phase linear in the
+//! step `j` at every sample `k`, with any dependence on `k` — each row costs
+//! one complex multiplication and one addition per path and sample, and no
+//! sine or cosine. [`advance_sum`] evaluates
+//!
+//! ```text
+//! for j in 0..steps:
+//!     sums_j[k] = weight_j · Σ_v z_v[k]
+//!     z_v[k] ← z_v[k] · w_v[k]
+//! ```
+//!
+//! (plus an optional base vector in every sum, the paths that do not
+//! change) over a bank of `count` vectors `z_v` with their step phasors `w_v`, both
+//! in the tiled layout of [`factored`](crate::factored) (real and imaginary
+//! planes, 8-sample tiles of all vectors contiguous). The bank is left
+//! advanced by `steps`, so a chain may be evaluated in several calls; the
+//! caller re-seeds it exactly (from [`tones_to_tiled`](crate::factored::tones_to_tiled))
+//! as often as its error budget requires. [`tiled_to_rows`] then writes or
+//! adds the sums to a chain of a cube's rows (row `first + j·stride` at step
+//! `j`), interleaved and scaled.
+//!
+//! # Error
+//! Each step multiplies by the f32 phasor `w` (its own rounding, at most
+//! about 1.2·10⁻⁷ relative for phasors from the tone kernel) and rounds the
+//! product (at most `√5·2⁻²⁴` relative); both add up at worst linearly in
+//! the steps since the last seed. The sum over paths adds the usual f32
+//! summation error.
+//!
+//! # Backends
+//! The SIMD version holds the tiles of up to four vectors in registers
+//! across all steps, so per path and 8 samples a step is two loads (the
+//! phasor), four multiply(-add)s and two additions; the sums tile is written
+//! once per group of four vectors and step. The sums are tiled (step after
+//! step for one tile), so that this inner loop walks memory sequentially; a
+//! cube's rows, thousands of bytes apart, would cost a cache miss per step.
+//! It agrees with the scalar version to f32 rounding (it uses fused
+//! multiply-add where the target has it).
+
+use num_complex::Complex32;
+
+use crate::error::KernelError;
+use crate::factored::{TILE, tiled_len};
+use crate::simd::active;
+
+/// A bank of rotating vectors and their step phasors (tiled planes of
+/// [`tiled_len`]`(count, samples)` values each).
+#[derive(Debug)]
+pub struct Bank<'a> {
+    /// Real plane of the vectors `z`.
+    pub re: &'a mut [f32],
+    /// Imaginary plane of `z`.
+    pub im: &'a mut [f32],
+    /// Real plane of the step phasors `w`.
+    pub step_re: &'a [f32],
+    /// Imaginary plane of `w`.
+    pub step_im: &'a [f32],
+    /// Number of vectors.
+    pub count: usize,
+    /// Samples per vector (and per output row).
+    pub samples: usize,
+}
+
+/// `sums_j = weight_j · (b + Σ_v z_v)` for every step `j < steps`, rotating
+/// the bank by its phasors after each (see the module docs); `b` is the
+/// optional `base`, one vector (planes of [`tiled_len`]`(1, samples)`
+/// values) added to every step — the sum of paths that do not change from
+/// step to step. The sums are a
+/// tiled set of `steps` vectors of [`Bank::samples`] values (planes
+/// `sums_re`, `sums_im` of [`tiled_len`]`(steps, samples)` values), so that
+/// each step's tile is written next to the previous one;
+/// [`tiled_to_rows`] then puts them into the rows of a cube. `weights`,
+/// if given, holds one complex weight per step (a MIMO code); without it
+/// every weight is 1.
+///
+/// # Errors
+/// [`KernelError::LengthMismatch`] when a bank plane is not
+/// [`tiled_len`]`(count, samples)`, a sums plane not
+/// [`tiled_len`]`(steps, samples)`, a base plane not
+/// [`tiled_len`]`(1, samples)` or `weights` not `steps` long.
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::factored::tiled_index;
+/// use beatsim_kernels::oscillator::{Bank, advance_sum};
+/// use num_complex::Complex32;
+/// // One vector of one sample, z = 1, rotating by j per step; two steps.
+/// let (mut re, mut im) = ([0.0_f32; 8], [0.0_f32; 8]);
+/// re[0] = 1.0;
+/// let (wr, mut wi) = ([0.0_f32; 8], [0.0_f32; 8]);
+/// wi[0] = 1.0;
+/// let bank = Bank { re: &mut re, im: &mut im, step_re: &wr, step_im: &wi, count: 1, samples: 1 };
+/// let (mut sr, mut si) = ([0.0_f32; 16], [0.0_f32; 16]);
+/// advance_sum(bank, None, None, &mut sr, &mut si).unwrap();
+/// let step1 = tiled_index(2, 1, 0);
+/// assert_eq!((sr[0], si[0]), (1.0, 0.0));
+/// assert_eq!((sr[step1], si[step1]), (0.0, 1.0));
+/// assert_eq!((re[0], im[0]), (-1.0, 0.0)); // advanced by two steps
+/// ```
+pub fn advance_sum(
+    bank: Bank<'_>,
+    base: Option<(&[f32], &[f32])>,
+    weights: Option<&[Complex32]>,
+    sums_re: &mut [f32],
+    sums_im: &mut [f32],
+) -> Result<(), KernelError> {
+    let n = tiled_len(bank.count, bank.samples);
+    for actual in [
+        bank.re.len(),
+        bank.im.len(),
+        bank.step_re.len(),
+        bank.step_im.len(),
+    ] {
+        if actual != n {
+            return Err(KernelError::LengthMismatch {
+                expected: n,
+                actual,
+            });
+        }
+    }
+    if bank.samples == 0 {
+        return Ok(());
+    }
+    let steps = sums_re.len() / tiled_len(1, bank.samples);
+    let m = tiled_len(steps, bank.samples);
+    for actual in [sums_re.len(), sums_im.len()] {
+        if actual != m {
+            return Err(KernelError::LengthMismatch {
+                expected: m,
+                actual,
+            });
+        }
+    }
+    if let Some(w) = weights {
+        if w.len() != steps {
+            return Err(KernelError::LengthMismatch {
+                expected: steps,
+                actual: w.len(),
+            });
+        }
+    }
+    if let Some((br, bi)) = base {
+        let one = tiled_len(1, bank.samples);
+        for actual in [br.len(), bi.len()] {
+            if actual != one {
+                return Err(KernelError::LengthMismatch {
+                    expected: one,
+                    actual,
+                });
+            }
+        }
+    }
+    active::oscillator::advance_sum(bank, steps, base, weights, sums_re, sums_im);
+    Ok(())
+}
+
+/// The output rows of a chain of steps: row `first + j·stride` for step
+/// `j < steps`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Chain {
+    /// Row of step 0.
+    pub first: usize,
+    /// Rows from one step to the next (≥ 1 when `steps > 1`).
+    pub stride: usize,
+    /// Number of steps.
+    pub steps: usize,
+}
+
+/// How [`tiled_to_rows`] updates the rows it reaches.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RowUpdate {
+    /// `row = scale·v` (the first contribution to a row; nothing is read).
+    Write,
+    /// `row += scale·v`.
+    Add,
+}
+
+/// `out[first + j·stride][k] = / += scale·v_j[k]` ([`RowUpdate`]) for the
+/// tiled set `v` of `chain.steps` vectors of `samples` values; `out` holds
+/// rows of `samples` interleaved complex values.
+///
+/// # Errors
+/// [`KernelError::LengthMismatch`] when a plane is not
+/// [`tiled_len`]`(steps, samples)`, `out` is not a whole number of rows, or
+/// the chain's last row lies beyond `out` (reported as the length `out`
+/// would need); [`KernelError::OutOfDomain`] for a zero stride with more
+/// than one step.
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::oscillator::{Chain, RowUpdate, tiled_to_rows};
+/// use num_complex::Complex32;
+/// let (mut re, im) = ([0.0_f32; 16], [0.0_f32; 16]);
+/// re[0] = 1.0; // step 0, sample 0
+/// re[8] = 2.0; // step 1, sample 0
+/// let mut out = [Complex32::new(5.0, 0.0); 3];
+/// let chain = Chain { first: 0, stride: 2, steps: 2 };
+/// tiled_to_rows(&re, &im, 1, chain, RowUpdate::Add, 0.5, &mut out).unwrap();
+/// assert_eq!((out[0].re, out[1].re, out[2].re), (5.5, 5.0, 6.0));
+/// ```
+pub fn tiled_to_rows(
+    re: &[f32],
+    im: &[f32],
+    samples: usize,
+    chain: Chain,
+    update: RowUpdate,
+    scale: f32,
+    out: &mut [Complex32],
+) -> Result<(), KernelError> {
+    let n = tiled_len(chain.steps, samples);
+    for actual in [re.len(), im.len()] {
+        if actual != n {
+            return Err(KernelError::LengthMismatch {
+                expected: n,
+                actual,
+            });
+        }
+    }
+    if chain.steps == 0 || samples == 0 {
+        return Ok(());
+    }
+    if chain.stride == 0 && chain.steps > 1 {
+        return Err(KernelError::OutOfDomain {
+            parameter: "chain stride",
+            requirement: "at least 1 for more than one step",
+        });
+    }
+    if out.len() % samples != 0 {
+        return Err(KernelError::LengthMismatch {
+            expected: (out.len() / samples + 1) * samples,
+            actual: out.len(),
+        });
+    }
+    let last = (chain.steps - 1)
+        .checked_mul(chain.stride)
+        .and_then(|r| r.checked_add(chain.first))
+        .unwrap_or(usize::MAX);
+    if last >= out.len() / samples {
+        return Err(KernelError::LengthMismatch {
+            expected: last.saturating_add(1).saturating_mul(samples),
+            actual: out.len(),
+        });
+    }
+    // Blocks of steps: the block's rows are written tile after tile, and
+    // the block's tiles of one sample range are read contiguously.
+    const STEP_BLOCK: usize = 64;
+    let mut j0 = 0;
+    while j0 < chain.steps {
+        let j1 = (j0 + STEP_BLOCK).min(chain.steps);
+        for t in 0..crate::factored::tiles(samples) {
+            let k0 = t * TILE;
+            let lanes = TILE.min(samples - k0);
+            for j in j0..j1 {
+                let row = (chain.first + j * chain.stride) * samples + k0;
+                let at = (t * chain.steps + j) * TILE;
+                let (r, i) = (&re[at..at + TILE], &im[at..at + TILE]);
+                scatter_tile(r, i, update, scale, &mut out[row..row + lanes]);
+            }
+        }
+        j0 = j1;
+    }
+    Ok(())
+}
+
+/// One tile into (up to 8) interleaved values; a whole tile has a fixed
+/// length so the compiler can interleave with vector shuffles.
+#[inline(always)]
+fn scatter_tile(re: &[f32], im: &[f32], update: RowUpdate, scale: f32, out: &mut [Complex32]) {
+    if let (Ok(full), Ok(re), Ok(im)) = (
+        <&mut [Complex32; TILE]>::try_from(&mut *out),
+        <&[f32; TILE]>::try_from(re),
+        <&[f32; TILE]>::try_from(im),
+    ) {
+        match update {
+            RowUpdate::Write => {
+                for lane in 0..TILE {
+                    full[lane] = Complex32::new(scale * re[lane], scale * im[lane]);
+                }
+            }
+            RowUpdate::Add => {
+                for lane in 0..TILE {
+                    full[lane].re += scale * re[lane];
+                    full[lane].im += scale * im[lane];
+                }
+            }
+        }
+        return;
+    }
+    for (lane, o) in out.iter_mut().enumerate() {
+        let v = Complex32::new(scale * re[lane], scale * im[lane]);
+        match update {
+            RowUpdate::Write => *o = v,
+            RowUpdate::Add => *o += v,
+        }
+    }
+}

@@ -1,0 +1,521 @@
+//! The oscillator method: per Tx–Rx pair and path, one fast-time vector
+//! carried from chirp to chirp by a fixed per-sample phasor, with periodic
+//! exact re-seeding; paths that do not move cost nothing per chirp.
+//!
+//! # Decomposition
+//! Pair `(m, n)` is active in a chain of raw chirps `l_j = l₀ + j·s` (TDM:
+//! every `M`-th chirp from `l₀ = m`; CDM and FDM: every chirp), at times
+//! `t_j = t₀ + jΔ` ([`chirp_times`]; `Δ = s·Tp`). Its row at step `j`
+//! receives from path `p` the tone
+//! `c·e^{j2π(p₀(t_j) + p₁(t_j)k + p₂k²)}` ([`PhaseConstants::pair`]): the
+//! rate `p₁(t) = q₀ + q₁t` is linear in `t` (range migration), `p₂` does
+//! not depend on `t`, and the row constant
+//! `p₀(t) = frac(c₀ + c₁t) + r₀ + r₁t + r₂t²` is quadratic. So from one step
+//! to the next the contribution `z_j[k]` is multiplied by
+//! `w[k] = e^{j2π(Δ₀ + q₁Δ·k)}` — exactly, when `r₂ = 0`, with
+//! `Δ₀ = (c₁ + r₁)Δ`. `r₂ = −½μ(2v/c)²` (residual video phase under range
+//! migration) makes the step phase drift by `2r₂Δ²` per step; within a
+//! segment of `n` steps between exact seeds the method uses the chord
+//! `Δ₀ = (c₁ + r₁)Δ + r₂Δ(t_a + t_b)` (`t_a`, `t_b` the segment's first and
+//! last step), which is exact at both ends and wrong by at most
+//! `|r₂|Δ²(n − 1)²/4` turns in between.
+//!
+//! Each segment seeds the bank exactly from the fixed-point tone kernel
+//! ([`tones_to_tiled`]), then
+//! [`advance_sum`] forms every step's sum over paths with one complex
+//! multiplication per path and sample, and [`tiled_to_rows`] writes the sums
+//! into the chain's rows (scaled back to volts). A path with zero range rate
+//! has no time dependence at all: its contributions to a pair, summed over
+//! the static paths once, are the same in every step (the kernel's base
+//! vector).
+//!
+//! # Error bound (relative to each path's amplitude)
+//! - recurrence drift: `(R − 1)·`[`ROTATION_ERROR`] for segments of `R`
+//!   steps;
+//! - the chord: `2π·|r₂|max·(Δ(R − 1))²/4`;
+//! - f32 evaluation: [`EVALUATION_ERROR`] (seeds, phasors, summation);
+//!
+//! times the transmitters meeting in one raw row (CDM). Static paths only
+//! carry the evaluation error.
+
+use beatsim_kernels::QuadraticTone;
+use beatsim_kernels::factored::{tiled_len, tones_to_tiled};
+use beatsim_kernels::oscillator::{Bank, Chain, RowUpdate, advance_sum, tiled_to_rows};
+use num_complex::Complex32;
+
+use super::phase::PhaseConstants;
+use super::{frac, scaled_gain};
+use crate::config::RadarConfig;
+use crate::effects::Effects;
+use crate::error::{Error, buffer_len};
+use crate::mimo::MimoScheme;
+use crate::path::Path;
+use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept, prepare};
+
+pub use super::factored::{EVALUATION_ERROR, ROTATION_ERROR};
+
+/// Moving paths whose vectors are held at once.
+pub const PATH_CHUNK: usize = 64;
+
+/// Settings of the oscillator method.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Settings {
+    /// Steps of a pair's chain between exact seeds (≥ 1; 1 seeds every
+    /// step and never rotates).
+    pub reseed_steps: usize,
+}
+
+/// What a frame needs from the oscillator method.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Analysis {
+    /// Paths with a non-zero range rate (the ones rotated per step).
+    pub moving_paths: usize,
+    /// Paths with zero range rate (summed once per pair).
+    pub static_paths: usize,
+    /// Largest `|r₂|` over the paths, turns/s².
+    pub max_phase_curvature: f64,
+    /// Longest step of a pair's chain, s.
+    pub step_s: f64,
+    /// Longest chain, steps.
+    pub chain_steps: usize,
+    /// Transmitters whose signals meet in one raw row (M for CDM, else 1).
+    pub sources_per_row: usize,
+}
+
+impl Analysis {
+    /// Scans the (valid) paths.
+    pub fn new(config: &RadarConfig, effects: Effects, paths: &[Path]) -> Self {
+        let constants = PhaseConstants::new(config, effects);
+        let mut moving_paths = 0;
+        let mut max_phase_curvature: f64 = 0.0;
+        for p in paths {
+            if p.range_rate_mps != 0.0 {
+                moving_paths += 1;
+                let (_, _, _, phase) = constants.pair(p, 0, 0.0);
+                max_phase_curvature = max_phase_curvature.max(libm::fabs(phase.rest2));
+            }
+        }
+        let num_tx = config.array().num_tx();
+        let (mut step_s, mut chain_steps) = (0.0_f64, 0);
+        for tx in 0..num_tx {
+            let c = PairChain::new(config, effects, tx, 0);
+            step_s = step_s.max(c.step_s);
+            chain_steps = chain_steps.max(c.steps);
+        }
+        Analysis {
+            moving_paths,
+            static_paths: paths.len() - moving_paths,
+            max_phase_curvature,
+            step_s,
+            chain_steps,
+            sources_per_row: if config.mimo().is_cdm() { num_tx } else { 1 },
+        }
+    }
+
+    /// Bound of the chord approximation for segments of `steps` steps.
+    pub fn chord_bound(&self, steps: usize) -> f64 {
+        let span = self.step_s * steps.saturating_sub(1) as f64;
+        core::f64::consts::TAU * self.max_phase_curvature * span * span / 4.0
+    }
+}
+
+impl Settings {
+    /// The longest segments whose error bound fits `tolerance`, with that
+    /// bound; `None` when even one-step segments (every row seeded) exceed
+    /// it.
+    pub fn for_tolerance(analysis: &Analysis, tolerance: f64) -> Option<(Self, f64)> {
+        let budget = tolerance / analysis.sources_per_row as f64 - EVALUATION_ERROR;
+        if !(budget > 0.0) {
+            return None;
+        }
+        let longest = analysis.chain_steps.max(1);
+        let fits = |r: usize| {
+            let s = Settings { reseed_steps: r };
+            s.error_bound(analysis) <= tolerance
+        };
+        // The bound grows with R: the largest R that fits, by bisection.
+        let (mut lo, mut hi) = (1, longest);
+        if fits(hi) {
+            lo = hi;
+        }
+        while lo < hi {
+            let mid = (lo + hi).div_ceil(2);
+            if fits(mid) { lo = mid } else { hi = mid - 1 }
+        }
+        let settings = Settings { reseed_steps: lo };
+        Some((settings, settings.error_bound(analysis)))
+    }
+
+    /// The relative error bound per path of these settings.
+    pub fn error_bound(&self, analysis: &Analysis) -> f64 {
+        let r = self.reseed_steps.max(1);
+        let moving = if analysis.moving_paths > 0 {
+            (r - 1) as f64 * ROTATION_ERROR + analysis.chord_bound(r)
+        } else {
+            0.0
+        };
+        analysis.sources_per_row as f64 * (moving + EVALUATION_ERROR)
+    }
+
+    /// Exact seeds per pair chain of `steps` steps.
+    pub fn seeds(&self, steps: usize) -> usize {
+        steps.div_ceil(self.reseed_steps.max(1))
+    }
+}
+
+/// One pair's chain of chirps and rows.
+#[derive(Clone, Copy, Debug)]
+struct PairChain {
+    first_chirp: usize,
+    chirp_stride: usize,
+    steps: usize,
+    /// Rows of the raw cube (step 0 and the stride).
+    rows: (usize, usize),
+    step_s: f64,
+    /// Effective time of step 0, s.
+    t0: f64,
+}
+
+impl PairChain {
+    fn new(config: &RadarConfig, effects: Effects, tx: usize, rx: usize) -> Self {
+        let shape = config.raw_shape();
+        let num_tx = config.array().num_tx();
+        let (first_chirp, chirp_stride) = match config.mimo() {
+            MimoScheme::Tdm => (tx, num_tx),
+            _ => (0, 1),
+        };
+        let steps = shape.chirps.saturating_sub(first_chirp).div_ceil(chirp_stride);
+        let channel = match config.mimo() {
+            MimoScheme::Fdm { .. } => tx * config.array().num_rx() + rx,
+            _ => rx,
+        };
+        let t_eff = |l: usize| {
+            let (start, block) = chirp_times(config, l);
+            if effects.tdm_slot_timing { start } else { block }
+        };
+        let t0 = t_eff(first_chirp);
+        let step_s = if steps > 1 {
+            t_eff(first_chirp + chirp_stride) - t0
+        } else {
+            0.0
+        };
+        PairChain {
+            first_chirp,
+            chirp_stride,
+            steps,
+            rows: (
+                first_chirp * shape.channels + channel,
+                chirp_stride * shape.channels,
+            ),
+            step_s,
+            t0,
+        }
+    }
+
+    fn time(&self, step: usize) -> f64 {
+        self.t0 + step as f64 * self.step_s
+    }
+}
+
+/// Caller-provided scratch of the oscillator method (lengths from
+/// [`Scratch::lengths`]).
+#[derive(Debug)]
+pub struct Scratch<'a> {
+    /// The bank (vectors and phasors), four tiled planes of
+    /// [`tiled_len`]`(PATH_CHUNK, samples)`.
+    pub bank: &'a mut [f32],
+    /// The static paths' sum (two planes of [`tiled_len`]`(1, samples)`) and
+    /// the step sums (two planes of [`tiled_len`]`(R, samples)`).
+    pub sums: &'a mut [f32],
+    /// The MIMO code of each step of a segment (CDM only; may be empty
+    /// otherwise).
+    pub codes: &'a mut [Complex32],
+}
+
+/// Lengths of the two [`Scratch`] buffers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ScratchLengths {
+    /// `f32` values of [`Scratch::bank`].
+    pub bank: usize,
+    /// `f32` values of [`Scratch::sums`].
+    pub sums: usize,
+    /// Complex values of [`Scratch::codes`].
+    pub codes: usize,
+}
+
+impl Scratch<'_> {
+    /// The buffer lengths [`synthesize_with_scratch`] needs.
+    pub fn lengths(config: &RadarConfig, settings: Settings) -> ScratchLengths {
+        let shape = config.raw_shape();
+        let steps = settings.reseed_steps.clamp(1, shape.chirps.max(1));
+        ScratchLengths {
+            bank: 4 * tiled_len(PATH_CHUNK, shape.samples),
+            sums: 2 * tiled_len(1, shape.samples) + 2 * tiled_len(steps, shape.samples),
+            codes: if config.mimo().is_cdm() { steps } else { 0 },
+        }
+    }
+}
+
+/// Synthesizes the raw f32 cube with the oscillator method, using
+/// caller-provided scratch; the report is the model's (see
+/// [`Settings::error_bound`] for the method's).
+///
+/// # Errors
+/// [`Error::BufferSize`] for a wrong `out` or scratch length;
+/// [`Error::ZeroCount`] for `reseed_steps = 0`; as
+/// [`reference::synthesize_raw`](crate::reference::synthesize_raw).
+pub fn synthesize_with_scratch(
+    config: &RadarConfig,
+    paths: &[Path],
+    options: SynthesisOptions,
+    settings: Settings,
+    out: &mut [Complex32],
+    scratch: Scratch<'_>,
+) -> Result<SynthesisReport, Error> {
+    let shape = config.raw_shape();
+    buffer_len("raw cube", shape.len(), out.len())?;
+    if settings.reseed_steps == 0 {
+        return Err(Error::ZeroCount {
+            parameter: "reseed_steps",
+        });
+    }
+    let lengths = Scratch::lengths(config, settings);
+    buffer_len("oscillator bank scratch", lengths.bank, scratch.bank.len())?;
+    buffer_len("oscillator sums scratch", lengths.sums, scratch.sums.len())?;
+    buffer_len("oscillator code scratch", lengths.codes, scratch.codes.len())?;
+    let (effects, error_bound_rad, skipped_paths) = prepare(config, paths, options)?;
+    let (gain, multiplier) = scaled_gain(config, paths);
+    let kept = |p: &&Path| skipped_paths == 0 || is_kept(config, p, options.out_of_band);
+    if shape.samples == 0 || !paths.iter().any(|p| kept(&p)) {
+        out.fill(Complex32::new(0.0, 0.0));
+    } else {
+        let frame = Frame {
+            config,
+            effects,
+            settings,
+            gain,
+            multiplier,
+        };
+        let array = config.array();
+        let mut scratch = scratch;
+        for e in array.virtual_elements() {
+            let chain = PairChain::new(config, effects, e.tx, e.rx);
+            frame.add_pair(paths.iter().filter(kept), e.tx, e.rx, &chain, &mut scratch, out);
+        }
+    }
+    Ok(SynthesisReport {
+        effects,
+        error_bound_rad,
+        skipped_paths,
+    })
+}
+
+/// The oscillator method with its scratch allocated internally.
+///
+/// # Errors
+/// As [`synthesize_with_scratch`].
+#[cfg(feature = "alloc")]
+pub fn synthesize(
+    config: &RadarConfig,
+    paths: &[Path],
+    options: SynthesisOptions,
+    settings: Settings,
+    out: &mut [Complex32],
+) -> Result<SynthesisReport, Error> {
+    let len = Scratch::lengths(config, settings);
+    let mut bank = alloc::vec![0.0_f32; len.bank];
+    let mut sums = alloc::vec![0.0_f32; len.sums];
+    let mut codes = alloc::vec![Complex32::new(0.0, 0.0); len.codes];
+    let scratch = Scratch {
+        bank: &mut bank,
+        sums: &mut sums,
+        codes: &mut codes,
+    };
+    synthesize_with_scratch(config, paths, options, settings, out, scratch)
+}
+
+const ZERO_TONE: QuadraticTone = QuadraticTone {
+    phase: 0,
+    rate: 0,
+    curvature: 0,
+    amplitude: Complex32::new(0.0, 0.0),
+};
+
+/// The per-frame constants.
+struct Frame<'a> {
+    config: &'a RadarConfig,
+    effects: Effects,
+    settings: Settings,
+    /// Receiver voltage gain times the internal amplitude scaling.
+    gain: f64,
+    /// Output multiplier undoing the internal scaling.
+    multiplier: f32,
+}
+
+impl Frame<'_> {
+    /// Writes (or, for CDM transmitters after the first, adds) pair
+    /// `(tx, rx)`'s contribution of `paths` to its chain's rows.
+    fn add_pair<'p>(
+        &self,
+        paths: impl Iterator<Item = &'p Path> + Clone,
+        tx: usize,
+        rx: usize,
+        chain: &PairChain,
+        scratch: &mut Scratch<'_>,
+        out: &mut [Complex32],
+    ) {
+        let config = self.config;
+        let samples = config.raw_shape().samples;
+        let array = config.array();
+        let scheme = config.mimo();
+        let num_tx = array.num_tx();
+        let constants = PhaseConstants::new(config, self.effects);
+        let one = tiled_len(1, samples);
+        let (base, sums) = scratch.sums.split_at_mut(2 * one);
+        let codes = &mut *scratch.codes;
+        let (base_re, base_im) = base.split_at_mut(one);
+        let full = tiled_len(PATH_CHUNK, samples);
+        let (z, w) = scratch.bank.split_at_mut(2 * full);
+        let (z_re, z_im) = z.split_at_mut(full);
+        let (w_re, w_im) = w.split_at_mut(full);
+
+        // The tone of path `p` through this pair at chain time `t`.
+        let tone = |p: &Path, t: f64| {
+            let delta = p.half_path_offset_m(array, tx, rx);
+            let (q0, q1, p2, phase) = constants.pair(p, tx, delta);
+            let a = p.amplitude_v * self.gain;
+            QuadraticTone::from_turns(
+                phase.constant_turns(t),
+                q0 + q1 * t,
+                p2,
+                Complex32::new(a.re as f32, a.im as f32),
+            )
+        };
+        // The static paths' sum, the same at every step.
+        base_re.fill(0.0);
+        base_im.fill(0.0);
+        let mut has_base = false;
+        {
+            let mut tones = [ZERO_TONE; PATH_CHUNK];
+            let mut count = 0;
+            let mut row = [Complex32::new(0.0, 0.0); 256];
+            let mut flush = |tones: &[QuadraticTone]| {
+                let mut start = 0;
+                while start < samples {
+                    let len = row.len().min(samples - start);
+                    let r = &mut row[..len];
+                    r.fill(Complex32::new(0.0, 0.0));
+                    beatsim_kernels::accumulate_tones_from(tones, start as u64, r);
+                    for (i, z) in r.iter().enumerate() {
+                        base_re[start + i] += z.re;
+                        base_im[start + i] += z.im;
+                    }
+                    start += len;
+                }
+            };
+            for p in paths.clone().filter(|p| p.range_rate_mps == 0.0) {
+                tones[count] = tone(p, chain.t0);
+                count += 1;
+                has_base = true;
+                if count == PATH_CHUNK {
+                    flush(&tones);
+                    count = 0;
+                }
+            }
+            if count > 0 {
+                flush(&tones[..count]);
+            }
+        }
+
+        // Moving paths in chunks; every chunk runs the whole chain.
+        let r = self.settings.reseed_steps.max(1);
+        let mut moving = paths.filter(|p| p.range_rate_mps != 0.0).peekable();
+        let mut first_chunk = true;
+        let mut chunk = [ZERO_TONE; PATH_CHUNK];
+        let mut selected: [Option<&Path>; PATH_CHUNK] = [None; PATH_CHUNK];
+        loop {
+            let mut count = 0;
+            while count < PATH_CHUNK {
+                match moving.next() {
+                    Some(p) => {
+                        selected[count] = Some(p);
+                        count += 1;
+                    }
+                    None => break,
+                }
+            }
+            if count == 0 && !first_chunk {
+                break;
+            }
+            let set = tiled_len(count, samples);
+            let mut j0 = 0;
+            while j0 < chain.steps {
+                let n = r.min(chain.steps - j0);
+                let (t_a, t_b) = (chain.time(j0), chain.time(j0 + n - 1));
+                let (zr, zi) = (&mut z_re[..set], &mut z_im[..set]);
+                let (wr, wi) = (&mut w_re[..set], &mut w_im[..set]);
+                if count > 0 {
+                    for (slot, p) in chunk.iter_mut().zip(selected[..count].iter().flatten()) {
+                        *slot = tone(p, t_a);
+                    }
+                    // Lengths match by construction.
+                    let _ = tones_to_tiled(&chunk[..count], samples, zr, zi);
+                    for (slot, p) in chunk.iter_mut().zip(selected[..count].iter().flatten()) {
+                        let delta = p.half_path_offset_m(array, tx, rx);
+                        let (_, q1, _, phase) = constants.pair(p, tx, delta);
+                        let step = chain.step_s;
+                        let d0 = frac(
+                            (phase.carrier1 + phase.rest1) * step + phase.rest2 * step * (t_a + t_b),
+                        );
+                        *slot = QuadraticTone::from_turns(
+                            d0,
+                            q1 * step,
+                            0.0,
+                            Complex32::new(1.0, 0.0),
+                        );
+                    }
+                    let _ = tones_to_tiled(&chunk[..count], samples, wr, wi);
+                }
+                let steps_len = tiled_len(n, samples);
+                let (s_re, rest) = sums.split_at_mut(steps_len);
+                let s_im = &mut rest[..steps_len];
+                let codes = if scheme.is_cdm() {
+                    for (j, wgt) in codes[..n].iter_mut().enumerate() {
+                        let l = chain.first_chirp + (j0 + j) * chain.chirp_stride;
+                        let c = scheme.code(tx, l, num_tx);
+                        *wgt = Complex32::new(c.re as f32, c.im as f32);
+                    }
+                    Some(&codes[..n])
+                } else {
+                    None
+                };
+                let bank = Bank {
+                    re: zr,
+                    im: zi,
+                    step_re: wr,
+                    step_im: wi,
+                    count,
+                    samples,
+                };
+                let base = (first_chunk && has_base).then_some((&*base_re, &*base_im));
+                let _ = advance_sum(bank, base, codes, s_re, s_im);
+                let update = if first_chunk && (!scheme.is_cdm() || tx == 0) {
+                    RowUpdate::Write
+                } else {
+                    RowUpdate::Add
+                };
+                let rows = Chain {
+                    first: chain.rows.0 + j0 * chain.rows.1,
+                    stride: chain.rows.1,
+                    steps: n,
+                };
+                let _ = tiled_to_rows(s_re, s_im, samples, rows, update, self.multiplier, out);
+                j0 += n;
+            }
+            first_chunk = false;
+            if count < PATH_CHUNK {
+                break;
+            }
+        }
+    }
+}
