@@ -272,7 +272,11 @@ mod oscillator_method {
                 (0..n)
                     .map(|i| {
                         let az = -1.0 + 2.0 * (i as f64 + 0.5) / n as f64;
-                        let v = if moving { -25.0 + 50.0 * i as f64 / n as f64 } else { 0.0 };
+                        let v = if moving {
+                            -25.0 + 50.0 * i as f64 / n as f64
+                        } else {
+                            0.0
+                        };
                         Path::far_field(
                             2.0 + 40.0 * i as f64 / n as f64,
                             v,
@@ -285,7 +289,10 @@ mod oscillator_method {
             };
             let mut mixed = make(150, true);
             mixed.extend(make(5, false));
-            for (paths, label) in [(mixed, "150 moving + 5 static"), (make(7, false), "static only")] {
+            for (paths, label) in [
+                (mixed, "150 moving + 5 static"),
+                (make(7, false), "static only"),
+            ] {
                 let (effects, _) = Fidelity::Exact.resolve(&cfg, &paths).unwrap();
                 let analysis = Analysis::new(&cfg, effects, &paths);
                 for reseed_steps in [1, 5, 64] {
@@ -322,7 +329,13 @@ mod oscillator_method {
         };
         let w = Waveform::new(spec).unwrap();
         let a = AntennaArray::ula(2, 2, w.wavelength_m()).unwrap();
-        let cfg = RadarConfig::new(w, a, MimoScheme::Tdm, FrontEnd::new(FrontEndSpec::default()).unwrap()).unwrap();
+        let cfg = RadarConfig::new(
+            w,
+            a,
+            MimoScheme::Tdm,
+            FrontEnd::new(FrontEndSpec::default()).unwrap(),
+        )
+        .unwrap();
         let paths: Vec<Path> = [(5.0, 60.0), (9.0, -55.0), (4.0, 0.0)]
             .iter()
             .map(|&(r, v)| Path::far_field(r, v, Complex::new(1e-3, 0.0), Vec3::X).unwrap())
@@ -335,7 +348,10 @@ mod oscillator_method {
             let (settings, bound) = Settings::for_tolerance(&analysis, tolerance).unwrap();
             let (a, b) = run(&cfg, &paths, Fidelity::Exact, settings);
             let (rel, max) = errors(&a, &b);
-            assert!(max <= bound * 3e-3 && rel <= tolerance, "{settings:?}: max {max}, bound {bound}, rel {rel}");
+            assert!(
+                max <= bound * 3e-3 && rel <= tolerance,
+                "{settings:?}: max {max}, bound {bound}, rel {rel}"
+            );
         }
     }
 

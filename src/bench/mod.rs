@@ -315,6 +315,7 @@ pub fn measure(
             );
         }
         match c.method {
+            Method::Oscillator(s) => row.note = std::format!("reseed {}", s.reseed_steps),
             Method::Nufft { kernel, terms } => {
                 row.note = std::format!("w {} terms {}", kernel.width, terms)
             }

@@ -33,7 +33,8 @@
 //! - recurrence drift: `(R − 1)·`[`ROTATION_ERROR`] for segments of `R`
 //!   steps;
 //! - the chord: `2π·|r₂|max·(Δ(R − 1))²/4`;
-//! - f32 evaluation: [`EVALUATION_ERROR`] (seeds, phasors, summation);
+//! - f32 evaluation: [`Analysis::evaluation_bound`] (seeds, codes, and the
+//!   summation, which grows with the number of terms summed);
 //!
 //! times the transmitters meeting in one raw row (CDM). Static paths only
 //! carry the evaluation error.
@@ -52,7 +53,17 @@ use crate::mimo::MimoScheme;
 use crate::path::Path;
 use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept, prepare};
 
-pub use super::factored::{EVALUATION_ERROR, ROTATION_ERROR};
+pub use super::factored::ROTATION_ERROR;
+
+/// Error of one value from the tone kernel (f32 sin/cos ≤ 7.4·10⁻⁸ per
+/// component, the amplitude product), relative to its amplitude.
+pub const SEED_ERROR: f64 = 1.2e-7;
+
+/// Error of a complex f32 product (`√5·2⁻²⁴`), here the CDM code.
+pub const CDM_CODE_ERROR: f64 = 1.34e-7;
+
+/// Unit roundoff of f32 (2⁻²⁴).
+pub const UNIT_ROUNDOFF: f64 = 5.960_464_477_539_063e-8;
 
 /// Moving paths whose vectors are held at once.
 pub const PATH_CHUNK: usize = 64;
@@ -112,6 +123,23 @@ impl Analysis {
         }
     }
 
+    /// Bound of the f32 evaluation apart from drift and chord, relative to
+    /// the sum of the row's path amplitudes: a seed or phasor from the tone
+    /// kernel ([`SEED_ERROR`]), a CDM code multiplication, and the f32
+    /// summation — one rounding (2⁻²⁴ relative) per term added: the bank's
+    /// vectors, the static tones (both in chunks of [`PATH_CHUNK`]), the base
+    /// and each later chunk's addition into the rows.
+    pub fn evaluation_bound(&self) -> f64 {
+        let terms = |n: usize| n.min(PATH_CHUNK) + n.div_ceil(PATH_CHUNK);
+        let sums = (terms(self.moving_paths) + terms(self.static_paths) + 1) as f64;
+        let code = if self.sources_per_row > 1 {
+            CDM_CODE_ERROR
+        } else {
+            0.0
+        };
+        SEED_ERROR + code + sums * UNIT_ROUNDOFF
+    }
+
     /// Bound of the chord approximation for segments of `steps` steps.
     pub fn chord_bound(&self, steps: usize) -> f64 {
         let span = self.step_s * steps.saturating_sub(1) as f64;
@@ -124,8 +152,8 @@ impl Settings {
     /// bound; `None` when even one-step segments (every row seeded) exceed
     /// it.
     pub fn for_tolerance(analysis: &Analysis, tolerance: f64) -> Option<(Self, f64)> {
-        let budget = tolerance / analysis.sources_per_row as f64 - EVALUATION_ERROR;
-        if !(budget > 0.0) {
+        let budget = tolerance / analysis.sources_per_row as f64 - analysis.evaluation_bound();
+        if budget.is_nan() || budget <= 0.0 {
             return None;
         }
         let longest = analysis.chain_steps.max(1);
@@ -154,7 +182,7 @@ impl Settings {
         } else {
             0.0
         };
-        analysis.sources_per_row as f64 * (moving + EVALUATION_ERROR)
+        analysis.sources_per_row as f64 * (moving + analysis.evaluation_bound())
     }
 
     /// Exact seeds per pair chain of `steps` steps.
@@ -184,14 +212,21 @@ impl PairChain {
             MimoScheme::Tdm => (tx, num_tx),
             _ => (0, 1),
         };
-        let steps = shape.chirps.saturating_sub(first_chirp).div_ceil(chirp_stride);
+        let steps = shape
+            .chirps
+            .saturating_sub(first_chirp)
+            .div_ceil(chirp_stride);
         let channel = match config.mimo() {
             MimoScheme::Fdm { .. } => tx * config.array().num_rx() + rx,
             _ => rx,
         };
         let t_eff = |l: usize| {
             let (start, block) = chirp_times(config, l);
-            if effects.tdm_slot_timing { start } else { block }
+            if effects.tdm_slot_timing {
+                start
+            } else {
+                block
+            }
         };
         let t0 = t_eff(first_chirp);
         let step_s = if steps > 1 {
@@ -282,7 +317,11 @@ pub fn synthesize_with_scratch(
     let lengths = Scratch::lengths(config, settings);
     buffer_len("oscillator bank scratch", lengths.bank, scratch.bank.len())?;
     buffer_len("oscillator sums scratch", lengths.sums, scratch.sums.len())?;
-    buffer_len("oscillator code scratch", lengths.codes, scratch.codes.len())?;
+    buffer_len(
+        "oscillator code scratch",
+        lengths.codes,
+        scratch.codes.len(),
+    )?;
     let (effects, error_bound_rad, skipped_paths) = prepare(config, paths, options)?;
     let (gain, multiplier) = scaled_gain(config, paths);
     let kept = |p: &&Path| skipped_paths == 0 || is_kept(config, p, options.out_of_band);
@@ -300,7 +339,14 @@ pub fn synthesize_with_scratch(
         let mut scratch = scratch;
         for e in array.virtual_elements() {
             let chain = PairChain::new(config, effects, e.tx, e.rx);
-            frame.add_pair(paths.iter().filter(kept), e.tx, e.rx, &chain, &mut scratch, out);
+            frame.add_pair(
+                paths.iter().filter(kept),
+                e.tx,
+                e.rx,
+                &chain,
+                &mut scratch,
+                out,
+            );
         }
     }
     Ok(SynthesisReport {
@@ -465,14 +511,11 @@ impl Frame<'_> {
                         let (_, q1, _, phase) = constants.pair(p, tx, delta);
                         let step = chain.step_s;
                         let d0 = frac(
-                            (phase.carrier1 + phase.rest1) * step + phase.rest2 * step * (t_a + t_b),
+                            (phase.carrier1 + phase.rest1) * step
+                                + phase.rest2 * step * (t_a + t_b),
                         );
-                        *slot = QuadraticTone::from_turns(
-                            d0,
-                            q1 * step,
-                            0.0,
-                            Complex32::new(1.0, 0.0),
-                        );
+                        *slot =
+                            QuadraticTone::from_turns(d0, q1 * step, 0.0, Complex32::new(1.0, 0.0));
                     }
                     let _ = tones_to_tiled(&chunk[..count], samples, wr, wi);
                 }

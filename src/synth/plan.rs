@@ -24,6 +24,7 @@ use crate::path::Path;
 use crate::reference::{OutOfBand, SynthesisOptions};
 
 use super::factored::{self, Analysis, Variant};
+use super::oscillator;
 
 /// Seconds per path-sample of the direct method (tone kernel).
 const DIRECT_PER_PATH_SAMPLE: f64 = 1.9e-9;
@@ -36,6 +37,12 @@ const FACTORED_PER_COEFFICIENT: f64 = 19e-9;
 /// Seconds per seeded fast-time sample (tone kernel and tiling) of the
 /// factored method.
 const FACTORED_PER_SEED_SAMPLE: f64 = 3.9e-9;
+/// Seconds per moving path-sample of the oscillator method.
+const OSCILLATOR_PER_PATH_SAMPLE: f64 = 0.2e-9;
+/// Seconds per seeded sample (vector or phasor) of the oscillator method.
+const OSCILLATOR_PER_SEED_SAMPLE: f64 = 1.9e-9;
+/// Seconds per output sample (sums into rows) of the oscillator method.
+const OSCILLATOR_PER_OUTPUT: f64 = 0.55e-9;
 /// Seconds per spread cell (kernel width² × channels × terms) of the NUFFT.
 #[cfg(feature = "std")]
 const NUFFT_PER_SPREAD_CELL: f64 = 0.5e-9;
@@ -57,6 +64,8 @@ pub enum Method {
     Direct,
     /// Shared fast-time vectors and matrix products ([`factored`]).
     Factored(factored::Settings),
+    /// Per-pair vectors rotated from chirp to chirp ([`oscillator`]).
+    Oscillator(oscillator::Settings),
     /// Batched 2-D non-uniform FFT ([`nufft`](super::nufft), `std` only).
     #[cfg(feature = "std")]
     Nufft {
@@ -80,7 +89,7 @@ pub enum Method {
 
 impl Method {
     /// A short name for reports: `direct`, `factored-pairs`,
-    /// `factored-taylor`, `nufft`.
+    /// `factored-taylor`, `oscillator`, `nufft`, `hybrid`.
     pub fn name(&self) -> &'static str {
         match self {
             Method::Direct => "direct",
@@ -88,6 +97,7 @@ impl Method {
                 Variant::Pairs => "factored-pairs",
                 Variant::Taylor { .. } => "factored-taylor",
             },
+            Method::Oscillator(_) => "oscillator",
             #[cfg(feature = "std")]
             Method::Nufft { .. } => "nufft",
             #[cfg(feature = "std")]
@@ -118,7 +128,7 @@ pub fn candidates(
     effects: Effects,
     paths: &[Path],
     method_tolerance: f64,
-) -> heapless::Vec<Candidate, 5> {
+) -> heapless::Vec<Candidate, 6> {
     let shape = config.raw_shape();
     let cdm = if config.mimo().is_cdm() {
         config.array().num_tx() as f64
@@ -133,6 +143,9 @@ pub fn candidates(
     });
     let analysis = Analysis::new(config, effects, paths);
     if let Some(c) = factored_candidate(config, &analysis, paths.len(), method_tolerance) {
+        let _ = out.push(c);
+    }
+    if let Some(c) = oscillator_candidate(config, effects, paths, method_tolerance) {
         let _ = out.push(c);
     }
     #[cfg(feature = "std")]
@@ -217,6 +230,33 @@ fn factored_candidate(
         predicted_s: per * p * shape.len() as f64
             + FACTORED_PER_COEFFICIENT * coefficients
             + FACTORED_PER_SEED_SAMPLE * (seeds + pair_vectors),
+    })
+}
+
+/// The oscillator method for `paths`.
+fn oscillator_candidate(
+    config: &RadarConfig,
+    effects: Effects,
+    paths: &[Path],
+    method_tolerance: f64,
+) -> Option<Candidate> {
+    let shape = config.raw_shape();
+    let analysis = oscillator::Analysis::new(config, effects, paths);
+    let (settings, bound) = oscillator::Settings::for_tolerance(&analysis, method_tolerance)?;
+    let cdm = analysis.sources_per_row as f64;
+    let pairs = config.array().virtual_channels() as f64;
+    let moving = analysis.moving_paths as f64;
+    // Seeds: the vectors and their phasors, per pair and segment.
+    let seeds =
+        2.0 * moving * pairs * shape.samples as f64 * settings.seeds(analysis.chain_steps) as f64;
+    let statics = analysis.static_paths as f64 * pairs * shape.samples as f64;
+    Some(Candidate {
+        method: Method::Oscillator(settings),
+        error_bound: bound,
+        predicted_s: OSCILLATOR_PER_PATH_SAMPLE * moving * shape.len() as f64 * cdm
+            + OSCILLATOR_PER_SEED_SAMPLE * seeds
+            + DIRECT_PER_PATH_SAMPLE * statics
+            + OSCILLATOR_PER_OUTPUT * shape.len() as f64 * cdm,
     })
 }
 
@@ -367,6 +407,9 @@ pub fn run(
     match plan.choice.method {
         Method::Direct => super::direct::synthesize_raw_f32(config, paths, options, out),
         Method::Factored(settings) => factored::synthesize(config, paths, options, settings, out),
+        Method::Oscillator(settings) => {
+            oscillator::synthesize(config, paths, options, settings, out)
+        }
         #[cfg(feature = "std")]
         Method::Nufft { kernel, terms } => {
             super::nufft::Plan::new(config, kernel, terms)?.synthesize(paths, options, out)

@@ -315,21 +315,61 @@ pub fn accumulate_tones_from(tones: &[QuadraticTone], first_sample: u64, out: &m
 /// See [`crate::factored::tones_to_tiled`]; lengths already checked, planes
 /// already zeroed. Each tone's 8-sample blocks are its tiles, written in
 /// place with the operations of [`ToneLanes::accumulate`] on zeros, so the
-/// values equal [`super::scalar::tones_to_tiled`] bit for bit.
+/// values equal [`super::scalar::tones_to_tiled`] bit for bit. Two tones
+/// are evaluated side by side (independent dependency chains).
 pub fn tones_to_tiled(tones: &[QuadraticTone], samples: usize, re: &mut [f32], im: &mut [f32]) {
     let count = tones.len();
-    for (p, tone) in tones.iter().enumerate() {
+    let mut pairs = tones.chunks_exact(2);
+    let mut p = 0;
+    for two in &mut pairs {
+        let mut st = [ToneLanes::new(&two[0], 0), ToneLanes::new(&two[1], 0)];
+        for t in 0..crate::factored::tiles(samples) {
+            for (i, st) in st.iter_mut().enumerate() {
+                let (zr, zi) = st.next_tile();
+                write_tile(
+                    zr,
+                    zi,
+                    (t * count + p + i) * LANES,
+                    samples - t * LANES,
+                    re,
+                    im,
+                );
+            }
+        }
+        p += 2;
+    }
+    for tone in pairs.remainder() {
         let mut st = ToneLanes::new(tone, 0);
         for t in 0..crate::factored::tiles(samples) {
-            let (s, c) = sincos_turns_i32(st.phase.hi);
-            let zr = f32x8::ZERO + (st.amp_re * c - st.amp_im * s);
-            let zi = f32x8::ZERO + (st.amp_re * s + st.amp_im * c);
-            st.phase = st.phase.add(st.step.hi, st.step.lo());
-            st.step = st.step.add(st.step_step_hi, st.step_step_lo);
-            let at = (t * count + p) * LANES;
-            let lanes = LANES.min(samples - t * LANES);
-            re[at..at + lanes].copy_from_slice(&zr.as_array_ref()[..lanes]);
-            im[at..at + lanes].copy_from_slice(&zi.as_array_ref()[..lanes]);
+            let (zr, zi) = st.next_tile();
+            write_tile(zr, zi, (t * count + p) * LANES, samples - t * LANES, re, im);
         }
+    }
+}
+
+/// Stores one tile at plane index `at`; `lanes` (≥ 1) valid samples, the
+/// padding of a last partial tile left as it is (0).
+#[inline(always)]
+fn write_tile(zr: f32x8, zi: f32x8, at: usize, lanes: usize, re: &mut [f32], im: &mut [f32]) {
+    if lanes >= LANES {
+        re[at..at + LANES].copy_from_slice(zr.as_array_ref());
+        im[at..at + LANES].copy_from_slice(zi.as_array_ref());
+    } else {
+        re[at..at + lanes].copy_from_slice(&zr.as_array_ref()[..lanes]);
+        im[at..at + lanes].copy_from_slice(&zi.as_array_ref()[..lanes]);
+    }
+}
+
+impl ToneLanes {
+    /// The tone's values on the current 8 samples (as [`Self::accumulate`]
+    /// adds them to zeros), then advances by 8 samples.
+    #[inline(always)]
+    fn next_tile(&mut self) -> (f32x8, f32x8) {
+        let (s, c) = sincos_turns_i32(self.phase.hi);
+        let zr = f32x8::ZERO + (self.amp_re * c - self.amp_im * s);
+        let zi = f32x8::ZERO + (self.amp_re * s + self.amp_im * c);
+        self.phase = self.phase.add(self.step.hi, self.step.lo());
+        self.step = self.step.add(self.step_step_hi, self.step_step_lo);
+        (zr, zi)
     }
 }

@@ -70,7 +70,11 @@ pub fn advance_sum(
             };
         }
         if let Some(w) = weights {
-            for ((r, i), w) in sr.chunks_exact_mut(TILE).zip(si.chunks_exact_mut(TILE)).zip(w) {
+            for ((r, i), w) in sr
+                .chunks_exact_mut(TILE)
+                .zip(si.chunks_exact_mut(TILE))
+                .zip(w)
+            {
                 let (a, b) = (load(r), load(i));
                 let (cr, ci) = (f32x8::splat(w.re), f32x8::splat(w.im));
                 store(b.mul_neg_add(ci, a * cr), r);
