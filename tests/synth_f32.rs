@@ -251,7 +251,12 @@ mod oscillator_method {
             let (effects, _) = fid.resolve(&cfg, &paths).unwrap();
             let analysis = Analysis::new(&cfg, effects, &paths);
             let tolerance = 10f64.powf(tol_exp);
-            let (settings, bound) = Settings::for_tolerance(&analysis, tolerance).unwrap();
+            let Some((settings, bound)) = Settings::for_tolerance(&analysis, tolerance) else {
+                // Only when even seeding every step cannot meet it.
+                let every_step = Settings { reseed_steps: 1 };
+                prop_assert!(every_step.error_bound(&analysis) > tolerance, "no settings found");
+                return Ok(());
+            };
             prop_assert!(bound <= tolerance);
             let (a, b) = run(&cfg, &paths, fid, settings);
             let total: f64 = paths.iter().map(|p| p.amplitude_v.norm()).sum();

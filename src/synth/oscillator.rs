@@ -68,6 +68,9 @@ pub const UNIT_ROUNDOFF: f64 = 5.960_464_477_539_063e-8;
 /// Moving paths whose vectors are held at once.
 pub const PATH_CHUNK: usize = 64;
 
+/// Static tones summed by the tone kernel per chunk.
+pub const STATIC_CHUNK: usize = 16;
+
 /// Settings of the oscillator method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Settings {
@@ -126,18 +129,31 @@ impl Analysis {
     /// Bound of the f32 evaluation apart from drift and chord, relative to
     /// the sum of the row's path amplitudes: a seed or phasor from the tone
     /// kernel ([`SEED_ERROR`]), a CDM code multiplication, and the f32
-    /// summation — one rounding (2⁻²⁴ relative) per term added: the bank's
-    /// vectors, the static tones (both in chunks of [`PATH_CHUNK`]), the base
-    /// and each later chunk's addition into the rows.
+    /// summation. A sum whose terms pass through at most `d` roundings is
+    /// wrong by at most `d·2⁻²⁴·Σ|term|`: a static tone passes through the
+    /// kernel's sum of its chunk ([`STATIC_CHUNK`]), the compensated chunk
+    /// sum (2) and the base's addition (1); a moving vector through its
+    /// group of 4 (3), the groups of its chunk ([`PATH_CHUNK`]` / 4`) and
+    /// one addition into the rows per chunk.
     pub fn evaluation_bound(&self) -> f64 {
-        let terms = |n: usize| n.min(PATH_CHUNK) + n.div_ceil(PATH_CHUNK);
-        let sums = (terms(self.moving_paths) + terms(self.static_paths) + 1) as f64;
+        let statics = if self.static_paths > 0 {
+            self.static_paths.min(STATIC_CHUNK) + 3
+        } else {
+            0
+        };
+        let moving = if self.moving_paths > 0 {
+            3 + self.moving_paths.min(PATH_CHUNK).div_ceil(4)
+                + self.moving_paths.div_ceil(PATH_CHUNK)
+        } else {
+            0
+        };
+        let depth = statics.max(moving).max(1) as f64;
         let code = if self.sources_per_row > 1 {
             CDM_CODE_ERROR
         } else {
             0.0
         };
-        SEED_ERROR + code + sums * UNIT_ROUNDOFF
+        SEED_ERROR + code + depth * UNIT_ROUNDOFF
     }
 
     /// Bound of the chord approximation for segments of `steps` steps.
@@ -259,8 +275,9 @@ pub struct Scratch<'a> {
     /// The bank (vectors and phasors), four tiled planes of
     /// [`tiled_len`]`(PATH_CHUNK, samples)`.
     pub bank: &'a mut [f32],
-    /// The static paths' sum (two planes of [`tiled_len`]`(1, samples)`) and
-    /// the step sums (two planes of [`tiled_len`]`(R, samples)`).
+    /// The static paths' sum and its compensation (four planes of
+    /// [`tiled_len`]`(1, samples)`) and the step sums (two planes of
+    /// [`tiled_len`]`(R, samples)`).
     pub sums: &'a mut [f32],
     /// The MIMO code of each step of a segment (CDM only; may be empty
     /// otherwise).
@@ -285,7 +302,7 @@ impl Scratch<'_> {
         let steps = settings.reseed_steps.clamp(1, shape.chirps.max(1));
         ScratchLengths {
             bank: 4 * tiled_len(PATH_CHUNK, shape.samples),
-            sums: 2 * tiled_len(1, shape.samples) + 2 * tiled_len(steps, shape.samples),
+            sums: 4 * tiled_len(1, shape.samples) + 2 * tiled_len(steps, shape.samples),
             codes: if config.mimo().is_cdm() { steps } else { 0 },
         }
     }
@@ -380,6 +397,14 @@ pub fn synthesize(
     synthesize_with_scratch(config, paths, options, settings, out, scratch)
 }
 
+/// `s += x` with Kahan compensation carried in `c`.
+fn kahan(s: &mut f32, c: &mut f32, x: f32) {
+    let y = x - *c;
+    let t = *s + y;
+    *c = (t - *s) - y;
+    *s = t;
+}
+
 const ZERO_TONE: QuadraticTone = QuadraticTone {
     phase: 0,
     rate: 0,
@@ -417,9 +442,11 @@ impl Frame<'_> {
         let num_tx = array.num_tx();
         let constants = PhaseConstants::new(config, self.effects);
         let one = tiled_len(1, samples);
-        let (base, sums) = scratch.sums.split_at_mut(2 * one);
+        let (base, sums) = scratch.sums.split_at_mut(4 * one);
         let codes = &mut *scratch.codes;
+        let (base, compensation) = base.split_at_mut(2 * one);
         let (base_re, base_im) = base.split_at_mut(one);
+        let (comp_re, comp_im) = compensation.split_at_mut(one);
         let full = tiled_len(PATH_CHUNK, samples);
         let (z, w) = scratch.bank.split_at_mut(2 * full);
         let (z_re, z_im) = z.split_at_mut(full);
@@ -437,12 +464,17 @@ impl Frame<'_> {
                 Complex32::new(a.re as f32, a.im as f32),
             )
         };
-        // The static paths' sum, the same at every step.
+        // The static paths' sum, the same at every step: chunks of
+        // STATIC_CHUNK tones summed by the tone kernel, the chunk sums added
+        // with Kahan compensation (so the rounding does not grow with the
+        // number of static paths).
         base_re.fill(0.0);
         base_im.fill(0.0);
+        comp_re.fill(0.0);
+        comp_im.fill(0.0);
         let mut has_base = false;
         {
-            let mut tones = [ZERO_TONE; PATH_CHUNK];
+            let mut tones = [ZERO_TONE; STATIC_CHUNK];
             let mut count = 0;
             let mut row = [Complex32::new(0.0, 0.0); 256];
             let mut flush = |tones: &[QuadraticTone]| {
@@ -453,8 +485,9 @@ impl Frame<'_> {
                     r.fill(Complex32::new(0.0, 0.0));
                     beatsim_kernels::accumulate_tones_from(tones, start as u64, r);
                     for (i, z) in r.iter().enumerate() {
-                        base_re[start + i] += z.re;
-                        base_im[start + i] += z.im;
+                        let k = start + i;
+                        kahan(&mut base_re[k], &mut comp_re[k], z.re);
+                        kahan(&mut base_im[k], &mut comp_im[k], z.im);
                     }
                     start += len;
                 }
@@ -463,7 +496,7 @@ impl Frame<'_> {
                 tones[count] = tone(p, chain.t0);
                 count += 1;
                 has_base = true;
-                if count == PATH_CHUNK {
+                if count == STATIC_CHUNK {
                     flush(&tones);
                     count = 0;
                 }

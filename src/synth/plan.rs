@@ -34,6 +34,9 @@ const PAIRS_PER_PATH_SAMPLE: f64 = 0.42e-9;
 const TAYLOR_PER_PATH_SAMPLE_TERM: f64 = 0.19e-9;
 /// Seconds per (path, row, chirp) coefficient of the factored method.
 const FACTORED_PER_COEFFICIENT: f64 = 19e-9;
+/// Seconds per output sample of the factored method (clearing, row
+/// accumulation and rescaling of the cube; measured at P = 1).
+const FACTORED_PER_OUTPUT: f64 = 1.7e-9;
 /// Seconds per seeded fast-time sample (tone kernel and tiling) of the
 /// factored method.
 const FACTORED_PER_SEED_SAMPLE: f64 = 3.9e-9;
@@ -42,7 +45,7 @@ const OSCILLATOR_PER_PATH_SAMPLE: f64 = 0.2e-9;
 /// Seconds per seeded sample (vector or phasor) of the oscillator method.
 const OSCILLATOR_PER_SEED_SAMPLE: f64 = 1.9e-9;
 /// Seconds per output sample (sums into rows) of the oscillator method.
-const OSCILLATOR_PER_OUTPUT: f64 = 0.55e-9;
+const OSCILLATOR_PER_OUTPUT: f64 = 0.74e-9;
 /// Seconds per spread cell (kernel width² × channels × terms) of the NUFFT.
 #[cfg(feature = "std")]
 const NUFFT_PER_SPREAD_CELL: f64 = 0.5e-9;
@@ -228,6 +231,7 @@ fn factored_candidate(
         method: Method::Factored(settings),
         error_bound: bound,
         predicted_s: per * p * shape.len() as f64
+            + FACTORED_PER_OUTPUT * shape.len() as f64
             + FACTORED_PER_COEFFICIENT * coefficients
             + FACTORED_PER_SEED_SAMPLE * (seeds + pair_vectors),
     })
