@@ -40,7 +40,7 @@
 //! carry the evaluation error.
 
 use beatsim_kernels::QuadraticTone;
-use beatsim_kernels::factored::{tiled_len, tones_to_tiled};
+use beatsim_kernels::factored::{tiled_index, tiled_len, tones_to_tiled};
 use beatsim_kernels::oscillator::{Bank, Chain, RowUpdate, advance_sum, tiled_to_rows};
 use num_complex::Complex32;
 
@@ -53,7 +53,10 @@ use crate::mimo::MimoScheme;
 use crate::path::Path;
 use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept, prepare};
 
-pub use super::factored::ROTATION_ERROR;
+/// Relative error added by one step of the recurrence: the f32 phasor,
+/// rounded once from f64 (≤ `√2·2⁻²⁵` = 4.2·10⁻⁸), and the f32 complex
+/// product (≤ `√5·2⁻²⁴` = 1.33·10⁻⁷).
+pub const ROTATION_ERROR: f64 = 1.8e-7;
 
 /// Error of one value from the tone kernel (f32 sin/cos ≤ 7.4·10⁻⁸ per
 /// component, the amplitude product), relative to its amplitude.
@@ -397,6 +400,58 @@ pub fn synthesize(
     synthesize_with_scratch(config, paths, options, settings, out, scratch)
 }
 
+/// Writes the step phasor `w[k] = e^{j2π(d0 + rate·k)}` of vector `v` of a
+/// tiled set of `count` into the planes: f64 rotation from an exact f64
+/// start (set-up work, once per vector and segment), each value rounded
+/// once to f32 (≤ 2⁻²⁵ per component).
+fn step_phasors(
+    d0: f64,
+    rate: f64,
+    (count, v): (usize, usize),
+    samples: usize,
+    re: &mut [f32],
+    im: &mut [f32],
+) {
+    let turn = |x: f64| {
+        let (s, c) = libm::sincos(core::f64::consts::TAU * frac(x));
+        num_complex::Complex64::new(c, s)
+    };
+    // Powers step^i for the 8 lanes of a tile, and the tile-to-tile step.
+    let step = turn(rate);
+    let (mut pow_re, mut pow_im) = ([0.0_f64; 8], [0.0_f64; 8]);
+    let mut p = num_complex::Complex64::new(1.0, 0.0);
+    for i in 0..8 {
+        (pow_re[i], pow_im[i]) = (p.re, p.im);
+        p *= step;
+    }
+    let tile_step = p;
+    /// Tiles between exact f64 restarts (bounds the f64 drift far below
+    /// f32 resolution).
+    const RESTART_TILES: usize = 8;
+    let mut base = turn(d0);
+    for t in 0..samples.div_ceil(8) {
+        if t % RESTART_TILES == 0 && t > 0 {
+            base = turn(d0 + rate * (8 * t) as f64);
+        }
+        let at = tiled_index(count, v, 8 * t);
+        let lanes = 8.min(samples - 8 * t);
+        // Whole tiles through fixed-size arrays (vectorised, no masks).
+        let (mut tr, mut ti) = ([0.0_f32; 8], [0.0_f32; 8]);
+        for i in 0..8 {
+            tr[i] = (base.re * pow_re[i] - base.im * pow_im[i]) as f32;
+            ti[i] = (base.re * pow_im[i] + base.im * pow_re[i]) as f32;
+        }
+        if lanes == 8 {
+            re[at..at + 8].copy_from_slice(&tr);
+            im[at..at + 8].copy_from_slice(&ti);
+        } else {
+            re[at..at + lanes].copy_from_slice(&tr[..lanes]);
+            im[at..at + lanes].copy_from_slice(&ti[..lanes]);
+        }
+        base *= tile_step;
+    }
+}
+
 /// `s += x` with Kahan compensation carried in `c`.
 fn kahan(s: &mut f32, c: &mut f32, x: f32) {
     let y = x - *c;
@@ -539,18 +594,14 @@ impl Frame<'_> {
                     }
                     // Lengths match by construction.
                     let _ = tones_to_tiled(&chunk[..count], samples, zr, zi);
-                    for (slot, p) in chunk.iter_mut().zip(selected[..count].iter().flatten()) {
+                    for (v, p) in selected[..count].iter().flatten().enumerate() {
                         let delta = p.half_path_offset_m(array, tx, rx);
                         let (_, q1, _, phase) = constants.pair(p, tx, delta);
                         let step = chain.step_s;
-                        let d0 = frac(
-                            (phase.carrier1 + phase.rest1) * step
-                                + phase.rest2 * step * (t_a + t_b),
-                        );
-                        *slot =
-                            QuadraticTone::from_turns(d0, q1 * step, 0.0, Complex32::new(1.0, 0.0));
+                        let d0 = (phase.carrier1 + phase.rest1) * step
+                            + phase.rest2 * step * (t_a + t_b);
+                        step_phasors(d0, q1 * step, (count, v), samples, wr, wi);
                     }
-                    let _ = tones_to_tiled(&chunk[..count], samples, wr, wi);
                 }
                 let steps_len = tiled_len(n, samples);
                 let (s_re, rest) = sums.split_at_mut(steps_len);
