@@ -530,11 +530,17 @@ mod hybrid_method {
                 .unwrap()
             })
             .collect();
-        for tolerance in [1e-3, 1e-6] {
+        for (tolerance, oscillator) in [(1e-3, false), (1e-6, false), (1e-3, true), (1e-5, true)] {
             let mut p = plan::plan(&cfg, &paths, tolerance).unwrap();
             let hybrid = plan::candidates(&cfg, p.effects, &paths, tolerance - p.model_error_bound)
                 .into_iter()
-                .find(|c| matches!(c.method, Method::Hybrid { .. }))
+                .find(|c| {
+                    if oscillator {
+                        matches!(c.method, Method::HybridOscillator { .. })
+                    } else {
+                        matches!(c.method, Method::Hybrid { .. })
+                    }
+                })
                 .expect("a hybrid candidate for a mixed scene");
             p.choice = hybrid;
             let mut got = vec![Complex32::new(0.0, 0.0); cfg.raw_shape().len()];

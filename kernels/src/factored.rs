@@ -295,8 +295,6 @@ pub fn tones_to_tiled(
             });
         }
     }
-    re.fill(0.0);
-    im.fill(0.0);
     active::tones_to_tiled(tones, samples, re, im);
     Ok(())
 }

@@ -332,6 +332,18 @@ pub fn measure(
                     settings.variant
                 )
             }
+            Method::HybridOscillator {
+                kernel,
+                terms,
+                settings,
+            } => {
+                row.note = std::format!(
+                    "static: w {} terms {}; moving: reseed {}",
+                    kernel.width,
+                    terms,
+                    settings.reseed_steps
+                )
+            }
             _ => {}
         }
         rows.push(row);

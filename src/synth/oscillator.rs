@@ -33,6 +33,10 @@
 //! - recurrence drift: `(R − 1)·`[`ROTATION_ERROR`] for segments of `R`
 //!   steps;
 //! - the chord: `2π·|r₂|max·(Δ(R − 1))²/4`;
+//! - shared phasors: a transmitter's receivers share the step phasors of
+//!   its receiver 0; their step phases differ by the residual video
+//!   phase's `r₁` across the aperture, [`Analysis::rate_spread`] turns per
+//!   step, so `2π·spread·(R − 1)`;
 //! - f32 evaluation: [`Analysis::evaluation_bound`] (seeds, codes, and the
 //!   summation, which grows with the number of terms summed);
 //!
@@ -97,27 +101,45 @@ pub struct Analysis {
     pub chain_steps: usize,
     /// Transmitters whose signals meet in one raw row (M for CDM, else 1).
     pub sources_per_row: usize,
+    /// Largest difference, turns per step, between the step phase of a
+    /// moving path through a pair and through the same transmitter's
+    /// receiver 0, whose step phasors all the transmitter's pairs share:
+    /// the residual video phase's `−μ·(2δ/c)·(2v/c)` across the aperture
+    /// (~10⁻¹¹ turn for the S1 radar).
+    pub rate_spread: f64,
 }
 
 impl Analysis {
     /// Scans the (valid) paths.
     pub fn new(config: &RadarConfig, effects: Effects, paths: &[Path]) -> Self {
         let constants = PhaseConstants::new(config, effects);
-        let mut moving_paths = 0;
-        let mut max_phase_curvature: f64 = 0.0;
-        for p in paths {
-            if p.range_rate_mps != 0.0 {
-                moving_paths += 1;
-                let (_, _, _, phase) = constants.pair(p, 0, 0.0);
-                max_phase_curvature = max_phase_curvature.max(libm::fabs(phase.rest2));
-            }
-        }
-        let num_tx = config.array().num_tx();
+        let array = config.array();
+        let num_tx = array.num_tx();
         let (mut step_s, mut chain_steps) = (0.0_f64, 0);
         for tx in 0..num_tx {
             let c = PairChain::new(config, effects, tx, 0);
             step_s = step_s.max(c.step_s);
             chain_steps = chain_steps.max(c.steps);
+        }
+        let mut moving_paths = 0;
+        let mut max_phase_curvature: f64 = 0.0;
+        let mut rate_spread: f64 = 0.0;
+        for p in paths {
+            if p.range_rate_mps != 0.0 {
+                moving_paths += 1;
+                let (_, _, _, phase) = constants.pair(p, 0, 0.0);
+                max_phase_curvature = max_phase_curvature.max(libm::fabs(phase.rest2));
+                for tx in 0..num_tx {
+                    let rest1 = |rx| {
+                        let delta = p.half_path_offset_m(array, tx, rx);
+                        constants.pair(p, tx, delta).3.rest1
+                    };
+                    let reference = rest1(0);
+                    for rx in 1..array.num_rx() {
+                        rate_spread = rate_spread.max(libm::fabs(rest1(rx) - reference) * step_s);
+                    }
+                }
+            }
         }
         Analysis {
             moving_paths,
@@ -126,6 +148,7 @@ impl Analysis {
             step_s,
             chain_steps,
             sources_per_row: if config.mimo().is_cdm() { num_tx } else { 1 },
+            rate_spread,
         }
     }
 
@@ -197,7 +220,8 @@ impl Settings {
     pub fn error_bound(&self, analysis: &Analysis) -> f64 {
         let r = self.reseed_steps.max(1);
         let moving = if analysis.moving_paths > 0 {
-            (r - 1) as f64 * ROTATION_ERROR + analysis.chord_bound(r)
+            let spread = core::f64::consts::TAU * analysis.rate_spread * (r - 1) as f64;
+            (r - 1) as f64 * ROTATION_ERROR + analysis.chord_bound(r) + spread
         } else {
             0.0
         };
@@ -278,8 +302,8 @@ pub struct Scratch<'a> {
     /// The bank (vectors and phasors), four tiled planes of
     /// [`tiled_len`]`(PATH_CHUNK, samples)`.
     pub bank: &'a mut [f32],
-    /// The static paths' sum and its compensation (four planes of
-    /// [`tiled_len`]`(1, samples)`) and the step sums (two planes of
+    /// Per pair, the static paths' sum and its compensation (four planes of
+    /// [`tiled_len`]`(1, samples)`); then the step sums (two planes of
     /// [`tiled_len`]`(R, samples)`).
     pub sums: &'a mut [f32],
     /// The MIMO code of each step of a segment (CDM only; may be empty
@@ -305,7 +329,8 @@ impl Scratch<'_> {
         let steps = settings.reseed_steps.clamp(1, shape.chirps.max(1));
         ScratchLengths {
             bank: 4 * tiled_len(PATH_CHUNK, shape.samples),
-            sums: 4 * tiled_len(1, shape.samples) + 2 * tiled_len(steps, shape.samples),
+            sums: 4 * tiled_len(1, shape.samples) * config.array().virtual_channels()
+                + 2 * tiled_len(steps, shape.samples),
             codes: if config.mimo().is_cdm() { steps } else { 0 },
         }
     }
@@ -355,19 +380,7 @@ pub fn synthesize_with_scratch(
             gain,
             multiplier,
         };
-        let array = config.array();
-        let mut scratch = scratch;
-        for e in array.virtual_elements() {
-            let chain = PairChain::new(config, effects, e.tx, e.rx);
-            frame.add_pair(
-                paths.iter().filter(kept),
-                e.tx,
-                e.rx,
-                &chain,
-                &mut scratch,
-                out,
-            );
-        }
+        frame.run(paths.iter().filter(kept), scratch, out);
     }
     Ok(SynthesisReport {
         effects,
@@ -479,91 +492,63 @@ struct Frame<'a> {
 }
 
 impl Frame<'_> {
-    /// Writes (or, for CDM transmitters after the first, adds) pair
-    /// `(tx, rx)`'s contribution of `paths` to its chain's rows.
-    fn add_pair<'p>(
+    /// The tone of path `p` through pair `(tx, rx)` at chain time `t`.
+    fn tone(
         &self,
-        paths: impl Iterator<Item = &'p Path> + Clone,
+        constants: &PhaseConstants,
+        p: &Path,
         tx: usize,
         rx: usize,
-        chain: &PairChain,
-        scratch: &mut Scratch<'_>,
+        t: f64,
+    ) -> QuadraticTone {
+        let delta = p.half_path_offset_m(self.config.array(), tx, rx);
+        let (q0, q1, p2, phase) = constants.pair(p, tx, delta);
+        let a = p.amplitude_v * self.gain;
+        QuadraticTone::from_turns(
+            phase.constant_turns(t),
+            q0 + q1 * t,
+            p2,
+            Complex32::new(a.re as f32, a.im as f32),
+        )
+    }
+
+    /// Writes every row of the raw cube from `paths` (all kept, at least
+    /// one): the static paths' base per pair, then the moving paths chunk by
+    /// chunk, transmitter by transmitter, segment by segment — one set of
+    /// step phasors per transmitter and segment, shared by its receivers —
+    /// and receiver by receiver.
+    fn run<'p>(
+        &self,
+        paths: impl Iterator<Item = &'p Path> + Clone,
+        scratch: Scratch<'_>,
         out: &mut [Complex32],
     ) {
         let config = self.config;
         let samples = config.raw_shape().samples;
         let array = config.array();
         let scheme = config.mimo();
-        let num_tx = array.num_tx();
+        let (num_tx, num_rx) = (array.num_tx(), array.num_rx());
         let constants = PhaseConstants::new(config, self.effects);
         let one = tiled_len(1, samples);
-        let (base, sums) = scratch.sums.split_at_mut(4 * one);
-        let codes = &mut *scratch.codes;
-        let (base, compensation) = base.split_at_mut(2 * one);
-        let (base_re, base_im) = base.split_at_mut(one);
-        let (comp_re, comp_im) = compensation.split_at_mut(one);
+        let (bases, sums) = scratch.sums.split_at_mut(4 * one * num_tx * num_rx);
+        let codes = scratch.codes;
         let full = tiled_len(PATH_CHUNK, samples);
         let (z, w) = scratch.bank.split_at_mut(2 * full);
         let (z_re, z_im) = z.split_at_mut(full);
         let (w_re, w_im) = w.split_at_mut(full);
 
-        // The tone of path `p` through this pair at chain time `t`.
-        let tone = |p: &Path, t: f64| {
-            let delta = p.half_path_offset_m(array, tx, rx);
-            let (q0, q1, p2, phase) = constants.pair(p, tx, delta);
-            let a = p.amplitude_v * self.gain;
-            QuadraticTone::from_turns(
-                phase.constant_turns(t),
-                q0 + q1 * t,
-                p2,
-                Complex32::new(a.re as f32, a.im as f32),
-            )
-        };
-        // The static paths' sum, the same at every step: chunks of
-        // STATIC_CHUNK tones summed by the tone kernel, the chunk sums added
-        // with Kahan compensation (so the rounding does not grow with the
-        // number of static paths).
-        base_re.fill(0.0);
-        base_im.fill(0.0);
-        comp_re.fill(0.0);
-        comp_im.fill(0.0);
-        let mut has_base = false;
-        {
-            let mut tones = [ZERO_TONE; STATIC_CHUNK];
-            let mut count = 0;
-            let mut row = [Complex32::new(0.0, 0.0); 256];
-            let mut flush = |tones: &[QuadraticTone]| {
-                let mut start = 0;
-                while start < samples {
-                    let len = row.len().min(samples - start);
-                    let r = &mut row[..len];
-                    r.fill(Complex32::new(0.0, 0.0));
-                    beatsim_kernels::accumulate_tones_from(tones, start as u64, r);
-                    for (i, z) in r.iter().enumerate() {
-                        let k = start + i;
-                        kahan(&mut base_re[k], &mut comp_re[k], z.re);
-                        kahan(&mut base_im[k], &mut comp_im[k], z.im);
-                    }
-                    start += len;
-                }
-            };
-            for p in paths.clone().filter(|p| p.range_rate_mps == 0.0) {
-                tones[count] = tone(p, chain.t0);
-                count += 1;
-                has_base = true;
-                if count == STATIC_CHUNK {
-                    flush(&tones);
-                    count = 0;
-                }
-            }
-            if count > 0 {
-                flush(&tones[..count]);
+        // The static paths' sum per pair, the same at every step.
+        let has_base = paths.clone().any(|p| p.range_rate_mps == 0.0);
+        if has_base {
+            for (pair, base) in bases.chunks_exact_mut(4 * one).enumerate() {
+                let (tx, rx) = (pair / num_rx, pair % num_rx);
+                let statics = paths.clone().filter(|p| p.range_rate_mps == 0.0);
+                self.static_base(&constants, statics, tx, rx, base);
             }
         }
 
-        // Moving paths in chunks; every chunk runs the whole chain.
         let r = self.settings.reseed_steps.max(1);
-        let mut moving = paths.filter(|p| p.range_rate_mps != 0.0).peekable();
+        let mut moving = paths.filter(|p| p.range_rate_mps != 0.0);
         let mut first_chunk = true;
         let mut chunk = [ZERO_TONE; PATH_CHUNK];
         let mut selected: [Option<&Path>; PATH_CHUNK] = [None; PATH_CHUNK];
@@ -581,68 +566,128 @@ impl Frame<'_> {
             if count == 0 && !first_chunk {
                 break;
             }
+            let chosen = &selected[..count];
             let set = tiled_len(count, samples);
-            let mut j0 = 0;
-            while j0 < chain.steps {
-                let n = r.min(chain.steps - j0);
-                let (t_a, t_b) = (chain.time(j0), chain.time(j0 + n - 1));
-                let (zr, zi) = (&mut z_re[..set], &mut z_im[..set]);
-                let (wr, wi) = (&mut w_re[..set], &mut w_im[..set]);
-                if count > 0 {
-                    for (slot, p) in chunk.iter_mut().zip(selected[..count].iter().flatten()) {
-                        *slot = tone(p, t_a);
-                    }
-                    // Lengths match by construction.
-                    let _ = tones_to_tiled(&chunk[..count], samples, zr, zi);
-                    for (v, p) in selected[..count].iter().flatten().enumerate() {
-                        let delta = p.half_path_offset_m(array, tx, rx);
+            for tx in 0..num_tx {
+                let chain = PairChain::new(config, self.effects, tx, 0);
+                let mut j0 = 0;
+                while j0 < chain.steps {
+                    let n = r.min(chain.steps - j0);
+                    let (t_a, t_b) = (chain.time(j0), chain.time(j0 + n - 1));
+                    let (wr, wi) = (&mut w_re[..set], &mut w_im[..set]);
+                    // The step phasors of receiver 0's pair, shared by the
+                    // transmitter's receivers (see `Analysis::rate_spread`).
+                    for (v, p) in chosen.iter().flatten().enumerate() {
+                        let delta = p.half_path_offset_m(array, tx, 0);
                         let (_, q1, _, phase) = constants.pair(p, tx, delta);
                         let step = chain.step_s;
                         let d0 = (phase.carrier1 + phase.rest1) * step
                             + phase.rest2 * step * (t_a + t_b);
                         step_phasors(d0, q1 * step, (count, v), samples, wr, wi);
                     }
-                }
-                let steps_len = tiled_len(n, samples);
-                let (s_re, rest) = sums.split_at_mut(steps_len);
-                let s_im = &mut rest[..steps_len];
-                let codes = if scheme.is_cdm() {
-                    for (j, wgt) in codes[..n].iter_mut().enumerate() {
-                        let l = chain.first_chirp + (j0 + j) * chain.chirp_stride;
-                        let c = scheme.code(tx, l, num_tx);
-                        *wgt = Complex32::new(c.re as f32, c.im as f32);
+                    let codes = if scheme.is_cdm() {
+                        for (j, wgt) in codes[..n].iter_mut().enumerate() {
+                            let l = chain.first_chirp + (j0 + j) * chain.chirp_stride;
+                            let c = scheme.code(tx, l, num_tx);
+                            *wgt = Complex32::new(c.re as f32, c.im as f32);
+                        }
+                        Some(&codes[..n])
+                    } else {
+                        None
+                    };
+                    for rx in 0..num_rx {
+                        let (zr, zi) = (&mut z_re[..set], &mut z_im[..set]);
+                        for (slot, p) in chunk.iter_mut().zip(chosen.iter().flatten()) {
+                            *slot = self.tone(&constants, p, tx, rx, t_a);
+                        }
+                        // Lengths match by construction.
+                        let _ = tones_to_tiled(&chunk[..count], samples, zr, zi);
+                        let steps_len = tiled_len(n, samples);
+                        let (s_re, rest) = sums.split_at_mut(steps_len);
+                        let s_im = &mut rest[..steps_len];
+                        let bank = Bank {
+                            re: zr,
+                            im: zi,
+                            step_re: &*wr,
+                            step_im: &*wi,
+                            count,
+                            samples,
+                        };
+                        let pair = tx * num_rx + rx;
+                        let base = &bases[pair * 4 * one..pair * 4 * one + 2 * one];
+                        let base = (first_chunk && has_base).then(|| base.split_at(one));
+                        let _ = advance_sum(bank, base, codes, s_re, s_im);
+                        let update = if first_chunk && (!scheme.is_cdm() || tx == 0) {
+                            RowUpdate::Write
+                        } else {
+                            RowUpdate::Add
+                        };
+                        let pair_chain = PairChain::new(config, self.effects, tx, rx);
+                        let rows = Chain {
+                            first: pair_chain.rows.0 + j0 * pair_chain.rows.1,
+                            stride: pair_chain.rows.1,
+                            steps: n,
+                        };
+                        let _ =
+                            tiled_to_rows(s_re, s_im, samples, rows, update, self.multiplier, out);
                     }
-                    Some(&codes[..n])
-                } else {
-                    None
-                };
-                let bank = Bank {
-                    re: zr,
-                    im: zi,
-                    step_re: wr,
-                    step_im: wi,
-                    count,
-                    samples,
-                };
-                let base = (first_chunk && has_base).then_some((&*base_re, &*base_im));
-                let _ = advance_sum(bank, base, codes, s_re, s_im);
-                let update = if first_chunk && (!scheme.is_cdm() || tx == 0) {
-                    RowUpdate::Write
-                } else {
-                    RowUpdate::Add
-                };
-                let rows = Chain {
-                    first: chain.rows.0 + j0 * chain.rows.1,
-                    stride: chain.rows.1,
-                    steps: n,
-                };
-                let _ = tiled_to_rows(s_re, s_im, samples, rows, update, self.multiplier, out);
-                j0 += n;
+                    j0 += n;
+                }
             }
             first_chunk = false;
             if count < PATH_CHUNK {
                 break;
             }
+        }
+    }
+
+    /// The sum of the static `paths` through pair `(tx, rx)` into `base`
+    /// (two planes of the sum, two of its compensation): chunks of
+    /// [`STATIC_CHUNK`] tones summed by the tone kernel, the chunk sums
+    /// added with Kahan compensation (so the rounding does not grow with the
+    /// number of static paths).
+    fn static_base<'p>(
+        &self,
+        constants: &PhaseConstants,
+        paths: impl Iterator<Item = &'p Path>,
+        tx: usize,
+        rx: usize,
+        base: &mut [f32],
+    ) {
+        let samples = self.config.raw_shape().samples;
+        let one = tiled_len(1, samples);
+        base.fill(0.0);
+        let (sum, comp) = base.split_at_mut(2 * one);
+        let (sum_re, sum_im) = sum.split_at_mut(one);
+        let (comp_re, comp_im) = comp.split_at_mut(one);
+        let mut tones = [ZERO_TONE; STATIC_CHUNK];
+        let mut count = 0;
+        let mut row = [Complex32::new(0.0, 0.0); 256];
+        let mut flush = |tones: &[QuadraticTone]| {
+            let mut start = 0;
+            while start < samples {
+                let len = row.len().min(samples - start);
+                let r = &mut row[..len];
+                r.fill(Complex32::new(0.0, 0.0));
+                beatsim_kernels::accumulate_tones_from(tones, start as u64, r);
+                for (i, z) in r.iter().enumerate() {
+                    let k = start + i;
+                    kahan(&mut sum_re[k], &mut comp_re[k], z.re);
+                    kahan(&mut sum_im[k], &mut comp_im[k], z.im);
+                }
+                start += len;
+            }
+        };
+        for p in paths {
+            tones[count] = self.tone(constants, p, tx, rx, 0.0);
+            count += 1;
+            if count == STATIC_CHUNK {
+                flush(&tones);
+                count = 0;
+            }
+        }
+        if count > 0 {
+            flush(&tones[..count]);
         }
     }
 }

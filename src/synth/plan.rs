@@ -88,11 +88,23 @@ pub enum Method {
         /// Factored settings for the moving paths.
         settings: factored::Settings,
     },
+    /// The static paths through the NUFFT, the moving ones through the
+    /// oscillator method (`std` only).
+    #[cfg(feature = "std")]
+    HybridOscillator {
+        /// NUFFT spreading kernel.
+        kernel: super::nufft::Kernel,
+        /// NUFFT Taylor terms.
+        terms: usize,
+        /// Oscillator settings for the moving paths.
+        settings: oscillator::Settings,
+    },
 }
 
 impl Method {
     /// A short name for reports: `direct`, `factored-pairs`,
-    /// `factored-taylor`, `oscillator`, `nufft`, `hybrid`.
+    /// `factored-taylor`, `oscillator`, `nufft`, `hybrid`,
+    /// `hybrid-oscillator`.
     pub fn name(&self) -> &'static str {
         match self {
             Method::Direct => "direct",
@@ -105,6 +117,8 @@ impl Method {
             Method::Nufft { .. } => "nufft",
             #[cfg(feature = "std")]
             Method::Hybrid { .. } => "hybrid",
+            #[cfg(feature = "std")]
+            Method::HybridOscillator { .. } => "hybrid-oscillator",
         }
     }
 }
@@ -131,7 +145,7 @@ pub fn candidates(
     effects: Effects,
     paths: &[Path],
     method_tolerance: f64,
-) -> heapless::Vec<Candidate, 6> {
+) -> heapless::Vec<Candidate, 7> {
     let shape = config.raw_shape();
     let cdm = if config.mimo().is_cdm() {
         config.array().num_tx() as f64
@@ -171,8 +185,30 @@ pub fn candidates(
             if !fixed.is_empty() {
                 let a_fixed = Analysis::new(config, effects, &fixed);
                 let a_moving = Analysis::new(config, effects, &moving);
+                let static_nufft =
+                    nufft_candidate(config, &a_fixed, fixed.len(), true, method_tolerance);
+                if let (Some(n), Some(o)) = (
+                    static_nufft,
+                    oscillator_candidate(config, effects, &moving, method_tolerance),
+                ) {
+                    if let (Method::Nufft { kernel, terms }, Method::Oscillator(settings)) =
+                        (n.method, o.method)
+                    {
+                        let _ = out.push(Candidate {
+                            method: Method::HybridOscillator {
+                                kernel,
+                                terms,
+                                settings,
+                            },
+                            error_bound: n.error_bound.max(o.error_bound),
+                            predicted_s: n.predicted_s
+                                + o.predicted_s
+                                + NUFFT_PER_OUTPUT * shape.len() as f64,
+                        });
+                    }
+                }
                 if let (Some(n), Some(f)) = (
-                    nufft_candidate(config, &a_fixed, fixed.len(), true, method_tolerance),
+                    static_nufft,
                     factored_candidate(config, &a_moving, moving.len(), method_tolerance),
                 ) {
                     if let (Method::Nufft { kernel, terms }, Method::Factored(settings)) =
@@ -431,6 +467,27 @@ pub fn run(
             let mut rest = std::vec![num_complex::Complex32::new(0.0, 0.0); out.len()];
             let moving_report =
                 factored::synthesize(config, &moving, options, settings, &mut rest)?;
+            for (o, r) in out.iter_mut().zip(&rest) {
+                *o += *r;
+            }
+            Ok(crate::reference::SynthesisReport {
+                skipped_paths: report.skipped_paths + moving_report.skipped_paths,
+                ..report
+            })
+        }
+        #[cfg(feature = "std")]
+        Method::HybridOscillator {
+            kernel,
+            terms,
+            settings,
+        } => {
+            let (fixed, moving): (std::vec::Vec<Path>, std::vec::Vec<Path>) =
+                paths.iter().partition(|p| p.range_rate_mps == 0.0);
+            let report =
+                super::nufft::Plan::new(config, kernel, terms)?.synthesize(&fixed, options, out)?;
+            let mut rest = std::vec![num_complex::Complex32::new(0.0, 0.0); out.len()];
+            let moving_report =
+                oscillator::synthesize(config, &moving, options, settings, &mut rest)?;
             for (o, r) in out.iter_mut().zip(&rest) {
                 *o += *r;
             }

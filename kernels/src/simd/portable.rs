@@ -312,8 +312,8 @@ pub fn accumulate_tones_from(tones: &[QuadraticTone], first_sample: u64, out: &m
     }
 }
 
-/// See [`crate::factored::tones_to_tiled`]; lengths already checked, planes
-/// already zeroed. Each tone's 8-sample blocks are its tiles, written in
+/// See [`crate::factored::tones_to_tiled`]; lengths already checked. Each
+/// tone's 8-sample blocks are its tiles, written in
 /// place with the operations of [`ToneLanes::accumulate`] on zeros, so the
 /// values equal [`super::scalar::tones_to_tiled`] bit for bit. Two tones
 /// are evaluated side by side (independent dependency chains).
@@ -348,15 +348,18 @@ pub fn tones_to_tiled(tones: &[QuadraticTone], samples: usize, re: &mut [f32], i
 }
 
 /// Stores one tile at plane index `at`; `lanes` (≥ 1) valid samples, the
-/// padding of a last partial tile left as it is (0).
+/// padding lanes of a last partial tile set to 0.
 #[inline(always)]
 fn write_tile(zr: f32x8, zi: f32x8, at: usize, lanes: usize, re: &mut [f32], im: &mut [f32]) {
     if lanes >= LANES {
         re[at..at + LANES].copy_from_slice(zr.as_array_ref());
         im[at..at + LANES].copy_from_slice(zi.as_array_ref());
     } else {
-        re[at..at + lanes].copy_from_slice(&zr.as_array_ref()[..lanes]);
-        im[at..at + lanes].copy_from_slice(&zi.as_array_ref()[..lanes]);
+        let (mut r, mut i) = (*zr.as_array_ref(), *zi.as_array_ref());
+        r[lanes..].fill(0.0);
+        i[lanes..].fill(0.0);
+        re[at..at + LANES].copy_from_slice(&r);
+        im[at..at + LANES].copy_from_slice(&i);
     }
 }
 

@@ -168,10 +168,12 @@ fn tone_into(tone: &QuadraticTone, first_sample: u64, out: &mut [Complex32]) {
     }
 }
 
-/// See [`crate::factored::tones_to_tiled`]; lengths already checked, planes
-/// already zeroed: each tone is evaluated as [`accumulate_tones_from`] adds
-/// it to zeros.
+/// See [`crate::factored::tones_to_tiled`]; lengths already checked: each
+/// tone is evaluated as [`accumulate_tones_from`] adds it to zeros, padding
+/// lanes are 0.
 pub fn tones_to_tiled(tones: &[QuadraticTone], samples: usize, re: &mut [f32], im: &mut [f32]) {
+    re.fill(0.0);
+    im.fill(0.0);
     /// Samples converted per pass (on-stack buffer).
     const CHUNK: usize = 256;
     let mut buf = [Complex32::new(0.0, 0.0); CHUNK];

@@ -1,7 +1,8 @@
 //! SIMD oscillator bank on `wide` (8 lanes of `f32`, fused multiply-add
 //! where the target has it).
 //!
-//! Tile by tile (8 samples), groups of up to `G = 4` vectors stay in
+//! Tile by tile (8 samples), groups of up to `G = 4` vectors (the last
+//! group of a tile holds the remaining 1–3) stay in
 //! registers through every step: per step and vector the phasor tile is
 //! loaded (two vectors), the group's sum formed and the vectors rotated;
 //! the first group writes the step's sums tile (with the base), the others
@@ -63,7 +64,9 @@ pub fn advance_sum(
             let left = count - v0;
             v0 += if left >= 4 {
                 group::<4>(planes, at, first, sr, si)
-            } else if left >= 2 {
+            } else if left == 3 {
+                group::<3>(planes, at, first, sr, si)
+            } else if left == 2 {
                 group::<2>(planes, at, first, sr, si)
             } else {
                 group::<1>(planes, at, first, sr, si)
