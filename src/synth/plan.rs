@@ -286,9 +286,9 @@ fn oscillator_candidate(
     let cdm = analysis.sources_per_row as f64;
     let pairs = config.array().virtual_channels() as f64;
     let moving = analysis.moving_paths as f64;
-    // Seeds: the vectors and their phasors, per pair and segment.
-    let seeds =
-        2.0 * moving * pairs * shape.samples as f64 * settings.seeds(analysis.chain_steps) as f64;
+    // Seeds per segment: the vectors per pair, the phasors per transmitter.
+    let per_segment = moving * (pairs + config.array().num_tx() as f64) * shape.samples as f64;
+    let seeds = per_segment * settings.seeds(analysis.chain_steps) as f64;
     let statics = analysis.static_paths as f64 * pairs * shape.samples as f64;
     Some(Candidate {
         method: Method::Oscillator(settings),
