@@ -6,8 +6,8 @@ mod common;
 
 use beatsim::reference::{SynthesisOptions, synthesize_raw};
 use beatsim::synth::factored::{self, Analysis, Settings};
-use beatsim::synth::plan;
 use beatsim::synth::synthesize_raw_f32;
+use beatsim::synth::{oscillator, plan};
 use beatsim::{
     AntennaArray, Complex, Effects, Fidelity, FrontEnd, FrontEndSpec, MimoScheme, OutOfBand, Path,
     RadarConfig, Sweep, Vec3, Waveform, WaveformSpec, constants::SPEED_OF_LIGHT_MPS,
@@ -44,7 +44,8 @@ fn radar(samples: usize, chirps: usize, num_tx: usize, num_rx: usize) -> RadarCo
 /// 10⁶ fast-time samples per channel (4096 chirps × 256 samples) through the
 /// factored method's chirp-to-chirp rotation: with the settings chosen for
 /// 1e-5 and with no re-seeding at all (4095 rotations), the error stays
-/// within the documented bound `(R − 1)·2.5e-7 + …`.
+/// within the documented bound `(R − 1)·2.5e-7 + …`; likewise the
+/// oscillator method's slow-time recurrence (`(R − 1)·1.8e-7 + …`).
 #[test]
 fn a_million_samples_of_recurrence_stay_within_the_bound() {
     let spec = WaveformSpec {
@@ -85,6 +86,17 @@ fn a_million_samples_of_recurrence_stay_within_the_bound() {
         factored::synthesize(&cfg, &paths, opts(Fidelity::Exact), settings, &mut got).unwrap();
         let err = max_error(&got, &want, 1.5);
         let bound = settings.error_bound(&analysis, 256);
+        assert!(err <= bound, "{settings:?}: {err} > {bound}");
+    }
+    // The oscillator method's slow-time recurrence: the segments chosen for
+    // 1e-5, and one segment of 4095 steps.
+    let analysis = oscillator::Analysis::new(&cfg, Effects::ALL, &paths);
+    let (chosen, _) = oscillator::Settings::for_tolerance(&analysis, 1e-5).unwrap();
+    for settings in [chosen, oscillator::Settings { reseed_steps: 4096 }] {
+        let mut got = vec![Complex32::new(0.0, 0.0); want.len()];
+        oscillator::synthesize(&cfg, &paths, opts(Fidelity::Exact), settings, &mut got).unwrap();
+        let err = max_error(&got, &want, 1.5);
+        let bound = settings.error_bound(&analysis);
         assert!(err <= bound, "{settings:?}: {err} > {bound}");
     }
 }
