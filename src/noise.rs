@@ -44,7 +44,8 @@ impl NoiseSource {
     }
 
     /// Adds `CN(0, variance_v2)` noise to an f32 cube through the
-    /// vectorized kernel ([`beatsim_kernels::noise`]): two ChaCha8 words per
+    /// vectorized kernel ([`beatsim_kernels::noise`]): eight xoshiro128+
+    /// lanes seeded from this source's ChaCha8 stream draw two words per
     /// sample, polar Box–Muller in turns. A different (faster) stream of
     /// deviates than [`add_complex_gaussian`](Self::add_complex_gaussian),
     /// equally deterministic.
@@ -57,14 +58,12 @@ impl NoiseSource {
         out: &mut [Complex32],
     ) -> Result<(), Error> {
         let sigma = libm::sqrt(non_negative("noise variance", variance_v2)?) as f32;
-        /// Samples per block of random words.
-        const BLOCK: usize = 256;
-        let mut words = [0u32; 2 * BLOCK];
-        for chunk in out.chunks_mut(BLOCK) {
-            let w = &mut words[..2 * chunk.len()];
-            self.rng.fill_bytes(bytemuck::cast_slice_mut(w));
-            beatsim_kernels::noise::add_complex_gaussian(w, sigma, chunk)?;
-        }
+        // ChaCha8 seeds the kernel's eight xoshiro128+ lanes, which draw
+        // the two words of every sample.
+        let mut seed = [0u32; 32];
+        self.rng.fill_bytes(bytemuck::cast_slice_mut(&mut seed));
+        let mut lanes = beatsim_kernels::noise::NoiseLanes::from_seed_words(seed);
+        beatsim_kernels::noise::add_complex_gaussian_lanes(&mut lanes, sigma, out)?;
         Ok(())
     }
 

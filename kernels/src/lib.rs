@@ -63,8 +63,11 @@
 //! # Backends
 //! Every kernel has a scalar version and a SIMD version on `wide`, chosen in
 //! one place (the `simd` module): the `scalar` feature forces the scalar
-//! one. [`backend`] names the active one. The SIMD results are
-//! **bit-identical** to the scalar ones (no FMA in either). The synthesis
+//! one. [`backend`] names the active one. The SIMD results of the tone,
+//! trig, spreading and noise kernels are **bit-identical** to the scalar
+//! ones (no FMA in either); the [`factored`] and [`oscillator`] products
+//! use fused multiply-add where the target has it and agree to f32
+//! rounding. The synthesis
 //! inner loops use only `f32` and integer arithmetic (suitable for the
 //! Cortex-M4F); `f64` is used in set-up code ([`QuadraticTone::from_turns`],
 //! CFAR threshold factors) and in the CFAR window sums, which need its

@@ -105,3 +105,106 @@ fn bad_inputs_are_errors() {
     );
     assert!(add_complex_gaussian(&[0; 4], f32::NAN, &mut out).is_err());
 }
+
+/// xoshiro128+ as published (Blackman and Vigna), one generator.
+fn xoshiro128plus(s: &mut [u32; 4]) -> u32 {
+    let out = s[0].wrapping_add(s[3]);
+    let t = s[1] << 9;
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = s[3].rotate_left(11);
+    out
+}
+
+#[test]
+fn lanes_draw_each_generator_in_order_and_backends_agree_bit_for_bit() {
+    use beatsim_kernels::noise::{NoiseLanes, add_complex_gaussian_lanes};
+    let seed: [u32; 32] = core::array::from_fn(|i| (i as u32 + 1).wrapping_mul(0x9e37_79b9));
+    // The sample of lane i in block b uses generator i's words 2b (radius)
+    // and 2b + 1 (phase): rebuild them with the reference generator and the
+    // word-based kernel.
+    let n = 8 * 13 + 5;
+    let mut gens: Vec<[u32; 4]> = (0..8)
+        .map(|i| {
+            [
+                seed[4 * i],
+                seed[4 * i + 1],
+                seed[4 * i + 2],
+                seed[4 * i + 3],
+            ]
+        })
+        .collect();
+    let mut words = vec![0u32; 2 * n];
+    for b in 0..n.div_ceil(8) {
+        let radius: Vec<u32> = gens.iter_mut().map(xoshiro128plus).collect();
+        let phase: Vec<u32> = gens.iter_mut().map(xoshiro128plus).collect();
+        for lane in 0..8 {
+            let i = 8 * b + lane;
+            if i < n {
+                words[2 * i] = radius[lane];
+                words[2 * i + 1] = phase[lane];
+            }
+        }
+    }
+    let mut want = vec![Complex32::new(0.25, 0.0); n];
+    scalar::noise::add_complex_gaussian(&words, 1.5, &mut want);
+    let lane_state = || {
+        let mut s = [[0u32; 8]; 4];
+        for lane in 0..8 {
+            for (j, plane) in s.iter_mut().enumerate() {
+                plane[lane] = seed[4 * lane + j];
+            }
+        }
+        s
+    };
+    let bits = |v: &[Complex32]| {
+        v.iter()
+            .map(|z| (z.re.to_bits(), z.im.to_bits()))
+            .collect::<Vec<_>>()
+    };
+    for len in [0usize, 1, 7, 8, 9, n] {
+        let mut public = vec![Complex32::new(0.25, 0.0); len];
+        let mut lanes = NoiseLanes::from_seed_words(seed);
+        add_complex_gaussian_lanes(&mut lanes, 1.5, &mut public).unwrap();
+        let (mut s_scalar, mut s_simd) = (lane_state(), lane_state());
+        let mut a = vec![Complex32::new(0.25, 0.0); len];
+        let mut b = a.clone();
+        scalar::noise::add_complex_gaussian_lanes(&mut s_scalar, 1.5, &mut a);
+        portable::noise::add_complex_gaussian_lanes(&mut s_simd, 1.5, &mut b);
+        assert_eq!(s_scalar, s_simd, "state after {len} samples");
+        assert_eq!(bits(&a), bits(&b), "backends, {len} samples");
+        assert_eq!(bits(&public), bits(&a), "public kernel, {len} samples");
+        assert_eq!(
+            bits(&a),
+            bits(&want[..len]),
+            "reference generator, {len} samples"
+        );
+    }
+}
+
+#[test]
+fn lanes_give_a_circular_gaussian_and_survive_a_zero_seed() {
+    use beatsim_kernels::noise::{NoiseLanes, add_complex_gaussian_lanes};
+    const N: usize = 1_000_000;
+    // An all-zero seed must not leave the generators stuck at zero.
+    let mut lanes = NoiseLanes::from_seed_words([0; 32]);
+    let mut z = vec![Complex32::new(0.0, 0.0); N];
+    add_complex_gaussian_lanes(&mut lanes, 2.0, &mut z).unwrap();
+    let n = N as f64;
+    let p: f64 = z.iter().map(|v| v.norm_sqr() as f64).sum::<f64>() / n;
+    assert!((p / 4.0 - 1.0).abs() < 5.0 / n.sqrt(), "{p}");
+    let cross: f64 = z.iter().map(|v| v.re as f64 * v.im as f64).sum::<f64>() / n;
+    assert!(cross.abs() < 5.0 * 2.0 / n.sqrt(), "{cross}");
+    for t in [1.0f64, 3.0, 9.0] {
+        let frac = z.iter().filter(|v| v.norm_sqr() as f64 / 4.0 > t).count() as f64 / n;
+        let q = (-t).exp();
+        assert!(
+            (frac - q).abs() < 5.0 * (q * (1.0 - q) / n).sqrt(),
+            "tail {t}: {frac} vs {q}"
+        );
+    }
+    assert!(add_complex_gaussian_lanes(&mut lanes, f32::INFINITY, &mut z[..1]).is_err());
+}
