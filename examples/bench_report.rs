@@ -239,7 +239,7 @@ mod docs {
             writeln!(md, "- At 1e-5 the planner's pick reaches {:.1} % of that bound (target: 5e9 path-samples/s).", 100.0 * fw.path_samples_per_s / write_bound).ok();
         }
         writeln!(md, "\n### Thermal noise\n").ok();
-        writeln!(md, "- {:.3} ms per cube, {:.2e} complex samples/s (ChaCha8 words, vectorized polar Box–Muller).", report.noise.median_s * 1e3, report.noise.samples_per_s).ok();
+        writeln!(md, "- {:.3} ms per cube, {:.2e} complex samples/s (eight xoshiro128+ lanes seeded from ChaCha8, vectorized polar Box–Muller).", report.noise.median_s * 1e3, report.noise.samples_per_s).ok();
         let fw = report
             .rows
             .iter()
