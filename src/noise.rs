@@ -32,6 +32,13 @@ use crate::error::{Error, buffer_len, non_negative};
 #[derive(Clone, Debug)]
 pub struct NoiseSource {
     rng: ChaCha8Rng,
+    /// The f32 kernel's lanes, seeded from `rng` on first use.
+    lanes: Option<beatsim_kernels::noise::NoiseLanes>,
+    /// Words of a block split across calls: `(radius, phase)` pairs
+    /// interleaved, `leftover_len` pairs from `leftover_start`.
+    leftover: [u32; 16],
+    leftover_start: usize,
+    leftover_len: usize,
 }
 
 impl NoiseSource {
@@ -40,7 +47,13 @@ impl NoiseSource {
     pub fn new(seed: u64, stream: u64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(stream);
-        NoiseSource { rng }
+        NoiseSource {
+            rng,
+            lanes: None,
+            leftover: [0; 16],
+            leftover_start: 0,
+            leftover_len: 0,
+        }
     }
 
     /// Adds `CN(0, variance_v2)` noise to an f32 cube through the
@@ -58,12 +71,38 @@ impl NoiseSource {
         out: &mut [Complex32],
     ) -> Result<(), Error> {
         let sigma = libm::sqrt(non_negative("noise variance", variance_v2)?) as f32;
-        // ChaCha8 seeds the kernel's eight xoshiro128+ lanes, which draw
-        // the two words of every sample.
-        let mut seed = [0u32; 32];
-        self.rng.fill_bytes(bytemuck::cast_slice_mut(&mut seed));
-        let mut lanes = beatsim_kernels::noise::NoiseLanes::from_seed_words(seed);
-        beatsim_kernels::noise::add_complex_gaussian_lanes(&mut lanes, sigma, out)?;
+        use beatsim_kernels::noise::{
+            NoiseLanes, add_complex_gaussian, add_complex_gaussian_lanes,
+        };
+        // ChaCha8 seeds the kernel's eight xoshiro128+ lanes once; they then
+        // draw the two words of every sample. The stream is the same however
+        // the samples are split across calls: a block of 8 cut by the end of
+        // one call is finished from its saved words by the next.
+        let rng = &mut self.rng;
+        let lanes = self.lanes.get_or_insert_with(|| {
+            let mut seed = [0u32; 32];
+            rng.fill_bytes(bytemuck::cast_slice_mut(&mut seed));
+            NoiseLanes::from_seed_words(seed)
+        });
+        let first = self.leftover_len.min(out.len());
+        let (head, rest) = out.split_at_mut(first);
+        let words = &self.leftover[2 * self.leftover_start..2 * (self.leftover_start + first)];
+        add_complex_gaussian(words, sigma, head)?;
+        self.leftover_start += first;
+        self.leftover_len -= first;
+        let whole = rest.len() / 8 * 8;
+        let (body, tail) = rest.split_at_mut(whole);
+        add_complex_gaussian_lanes(lanes, sigma, body)?;
+        if !tail.is_empty() {
+            let [radius, phase] = lanes.next_block_words();
+            for i in 0..8 {
+                self.leftover[2 * i] = radius[i];
+                self.leftover[2 * i + 1] = phase[i];
+            }
+            add_complex_gaussian(&self.leftover[..2 * tail.len()], sigma, tail)?;
+            self.leftover_start = tail.len();
+            self.leftover_len = 8 - tail.len();
+        }
         Ok(())
     }
 
@@ -131,6 +170,29 @@ pub fn add_thermal_noise_f32(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn f32_noise_does_not_depend_on_how_the_samples_are_split() {
+        let mut whole = [Complex32::new(0.0, 0.0); 61];
+        NoiseSource::new(5, 1)
+            .add_complex_gaussian_f32(2.0, &mut whole)
+            .unwrap();
+        let mut pieces = [Complex32::new(0.0, 0.0); 61];
+        let mut src = NoiseSource::new(5, 1);
+        let mut start = 0;
+        for len in [3, 13, 0, 8, 1, 7, 29] {
+            src.add_complex_gaussian_f32(2.0, &mut pieces[start..start + len])
+                .unwrap();
+            start += len;
+        }
+        assert_eq!(start, 61);
+        let bits = |v: &[Complex32]| {
+            v.iter()
+                .map(|z| (z.re.to_bits(), z.im.to_bits()))
+                .collect::<std::vec::Vec<_>>()
+        };
+        assert_eq!(bits(&whole), bits(&pieces));
+    }
 
     #[test]
     fn different_streams_differ() {

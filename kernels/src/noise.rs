@@ -97,6 +97,23 @@ impl NoiseLanes {
         }
         NoiseLanes { state }
     }
+
+    /// The words of the next block of 8 samples, as
+    /// [`add_complex_gaussian_lanes`] would draw them: `[radius, phase]`,
+    /// lane `i` → sample `i` (for callers that split blocks across calls).
+    ///
+    /// # Examples
+    /// ```
+    /// use beatsim_kernels::noise::NoiseLanes;
+    /// let mut a = NoiseLanes::from_seed_words([3; 32]);
+    /// let [radius, phase] = a.next_block_words();
+    /// assert_ne!(radius, phase);
+    /// ```
+    pub fn next_block_words(&mut self) -> [[u32; 8]; 2] {
+        let radius = crate::simd::scalar::noise::xoshiro_step(&mut self.state);
+        let phase = crate::simd::scalar::noise::xoshiro_step(&mut self.state);
+        [radius, phase]
+    }
 }
 
 /// `out[i] += σ·√(−ln u_i)·e^{j2πh_i}` with the words drawn from `lanes`:

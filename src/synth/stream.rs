@@ -6,9 +6,10 @@
 //! made; each chirp then goes through the direct method's row routine, so a
 //! streamed frame is **bit-identical** to
 //! [`synthesize_raw_f32`](super::synthesize_raw_f32) on the same input, and
-//! optional thermal noise is added per chirp from the same ChaCha8 stream
-//! layout as the frame API (so streamed noise equals the frame API's noise
-//! for the same seed and frame).
+//! optional thermal noise is added per chirp from one noise source carried
+//! across chirps (its stream does not depend on how samples are split
+//! between calls), so streamed noise equals the frame API's noise for the
+//! same seed and frame.
 
 use num_complex::Complex32;
 
