@@ -5,9 +5,9 @@
 //! # Decomposition
 //! Pair `(m, n)` is active in a chain of raw chirps `l_j = l₀ + j·s` (TDM:
 //! every `M`-th chirp from `l₀ = m`; CDM and FDM: every chirp), at times
-//! `t_j = t₀ + jΔ` ([`chirp_times`]; `Δ = s·Tp`). Its row at step `j`
+//! `t_j = t₀ + jΔ` (`Δ = s·Tp`; the effective chirp times of the exact model). Its row at step `j`
 //! receives from path `p` the tone
-//! `c·e^{j2π(p₀(t_j) + p₁(t_j)k + p₂k²)}` ([`PhaseConstants::pair`]): the
+//! `c·e^{j2π(p₀(t_j) + p₁(t_j)k + p₂k²)}` (the pair phase of the factored method): the
 //! rate `p₁(t) = q₀ + q₁t` is linear in `t` (range migration), `p₂` does
 //! not depend on `t`, and the row constant
 //! `p₀(t) = frac(c₀ + c₁t) + r₀ + r₁t + r₂t²` is quadratic. So from one step

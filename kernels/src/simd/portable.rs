@@ -314,7 +314,7 @@ pub fn accumulate_tones_from(tones: &[QuadraticTone], first_sample: u64, out: &m
 
 /// See [`crate::factored::tones_to_tiled`]; lengths already checked. Each
 /// tone's 8-sample blocks are its tiles, written in
-/// place with the operations of [`ToneLanes::accumulate`] on zeros, so the
+/// place with the operations of `ToneLanes::accumulate` on zeros, so the
 /// values equal [`super::scalar::tones_to_tiled`] bit for bit. Two tones
 /// are evaluated side by side (independent dependency chains).
 pub fn tones_to_tiled(tones: &[QuadraticTone], samples: usize, re: &mut [f32], im: &mut [f32]) {
