@@ -459,42 +459,58 @@ pub fn run(
             kernel,
             terms,
             settings,
-        } => {
-            let (fixed, moving): (std::vec::Vec<Path>, std::vec::Vec<Path>) =
-                paths.iter().partition(|p| p.range_rate_mps == 0.0);
-            let report =
-                super::nufft::Plan::new(config, kernel, terms)?.synthesize(&fixed, options, out)?;
-            let mut rest = std::vec![num_complex::Complex32::new(0.0, 0.0); out.len()];
-            let moving_report =
-                factored::synthesize(config, &moving, options, settings, &mut rest)?;
-            for (o, r) in out.iter_mut().zip(&rest) {
-                *o += *r;
-            }
-            Ok(crate::reference::SynthesisReport {
-                skipped_paths: report.skipped_paths + moving_report.skipped_paths,
-                ..report
-            })
-        }
+        } => split_static(
+            config,
+            paths,
+            options,
+            kernel,
+            terms,
+            out,
+            |moving, rest| factored::synthesize(config, moving, options, settings, rest),
+        ),
         #[cfg(feature = "std")]
         Method::HybridOscillator {
             kernel,
             terms,
             settings,
-        } => {
-            let (fixed, moving): (std::vec::Vec<Path>, std::vec::Vec<Path>) =
-                paths.iter().partition(|p| p.range_rate_mps == 0.0);
-            let report =
-                super::nufft::Plan::new(config, kernel, terms)?.synthesize(&fixed, options, out)?;
-            let mut rest = std::vec![num_complex::Complex32::new(0.0, 0.0); out.len()];
-            let moving_report =
-                oscillator::synthesize(config, &moving, options, settings, &mut rest)?;
-            for (o, r) in out.iter_mut().zip(&rest) {
-                *o += *r;
-            }
-            Ok(crate::reference::SynthesisReport {
-                skipped_paths: report.skipped_paths + moving_report.skipped_paths,
-                ..report
-            })
-        }
+        } => split_static(
+            config,
+            paths,
+            options,
+            kernel,
+            terms,
+            out,
+            |moving, rest| oscillator::synthesize(config, moving, options, settings, rest),
+        ),
     }
+}
+
+/// The hybrids: the static paths through the NUFFT into `out`, the moving
+/// ones through `moving_method` into a second cube, added.
+#[cfg(feature = "std")]
+fn split_static(
+    config: &RadarConfig,
+    paths: &[Path],
+    options: SynthesisOptions,
+    kernel: super::nufft::Kernel,
+    terms: usize,
+    out: &mut [num_complex::Complex32],
+    moving_method: impl FnOnce(
+        &[Path],
+        &mut [num_complex::Complex32],
+    ) -> Result<crate::reference::SynthesisReport, Error>,
+) -> Result<crate::reference::SynthesisReport, Error> {
+    let (fixed, moving): (std::vec::Vec<Path>, std::vec::Vec<Path>) =
+        paths.iter().partition(|p| p.range_rate_mps == 0.0);
+    let report =
+        super::nufft::Plan::new(config, kernel, terms)?.synthesize(&fixed, options, out)?;
+    let mut rest = std::vec![num_complex::Complex32::new(0.0, 0.0); out.len()];
+    let moving_report = moving_method(&moving, &mut rest)?;
+    for (o, r) in out.iter_mut().zip(&rest) {
+        *o += *r;
+    }
+    Ok(crate::reference::SynthesisReport {
+        skipped_paths: report.skipped_paths + moving_report.skipped_paths,
+        ..report
+    })
 }

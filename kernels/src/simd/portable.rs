@@ -48,6 +48,20 @@ const TILE_VECS: usize = 2;
 /// Samples per output tile.
 pub(crate) const TILE: usize = TILE_VECS * LANES;
 
+/// The first 8 values of `s` as a vector.
+#[inline(always)]
+pub(crate) fn load8(s: &[f32]) -> f32x8 {
+    let mut a = [0.0_f32; LANES];
+    a.copy_from_slice(&s[..LANES]);
+    f32x8::from(a)
+}
+
+/// `v` into the first 8 values of `s`.
+#[inline(always)]
+pub(crate) fn store8(v: f32x8, s: &mut [f32]) {
+    s[..LANES].copy_from_slice(&v.to_array());
+}
+
 /// Lane-wise [`super::scalar::sincos_reduced`].
 #[inline(always)]
 fn sincos_reduced(r: f32x8, quadrant_hi: i32x8) -> (f32x8, f32x8) {

@@ -15,17 +15,7 @@ use wide::f32x8;
 
 use crate::factored::{PairVectors, Shared, TILE, basis, tiled_len};
 
-#[inline(always)]
-fn load(s: &[f32]) -> f32x8 {
-    let mut a = [0.0_f32; TILE];
-    a.copy_from_slice(&s[..TILE]);
-    f32x8::from(a)
-}
-
-#[inline(always)]
-fn store(v: f32x8, s: &mut [f32]) {
-    s[..TILE].copy_from_slice(&v.to_array());
-}
+use super::{load8 as load, store8 as store};
 
 /// Adds the 8 lanes of `(xr, xi)` to `out[k0..]`, at most `len` of them.
 #[inline(always)]

@@ -17,17 +17,7 @@ use wide::f32x8;
 use crate::factored::{TILE, tiles};
 use crate::oscillator::Bank;
 
-#[inline(always)]
-fn load(s: &[f32]) -> f32x8 {
-    let mut a = [0.0_f32; TILE];
-    a.copy_from_slice(&s[..TILE]);
-    f32x8::from(a)
-}
-
-#[inline(always)]
-fn store(v: f32x8, s: &mut [f32]) {
-    s[..TILE].copy_from_slice(&v.to_array());
-}
+use super::{load8 as load, store8 as store};
 
 /// See [`crate::oscillator::advance_sum`]; lengths already checked.
 pub fn advance_sum(

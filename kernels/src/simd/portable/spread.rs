@@ -11,12 +11,7 @@ use crate::spread::{GridShape, MAX_WIDTH};
 /// complex values in one pass).
 const GROUP_VECS: usize = 32;
 
-#[inline(always)]
-fn load(chunk: &[f32]) -> f32x8 {
-    let mut a = [0.0_f32; 8];
-    a.copy_from_slice(chunk);
-    f32x8::from(a)
-}
+use super::load8 as load;
 
 /// See [`crate::simd::scalar::spread::horner`].
 pub fn horner(coefficients: &[[f32; MAX_WIDTH]], width: usize, s: f32, out: &mut [f32; MAX_WIDTH]) {
