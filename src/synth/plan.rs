@@ -179,58 +179,58 @@ pub fn candidates(
                 let _ = out.push(c);
             }
         } else {
-            // Static paths through the NUFFT, moving ones factored.
+            // Static paths through the NUFFT, moving ones through the
+            // factored or the oscillator method.
             let (fixed, moving): (std::vec::Vec<Path>, std::vec::Vec<Path>) =
                 paths.iter().partition(|p| p.range_rate_mps == 0.0);
             if !fixed.is_empty() {
                 let a_fixed = Analysis::new(config, effects, &fixed);
                 let a_moving = Analysis::new(config, effects, &moving);
-                let static_nufft =
-                    nufft_candidate(config, &a_fixed, fixed.len(), true, method_tolerance);
-                if let (Some(n), Some(o)) = (
-                    static_nufft,
-                    oscillator_candidate(config, effects, &moving, method_tolerance),
-                ) {
-                    if let (Method::Nufft { kernel, terms }, Method::Oscillator(settings)) =
-                        (n.method, o.method)
-                    {
-                        let _ = out.push(Candidate {
-                            method: Method::HybridOscillator {
-                                kernel,
-                                terms,
-                                settings,
-                            },
-                            error_bound: n.error_bound.max(o.error_bound),
-                            predicted_s: n.predicted_s
-                                + o.predicted_s
-                                + NUFFT_PER_OUTPUT * shape.len() as f64,
-                        });
-                    }
-                }
-                if let (Some(n), Some(f)) = (
-                    static_nufft,
-                    factored_candidate(config, &a_moving, moving.len(), method_tolerance),
-                ) {
-                    if let (Method::Nufft { kernel, terms }, Method::Factored(settings)) =
-                        (n.method, f.method)
-                    {
-                        let _ = out.push(Candidate {
-                            method: Method::Hybrid {
-                                kernel,
-                                terms,
-                                settings,
-                            },
-                            error_bound: n.error_bound.max(f.error_bound),
-                            predicted_s: n.predicted_s
-                                + f.predicted_s
-                                + NUFFT_PER_OUTPUT * shape.len() as f64,
-                        });
+                if let Some(n) =
+                    nufft_candidate(config, &a_fixed, fixed.len(), true, method_tolerance)
+                {
+                    let moving_parts = [
+                        oscillator_candidate(config, effects, &moving, method_tolerance),
+                        factored_candidate(config, &a_moving, moving.len(), method_tolerance),
+                    ];
+                    for m in moving_parts.into_iter().flatten() {
+                        if let Some(c) = hybrid(n, m, shape.len()) {
+                            let _ = out.push(c);
+                        }
                     }
                 }
             }
         }
     }
     out
+}
+
+/// The hybrid of a static-path NUFFT candidate `n` and a moving-path
+/// candidate `m` (factored or oscillator) on a cube of `outputs` samples:
+/// the larger bound, both costs plus adding the two cubes.
+#[cfg(feature = "std")]
+fn hybrid(n: Candidate, m: Candidate, outputs: usize) -> Option<Candidate> {
+    let Method::Nufft { kernel, terms } = n.method else {
+        return None;
+    };
+    let method = match m.method {
+        Method::Factored(settings) => Method::Hybrid {
+            kernel,
+            terms,
+            settings,
+        },
+        Method::Oscillator(settings) => Method::HybridOscillator {
+            kernel,
+            terms,
+            settings,
+        },
+        _ => return None,
+    };
+    Some(Candidate {
+        method,
+        error_bound: n.error_bound.max(m.error_bound),
+        predicted_s: n.predicted_s + m.predicted_s + NUFFT_PER_OUTPUT * outputs as f64,
+    })
 }
 
 /// The factored method for `count` paths with this analysis.
