@@ -8,20 +8,9 @@ use beatsim_kernels::oscillator::{Bank, Chain, RowUpdate, advance_sum, tiled_to_
 use beatsim_kernels::{KernelError, QuadraticTone};
 use num_complex::{Complex32, Complex64};
 
-/// splitmix64: a tiny deterministic generator for test inputs.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn uniform(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+mod common;
+
+use common::SplitMix64 as Rng;
 
 fn get(re: &[f32], im: &[f32], count: usize, v: usize, k: usize) -> Complex64 {
     let i = tiled_index(count, v, k);
@@ -51,7 +40,7 @@ fn bank_inputs(rng: &mut Rng, count: usize, samples: usize) -> [Vec<f32>; 4] {
     for v in 0..count {
         for k in 0..samples {
             let i = tiled_index(count, v, k);
-            let (a, ph, w) = (rng.uniform(), rng.uniform(), rng.uniform() - 0.5);
+            let (a, ph, w) = (rng.unit(), rng.unit(), rng.unit() - 0.5);
             let z = Complex64::from_polar(a, std::f64::consts::TAU * ph);
             let s = Complex64::from_polar(1.0, std::f64::consts::TAU * w);
             out[0][i] = z.re as f32;
@@ -204,10 +193,10 @@ fn tiled_tones_are_bit_identical_across_backends() {
             let tones: Vec<QuadraticTone> = (0..count)
                 .map(|_| {
                     QuadraticTone::from_turns(
-                        1e5 * rng.uniform(),
-                        rng.uniform() - 0.5,
-                        1e-6 * (rng.uniform() - 0.5),
-                        Complex32::new(rng.uniform() as f32, -(rng.uniform() as f32)),
+                        1e5 * rng.unit(),
+                        rng.unit() - 0.5,
+                        1e-6 * (rng.unit() - 0.5),
+                        Complex32::new(rng.unit() as f32, -(rng.unit() as f32)),
                     )
                 })
                 .collect();
