@@ -40,11 +40,14 @@
 //! cube's rows, thousands of bytes apart, would cost a cache miss per step.
 //! It agrees with the scalar version to f32 rounding (it uses fused
 //! multiply-add where the target has it).
+//! [`tiled_to_rows`] writes the cube row after row (sequential stores);
+//! the SIMD version scales whole tiles and interleaves them with lane
+//! shuffles, bit-identical to the scalar one.
 
 use num_complex::Complex32;
 
 use crate::error::KernelError;
-use crate::factored::{TILE, tiled_len};
+use crate::factored::tiled_len;
 use crate::simd::active;
 
 /// A bank of rotating vectors and their step phasors (tiled planes of
@@ -245,56 +248,21 @@ pub fn tiled_to_rows(
             actual: out.len(),
         });
     }
-    // Blocks of steps: the block's rows are written tile after tile, and
-    // the block's tiles of one sample range are read contiguously.
-    const STEP_BLOCK: usize = 64;
-    let mut j0 = 0;
-    while j0 < chain.steps {
-        let j1 = (j0 + STEP_BLOCK).min(chain.steps);
-        for t in 0..crate::factored::tiles(samples) {
-            let k0 = t * TILE;
-            let lanes = TILE.min(samples - k0);
-            for j in j0..j1 {
-                let row = (chain.first + j * chain.stride) * samples + k0;
-                let at = (t * chain.steps + j) * TILE;
-                let (r, i) = (&re[at..at + TILE], &im[at..at + TILE]);
-                scatter_tile(r, i, update, scale, &mut out[row..row + lanes]);
-            }
-        }
-        j0 = j1;
+    // Row after row: each row is written sequentially (rows of one chain
+    // lie a power of two apart in a cube, so visiting them tile by tile
+    // would keep evicting each other from the caches); the row's tiles are
+    // read from the L1/L2-resident sums.
+    for j in 0..chain.steps {
+        let row = (chain.first + j * chain.stride) * samples;
+        active::oscillator::tiles_to_row(
+            re,
+            im,
+            chain.steps,
+            j,
+            update,
+            scale,
+            &mut out[row..row + samples],
+        );
     }
     Ok(())
-}
-
-/// One tile into (up to 8) interleaved values; a whole tile has a fixed
-/// length so the compiler can interleave with vector shuffles.
-#[inline(always)]
-fn scatter_tile(re: &[f32], im: &[f32], update: RowUpdate, scale: f32, out: &mut [Complex32]) {
-    if let (Ok(full), Ok(re), Ok(im)) = (
-        <&mut [Complex32; TILE]>::try_from(&mut *out),
-        <&[f32; TILE]>::try_from(re),
-        <&[f32; TILE]>::try_from(im),
-    ) {
-        match update {
-            RowUpdate::Write => {
-                for lane in 0..TILE {
-                    full[lane] = Complex32::new(scale * re[lane], scale * im[lane]);
-                }
-            }
-            RowUpdate::Add => {
-                for lane in 0..TILE {
-                    full[lane].re += scale * re[lane];
-                    full[lane].im += scale * im[lane];
-                }
-            }
-        }
-        return;
-    }
-    for (lane, o) in out.iter_mut().enumerate() {
-        let v = Complex32::new(scale * re[lane], scale * im[lane]);
-        match update {
-            RowUpdate::Write => *o = v,
-            RowUpdate::Add => *o += v,
-        }
-    }
 }

@@ -186,6 +186,37 @@ fn rows_are_written_or_added_scaled_at_the_chain_positions() {
 }
 
 #[test]
+fn row_writes_are_bit_identical_across_backends() {
+    let mut rng = Rng(11);
+    for (samples, steps) in [(1, 1), (7, 3), (8, 2), (13, 5), (256, 64), (300, 9)] {
+        let n = tiled_len(steps, samples);
+        let re: Vec<f32> = (0..n).map(|_| (rng.unit() - 0.5) as f32 * 1e3).collect();
+        let im: Vec<f32> = (0..n).map(|_| (rng.unit() - 0.5) as f32 * 1e-3).collect();
+        let start: Vec<Complex32> = (0..samples)
+            .map(|_| Complex32::new(rng.unit() as f32, -(rng.unit() as f32)))
+            .collect();
+        let scale = 0.3_f32 + rng.unit() as f32;
+        for update in [RowUpdate::Write, RowUpdate::Add] {
+            for j in [0, steps / 2, steps - 1] {
+                let (mut a, mut b) = (start.clone(), start.clone());
+                scalar::oscillator::tiles_to_row(&re, &im, steps, j, update, scale, &mut a);
+                portable::oscillator::tiles_to_row(&re, &im, steps, j, update, scale, &mut b);
+                let bits = |v: &[Complex32]| {
+                    v.iter()
+                        .map(|z| (z.re.to_bits(), z.im.to_bits()))
+                        .collect::<Vec<_>>()
+                };
+                assert_eq!(
+                    bits(&a),
+                    bits(&b),
+                    "{samples} × {steps}, step {j}, {update:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
 fn tiled_tones_are_bit_identical_across_backends() {
     let mut rng = Rng(5);
     for count in [1, 2, 3, 5] {

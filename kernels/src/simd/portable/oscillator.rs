@@ -15,7 +15,7 @@ use num_complex::Complex32;
 use wide::f32x8;
 
 use crate::factored::{TILE, tiles};
-use crate::oscillator::Bank;
+use crate::oscillator::{Bank, RowUpdate};
 
 use super::{load8 as load, store8 as store};
 
@@ -127,4 +127,54 @@ fn group<const G: usize>(
         store(zi[g], &mut im[g * TILE..]);
     }
     G
+}
+
+/// See [`super::super::scalar::oscillator::tiles_to_row`]: whole tiles are
+/// scaled as vectors and interleaved by lane shuffles (multiply, then add,
+/// as the scalar version, so the rows agree bit for bit).
+pub fn tiles_to_row(
+    re: &[f32],
+    im: &[f32],
+    steps: usize,
+    j: usize,
+    update: RowUpdate,
+    scale: f32,
+    out: &mut [Complex32],
+) {
+    let factor = f32x8::splat(scale);
+    let whole = out.len() / TILE;
+    let mut tiles = out.chunks_exact_mut(TILE);
+    for (t, tile) in (&mut tiles).enumerate() {
+        let at = (t * steps + j) * TILE;
+        let r = (load(&re[at..]) * factor).to_array();
+        let i = (load(&im[at..]) * factor).to_array();
+        let tile: &mut [Complex32; TILE] = tile.try_into().expect("whole tile");
+        match update {
+            RowUpdate::Write => {
+                for lane in 0..TILE {
+                    tile[lane] = Complex32::new(r[lane], i[lane]);
+                }
+            }
+            RowUpdate::Add => {
+                for lane in 0..TILE {
+                    tile[lane].re += r[lane];
+                    tile[lane].im += i[lane];
+                }
+            }
+        }
+    }
+    let rest = tiles.into_remainder();
+    if !rest.is_empty() {
+        let at = (whole * steps + j) * TILE;
+        for (lane, o) in rest.iter_mut().enumerate() {
+            let v = Complex32::new(scale * re[at + lane], scale * im[at + lane]);
+            match update {
+                RowUpdate::Write => *o = v,
+                RowUpdate::Add => {
+                    o.re += v.re;
+                    o.im += v.im;
+                }
+            }
+        }
+    }
 }

@@ -4,8 +4,9 @@
 
 use num_complex::Complex32;
 
+use crate::factored::TILE;
 use crate::factored::tiled_index;
-use crate::oscillator::Bank;
+use crate::oscillator::{Bank, RowUpdate};
 
 /// See [`crate::oscillator::advance_sum`]; lengths already checked.
 pub fn advance_sum(
@@ -38,6 +39,33 @@ pub fn advance_sum(
             let at = tiled_index(steps, j, k);
             sums_re[at] = sum.re;
             sums_im[at] = sum.im;
+        }
+    }
+}
+
+/// Step `j` of the tiled set `re`, `im` (`steps` vectors of `out.len()`
+/// samples) into the interleaved row `out`, scaled (see
+/// [`crate::oscillator::tiled_to_rows`]); lengths already checked.
+pub fn tiles_to_row(
+    re: &[f32],
+    im: &[f32],
+    steps: usize,
+    j: usize,
+    update: RowUpdate,
+    scale: f32,
+    out: &mut [Complex32],
+) {
+    for (t, tile) in out.chunks_mut(TILE).enumerate() {
+        let at = (t * steps + j) * TILE;
+        for (lane, o) in tile.iter_mut().enumerate() {
+            let v = Complex32::new(scale * re[at + lane], scale * im[at + lane]);
+            match update {
+                RowUpdate::Write => *o = v,
+                RowUpdate::Add => {
+                    o.re += v.re;
+                    o.im += v.im;
+                }
+            }
         }
     }
 }
