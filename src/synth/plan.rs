@@ -312,9 +312,11 @@ fn nufft_candidate(
     method_tolerance: f64,
 ) -> Option<Candidate> {
     let shape = config.raw_shape();
-    let kernel = super::nufft::Kernel::for_tolerance_and_points(0.5 * method_tolerance, count)?;
-    let (terms, truncation) =
-        super::nufft::terms_for(analysis, shape.samples, 0.5 * method_tolerance)?;
+    // The Taylor terms take at most half the budget, the kernel what they
+    // leave (all of it when the per-channel offsets vanish, as in S1 eq 21).
+    let per_source = method_tolerance / analysis.sources_per_row as f64;
+    let (terms, truncation) = super::nufft::terms_for(analysis, shape.samples, 0.5 * per_source)?;
+    let kernel = super::nufft::Kernel::for_tolerance_and_points(per_source - truncation, count)?;
     let w = kernel.width as f64;
     let channels = config.array().virtual_channels() as f64;
     let grid = if static_only {

@@ -184,9 +184,12 @@ pub struct Engine {
     group: usize,
     /// Cells per grid row: `n_k` plus the padding cells.
     stride: usize,
-    /// `[row j][cell][group]` complex values as interleaved f32.
-    grid: Vec<f32>,
-    /// Rows some point was spread into (the others stay zero).
+    /// A ring of `ROW_BLOCK + w − 1` grid rows, `[row][cell][group]`
+    /// complex values as interleaved f32: rows are spread, transformed
+    /// along fast time and cleared block after block, so the grid never
+    /// exists whole (the ring stays in L2, and costs no page faults).
+    band: Vec<f32>,
+    /// Ring rows some point was spread into (the others stay zero).
     touched: Vec<bool>,
     /// Points with zero slow-time frequency (static paths) spread along fast
     /// time only, accumulated in f64: their sum is constant over slow time.
@@ -198,6 +201,11 @@ pub struct Engine {
     keys: Vec<u32>,
     order: Vec<u32>,
     counts: Vec<u32>,
+    /// Where each start row's points begin in `order` (`n_j + 1` entries,
+    /// the last the static points').
+    row_start: Vec<u32>,
+    /// One point's strengths padded to the group (zeros beyond `D·T`).
+    padded: Vec<Complex32>,
     /// One grid row per group value, `[g][n_k]`, for the fast-time FFTs.
     rows: Vec<Complex32>,
     /// The kept fast-time outputs, `[g][k][n_j]`, for the slow-time FFTs.
@@ -315,13 +323,15 @@ impl Engine {
             n_j,
             group,
             stride,
-            grid: std::vec![0.0; n_j * stride * group * 2],
-            touched: std::vec![false; n_j],
+            band: std::vec![0.0; (ROW_BLOCK + kernel.width - 1) * stride * group * 2],
+            touched: std::vec![false; ROW_BLOCK + kernel.width - 1],
             line: std::vec![Complex::new(0.0, 0.0); g_len * stride],
             line_used: false,
             keys: Vec::new(),
             order: Vec::new(),
             counts: std::vec![0; n_j * n_k.div_ceil(BUCKET_CELLS) + 1],
+            row_start: std::vec![0; n_j + 1],
+            padded: std::vec![zero; group],
             rows: std::vec![zero; g_len * n_k],
             columns: std::vec![zero; g_len * k_len * n_j],
             fft_k,
@@ -426,56 +436,109 @@ impl Engine {
             *c = start;
             start += n;
         }
+        for (j, r) in self.row_start.iter_mut().enumerate() {
+            *r = self.counts[j * buckets_per_row];
+        }
         self.order.resize(points.len(), 0);
         for (p, key) in self.keys.iter().enumerate() {
             let slot = &mut self.counts[*key as usize];
             self.order[*slot as usize] = p as u32;
             *slot += 1;
         }
-        let shape = GridShape {
-            rows: self.n_j,
-            stride: self.stride,
-            group: self.group,
-        };
         let order = core::mem::take(&mut self.order);
-        let mut padded = std::vec![Complex32::new(0.0, 0.0); self.group];
-        for &p in &order {
+        // Static points: the f64 line.
+        for &p in &order[self.row_start[self.n_j] as usize..] {
             let p = p as usize;
-            let point = points[p];
-            let x = crate::turns::frac(point.fast);
-            let y = crate::turns::frac(point.slow);
-            let mut local = &strengths[p * g_len..(p + 1) * g_len];
-            if y == 0.0 {
-                self.spread_line(x, local);
-                continue;
-            }
-            let (wk, k0) = self.spread_kernel.weights(x * self.n_k as f64);
-            let (wj, j0) = self.spread_kernel.weights(y * self.n_j as f64);
-            let k0 = wrap(k0, self.n_k);
-            let j0 = wrap(j0, self.n_j);
-            for u in 0..w {
-                let row = j0 + u;
-                self.touched[if row >= self.n_j { row - self.n_j } else { row }] = true;
-            }
-            if g_len < self.group {
-                // The grid's group is padded to a multiple of four values.
-                padded[..g_len].copy_from_slice(local);
-                local = &padded[..self.group];
-            }
-            // Shapes hold by construction (k0 < n_k, stride = n_k + w).
-            let spread = spread_point(&mut self.grid, shape, j0, k0, &wj[..w], &wk[..w], local);
-            debug_assert!(spread.is_ok(), "{spread:?}");
+            let x = crate::turns::frac(points[p].fast);
+            self.spread_line(x, &strengths[p * g_len..(p + 1) * g_len]);
         }
-        self.order = order;
         if moving > 0 {
-            self.transform(out);
+            self.spread_rows(points, strengths, &order);
+            self.transform_columns(out);
         } else {
             // Only static points: the 2-D grid is empty.
             out.fill(Complex32::new(0.0, 0.0));
         }
+        self.order = order;
         if self.line_used {
             self.transform_line(out);
         }
+    }
+
+    /// Spreads the moving points in the order of their first grid row into
+    /// the ring of [`ROW_BLOCK`]` + w − 1` rows, and transforms every
+    /// [`ROW_BLOCK`] rows along fast time as soon as no later point can
+    /// reach them. The points whose rows wrap past the last grid row are
+    /// spread first, for their wrapped rows only (`src < 0`), and at the
+    /// end for the others, so every (point, row) pair is spread once.
+    fn spread_rows(&mut self, points: &[Point], strengths: &[Complex32], order: &[u32]) {
+        let g_len = self.channels * self.terms;
+        let w = self.kernel.width;
+        let n_j = self.n_j as i64;
+        let ring = self.ring_rows();
+        let shape = GridShape {
+            rows: ring,
+            stride: self.stride,
+            group: self.group,
+        };
+        let mut padded = core::mem::take(&mut self.padded);
+        let mut next_final = 0_usize;
+        for src in -(w as i64 - 1)..n_j {
+            let bucket = src.rem_euclid(n_j) as usize;
+            let range = self.row_start[bucket] as usize..self.row_start[bucket + 1] as usize;
+            // The rows of a point starting at `src` spread in this visit.
+            let u_lo = (-src).max(0) as usize;
+            let u_hi = (n_j - src).min(w as i64) as usize;
+            let row0 = (src + u_lo as i64) as usize % ring;
+            if !range.is_empty() {
+                for u in 0..u_hi - u_lo {
+                    self.touched[(row0 + u) % ring] = true;
+                }
+            }
+            for &p in &order[range] {
+                let p = p as usize;
+                let point = points[p];
+                let x = crate::turns::frac(point.fast);
+                let y = crate::turns::frac(point.slow);
+                let (wk, k0) = self.spread_kernel.weights(x * self.n_k as f64);
+                let (wj, j0) = self.spread_kernel.weights(y * self.n_j as f64);
+                debug_assert_eq!(wrap(j0, self.n_j), bucket);
+                let k0 = wrap(k0, self.n_k);
+                let mut local = &strengths[p * g_len..(p + 1) * g_len];
+                if g_len < self.group {
+                    // The grid's group is padded to a multiple of four values.
+                    padded[..g_len].copy_from_slice(local);
+                    local = &padded[..self.group];
+                }
+                // Shapes hold by construction (k0 < n_k, stride = n_k + w,
+                // at most `w` rows of the ring).
+                let spread = spread_point(
+                    &mut self.band,
+                    shape,
+                    row0,
+                    k0,
+                    &wj[u_lo..u_hi],
+                    &wk[..w],
+                    local,
+                );
+                debug_assert!(spread.is_ok(), "{spread:?}");
+            }
+            // Rows up to `src` are complete: later points start further on.
+            if src >= 0 {
+                let done = src as usize + 1;
+                if done - next_final == ROW_BLOCK || done == self.n_j {
+                    self.transform_rows(next_final, done - next_final);
+                    next_final = done;
+                }
+            }
+        }
+        self.padded = padded;
+    }
+
+    /// Rows in the spreading ring: a block being transformed plus the
+    /// `w − 1` rows the points of its last row reach beyond it.
+    fn ring_rows(&self) -> usize {
+        ROW_BLOCK + self.kernel.width - 1
     }
 
     /// Adds one static point's strengths to the f64 line `[cell][g]`.
@@ -556,60 +619,65 @@ impl Engine {
         }
     }
 
-    /// Folds the padding, FFTs the touched rows along fast time, then the
-    /// kept columns along slow time, deconvolves and writes `out`.
-    fn transform(&mut self, out: &mut [Complex32]) {
+    /// Folds the padding of grid rows `r0 .. r0 + block` (held in the
+    /// ring), FFTs the touched ones along fast time (clearing them for the
+    /// rows that reuse their slots) and stores their kept outputs in the
+    /// slow-time columns.
+    fn transform_rows(&mut self, r0: usize, block: usize) {
+        let ring = self.ring_rows();
         let (n_k, n_j, stride, group) = (self.n_k, self.n_j, self.stride, self.group);
-        let (k_len, j_len) = (self.k_len, self.j_len);
-        let (d_len, t_len) = (self.channels, self.terms);
-        let g_len = d_len * t_len;
+        let k_len = self.k_len;
+        let g_len = self.channels * self.terms;
         let columns_per_row = g_len * k_len;
         let zero = Complex32::new(0.0, 0.0);
         let row_floats = stride * group * 2;
-        // Rows in blocks of ROW_BLOCK: each row's kept outputs go to the
-        // stage `[b][g·K + k]`, then the block to `columns[g·K + k][j]`.
-        let mut j0 = 0;
-        while j0 < n_j {
-            let block = ROW_BLOCK.min(n_j - j0);
-            for b in 0..block {
-                let j = j0 + b;
-                let staged = &mut self.stage[b * columns_per_row..(b + 1) * columns_per_row];
-                if !self.touched[j] {
-                    staged.fill(zero);
-                    continue;
+        // Each row's kept outputs go to the stage `[b][g·K + k]`, then the
+        // band to `columns[g·K + k][j]`.
+        for b in 0..block {
+            let staged = &mut self.stage[b * columns_per_row..(b + 1) * columns_per_row];
+            let slot = (r0 + b) % ring;
+            if !self.touched[slot] {
+                staged.fill(zero);
+                continue;
+            }
+            self.touched[slot] = false;
+            let cells = &mut self.band[slot * row_floats..(slot + 1) * row_floats];
+            // De-interleave the row into one buffer per group value,
+            // folding the padding cells back onto the start of the row.
+            let (body, pad) = cells.split_at(n_k * group * 2);
+            for (g, row) in self.rows.chunks_exact_mut(n_k).take(g_len).enumerate() {
+                for (o, cell) in row.iter_mut().zip(body.chunks_exact(group * 2)) {
+                    *o = Complex32::new(cell[2 * g], cell[2 * g + 1]);
                 }
-                self.touched[j] = false;
-                let cells = &mut self.grid[j * row_floats..(j + 1) * row_floats];
-                // De-interleave the row into one buffer per group value,
-                // folding the padding cells back onto the start of the row.
-                let (body, pad) = cells.split_at(n_k * group * 2);
-                for (g, row) in self.rows.chunks_exact_mut(n_k).take(g_len).enumerate() {
-                    for (o, cell) in row.iter_mut().zip(body.chunks_exact(group * 2)) {
-                        *o = Complex32::new(cell[2 * g], cell[2 * g + 1]);
-                    }
-                    for (o, cell) in row.iter_mut().zip(pad.chunks_exact(group * 2)) {
-                        *o += Complex32::new(cell[2 * g], cell[2 * g + 1]);
-                    }
-                }
-                cells.fill(0.0);
-                self.fft_k
-                    .process_with_scratch(&mut self.rows, &mut self.scratch);
-                let half = k_len / 2;
-                for g in 0..g_len {
-                    let row = &self.rows[g * n_k..(g + 1) * n_k];
-                    let dst = &mut staged[g * k_len..(g + 1) * k_len];
-                    dst[..half].copy_from_slice(&row[n_k - half..]);
-                    dst[half..].copy_from_slice(&row[..k_len - half]);
+                for (o, cell) in row.iter_mut().zip(pad.chunks_exact(group * 2)) {
+                    *o += Complex32::new(cell[2 * g], cell[2 * g + 1]);
                 }
             }
-            for c in 0..columns_per_row {
-                let column = &mut self.columns[c * n_j + j0..c * n_j + j0 + block];
-                for (b, v) in column.iter_mut().enumerate() {
-                    *v = self.stage[b * columns_per_row + c];
-                }
+            cells.fill(0.0);
+            self.fft_k
+                .process_with_scratch(&mut self.rows, &mut self.scratch);
+            let half = k_len / 2;
+            for g in 0..g_len {
+                let row = &self.rows[g * n_k..(g + 1) * n_k];
+                let dst = &mut staged[g * k_len..(g + 1) * k_len];
+                dst[..half].copy_from_slice(&row[n_k - half..]);
+                dst[half..].copy_from_slice(&row[..k_len - half]);
             }
-            j0 += block;
         }
+        for c in 0..columns_per_row {
+            let column = &mut self.columns[c * n_j + r0..c * n_j + r0 + block];
+            for (b, v) in column.iter_mut().enumerate() {
+                *v = self.stage[b * columns_per_row + c];
+            }
+        }
+    }
+
+    /// FFTs the kept columns along slow time, deconvolves and writes `out`.
+    fn transform_columns(&mut self, out: &mut [Complex32]) {
+        let n_j = self.n_j;
+        let (k_len, j_len) = (self.k_len, self.j_len);
+        let (d_len, t_len) = (self.channels, self.terms);
+        let g_len = d_len * t_len;
         // All kept columns of all group values in one batch.
         self.fft_j
             .process_with_scratch(&mut self.columns, &mut self.scratch);
