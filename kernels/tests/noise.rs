@@ -165,7 +165,7 @@ fn lanes_draw_each_generator_in_order_and_backends_agree_bit_for_bit() {
             .map(|z| (z.re.to_bits(), z.im.to_bits()))
             .collect::<Vec<_>>()
     };
-    for len in [0usize, 1, 7, 8, 9, n] {
+    for len in [0usize, 1, 7, 8, 9, 16, 17, 24, n] {
         let mut public = vec![Complex32::new(0.25, 0.0); len];
         let mut lanes = NoiseLanes::from_seed_words(seed);
         add_complex_gaussian_lanes(&mut lanes, 1.5, &mut public).unwrap();

@@ -85,7 +85,25 @@ impl Lanes {
 /// See [`crate::noise::add_complex_gaussian_lanes`].
 pub fn add_complex_gaussian_lanes(state: &mut [[u32; 8]; 4], sigma: f32, out: &mut [Complex32]) {
     let mut lanes = Lanes::load(state);
-    let mut blocks = out.chunks_exact_mut(LANES);
+    // Two blocks per pass: their transforms are independent chains (the
+    // polynomials are latency-bound), so the core overlaps them; the words
+    // are drawn in the same order as block by block.
+    let mut pairs = out.chunks_exact_mut(2 * LANES);
+    for pair in &mut pairs {
+        let (radius_a, phase_a) = (lanes.step(), lanes.step());
+        let (radius_b, phase_b) = (lanes.step(), lanes.step());
+        let (re_a, im_a) = transform(radius_a, phase_a, sigma);
+        let (re_b, im_b) = transform(radius_b, phase_b, sigma);
+        let (a, b) = pair.split_at_mut(LANES);
+        if let (Ok(a), Ok(b)) = (
+            <&mut [Complex32; LANES]>::try_from(a),
+            <&mut [Complex32; LANES]>::try_from(b),
+        ) {
+            add_lanes(re_a, im_a, a);
+            add_lanes(re_b, im_b, b);
+        }
+    }
+    let mut blocks = pairs.into_remainder().chunks_exact_mut(LANES);
     for block in &mut blocks {
         let radius = lanes.step();
         let phase = lanes.step();
