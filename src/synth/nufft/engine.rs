@@ -32,6 +32,7 @@ use std::vec::Vec;
 use beatsim_kernels::spread::{GridShape, SpreadKernel, spread_point};
 use num_complex::{Complex, Complex32};
 use rustfft::{Fft, FftPlanner};
+use wide::f64x4;
 
 use crate::error::Error;
 
@@ -270,9 +271,14 @@ const ROW_BLOCK: usize = 8;
 /// Output samples per block of the final transpose.
 const K_BLOCK: usize = 16;
 
-/// Group values the line spreads from a stack buffer (wider groups go value
-/// by value).
-const LINE_STACK: usize = 64;
+/// Group values the line spreads per pass (widened to f64 on the stack).
+const LINE_CHUNK: usize = 8;
+
+/// The first four values of `s`.
+#[inline(always)]
+fn load4(s: &[f64]) -> [f64; 4] {
+    [s[0], s[1], s[2], s[3]]
+}
 
 /// Fast-time cells per spreading bucket (points are sorted by slow-time row
 /// and bucket, so consecutive points hit the same cached rows).
@@ -548,26 +554,32 @@ impl Engine {
         let g_len = strengths.len();
         let (wk, k0) = self.spread_kernel.weights(x * self.n_k as f64);
         let k0 = wrap(k0, self.n_k);
-        if g_len > LINE_STACK {
-            // Very wide groups: value by value.
-            for (g, s) in strengths.iter().enumerate() {
-                let s = Complex::new(s.re as f64, s.im as f64);
-                for (cell, &wv) in wk[..w].iter().enumerate() {
-                    self.line[(k0 + cell) * g_len + g] += s * wv as f64;
-                }
+        // Eight values (four f64x4 vectors) at a time, widened once per point.
+        let floats = 2 * g_len;
+        let line: &mut [f64] = bytemuck::cast_slice_mut(&mut self.line);
+        for (c, chunk) in strengths.chunks(LINE_CHUNK).enumerate() {
+            let mut wide = [0.0_f64; 2 * LINE_CHUNK];
+            for (o, s) in wide.chunks_exact_mut(2).zip(chunk) {
+                o[0] = s.re as f64;
+                o[1] = s.im as f64;
             }
-            return;
-        }
-        let mut wide = [Complex::new(0.0, 0.0); LINE_STACK];
-        let wide = &mut wide[..g_len];
-        for (o, s) in wide.iter_mut().zip(strengths) {
-            *o = Complex::new(s.re as f64, s.im as f64);
-        }
-        let cells = &mut self.line[k0 * g_len..(k0 + w) * g_len];
-        for (row, &wv) in cells.chunks_exact_mut(g_len).zip(&wk[..w]) {
-            let wv = wv as f64;
-            for (o, s) in row.iter_mut().zip(wide.iter()) {
-                *o += s * wv;
+            let n = 2 * chunk.len();
+            let v: [f64x4; LINE_CHUNK / 2] =
+                core::array::from_fn(|i| f64x4::from(load4(&wide[4 * i..])));
+            for (cell, &wv) in wk[..w].iter().enumerate() {
+                let at = (k0 + cell) * floats + c * 2 * LINE_CHUNK;
+                let dst = &mut line[at..at + n];
+                if n == 2 * LINE_CHUNK {
+                    let wv = f64x4::splat(wv as f64);
+                    for (d, v) in dst.chunks_exact_mut(4).zip(&v) {
+                        let r = v.mul_add(wv, f64x4::from(load4(d)));
+                        d.copy_from_slice(&r.to_array());
+                    }
+                } else {
+                    for (d, s) in dst.iter_mut().zip(&wide[..n]) {
+                        *d = s.mul_add(wv as f64, *d);
+                    }
+                }
             }
         }
     }

@@ -97,6 +97,7 @@ fn small_turns_to_fixed32(theta: f64) -> u32 {
 struct Scratch {
     polys: Vec<(OffsetPolynomial, f64)>,
     rx_offsets: Vec<f64>,
+    thetas: Vec<f64>,
     words: Vec<u32>,
     rates: Vec<f64>,
     sin: Vec<f32>,
@@ -220,21 +221,23 @@ impl Plan {
             };
             self.points.clear();
             self.strengths.clear();
+            self.points.reserve(kept.len());
+            self.strengths.reserve(kept.len() * channels * self.terms);
             let constants = PhaseConstants::new(config, effects);
             let array = config.array();
             let terms = self.terms;
             let pairs = channels;
             let s = &mut self.scratch;
             for chunk in kept.chunks(PATH_CHUNK) {
-                // Pass 1: the point, and every pair's phase word and rate offset.
+                // Pass 1: the point, and every pair's phase (turns) and rate offset.
                 let len = chunk.len() * pairs;
-                s.words.resize(len, 0);
+                s.thetas.resize(len, 0.0);
                 s.rates.resize(len, 0.0);
                 let pair_slots = s
-                    .words
+                    .thetas
                     .chunks_exact_mut(pairs)
                     .zip(s.rates.chunks_exact_mut(pairs));
-                for (p, (words, rates)) in chunk.iter().zip(pair_slots) {
+                for (p, (thetas, rates)) in chunk.iter().zip(pair_slots) {
                     s.polys.clear();
                     s.polys.extend(txs.clone().map(|m| {
                         (
@@ -254,26 +257,28 @@ impl Plan {
                     s.rx_offsets.clear();
                     s.rx_offsets
                         .extend((0..num_rx).map(|n| p.rx_offset_m(array, n)));
-                    let slots = words
+                    let slots = thetas
                         .chunks_exact_mut(num_rx)
                         .zip(rates.chunks_exact_mut(num_rx));
-                    for ((poly, tx_offset), (words, rates)) in s.polys.iter().zip(slots) {
+                    for ((poly, tx_offset), (thetas, rates)) in s.polys.iter().zip(slots) {
                         let eps0 = poly.q0 - x;
-                        for ((word, rate), &rx_offset) in
-                            words.iter_mut().zip(rates.iter_mut()).zip(&s.rx_offsets)
+                        for ((theta, rate), &rx_offset) in
+                            thetas.iter_mut().zip(rates.iter_mut()).zip(&s.rx_offsets)
                         {
                             let delta = tx_offset + rx_offset;
                             let eps = eps0 + poly.q1 * delta;
-                            let theta = poly.theta0
+                            *theta = poly.theta0
                                 + delta * (poly.theta1 + delta * poly.theta2)
                                 + eps * k0
                                 + shift;
-                            *word = small_turns_to_fixed32(theta);
                             *rate = eps;
                         }
                     }
                 }
-                // Pass 2: the phasors, vectorized.
+                // Pass 2: the phase words, then the phasors (both vectorized).
+                s.words.clear();
+                s.words
+                    .extend(s.thetas.iter().map(|&theta| small_turns_to_fixed32(theta)));
                 s.sin.resize(len, 0.0);
                 s.cos.resize(len, 0.0);
                 beatsim_kernels::sincos_turns_fixed_slice(&s.words, &mut s.sin, &mut s.cos)?;
