@@ -179,6 +179,7 @@ mod docs {
             "### Against FINUFFT (S1 frame, 40 000 paths, S1 eq 21)\n"
         )
         .ok();
+        writeln!(md, "beatsim's times are repeated planner runs, which keep the thread's NUFFT plan (its FFT plans and buffers) from one frame to the next; FINUFFT's are `nufft3d1` calls. FINUFFT's guru interface with its plan made once (`-plan-reused` under Peers below) is no faster than `nufft3d1` on this problem, so the ratios compare each library at its best for a run of frames.\n").ok();
         writeln!(md, "| tolerance | beatsim (planner) | FINUFFT double | FINUFFT single | ratio (ours / double) | ratio (ours / single) |\n|---|---|---|---|---|---|").ok();
         for tol in [1e-6, 1e-3] {
             let ours = report

@@ -428,6 +428,75 @@ mod nufft_method {
         }
     }
 
+    /// The planner's per-thread plan is reused across frames: every run
+    /// gives the bits a fresh plan gives, whatever ran before it (other
+    /// paths, other counts, another kernel, a cleared cache).
+    #[test]
+    fn cached_plans_give_the_bits_of_fresh_ones() {
+        use beatsim::synth::plan::{self, Candidate, Method};
+        let cfg = small_radar(64, 32, 2, 4, MimoScheme::Tdm);
+        let scene = |n: usize, phase: f64| -> Vec<Path> {
+            (0..n)
+                .map(|i| {
+                    let v = if i % 3 == 0 {
+                        0.0
+                    } else {
+                        -6.0 + 0.05 * i as f64
+                    };
+                    Path::far_field(
+                        0.8 + 0.11 * i as f64,
+                        v,
+                        Complex::from_polar(1e-3, phase + 0.41 * i as f64),
+                        Vec3::from_az_el(-0.9 + 0.006 * i as f64, 0.1),
+                    )
+                    .unwrap()
+                })
+                .collect()
+        };
+        let (a, b) = (scene(300, 0.0), scene(77, 1.0));
+        let opts = SynthesisOptions {
+            fidelity: Fidelity::Custom(Effects::NONE),
+            out_of_band: OutOfBand::Reject,
+        };
+        let run = |paths: &[Path], width: usize| {
+            let choice = Candidate {
+                method: Method::Nufft {
+                    kernel: Kernel::with_width(width),
+                    terms: 1,
+                },
+                error_bound: 0.0,
+                predicted_s: 0.0,
+            };
+            let p = plan::Plan {
+                effects: Effects::NONE,
+                model_error_bound: 0.0,
+                choice,
+            };
+            let mut out = vec![Complex32::new(9.0, 9.0); cfg.raw_shape().len()];
+            plan::run(&cfg, paths, p, OutOfBand::Reject, &mut out).unwrap();
+            out.iter()
+                .map(|z| (z.re.to_bits(), z.im.to_bits()))
+                .collect::<Vec<_>>()
+        };
+        let fresh = |paths: &[Path], width: usize| {
+            let mut plan = Plan::new(&cfg, Kernel::with_width(width), 1).unwrap();
+            let mut out = vec![Complex32::new(0.0, 0.0); cfg.raw_shape().len()];
+            plan.synthesize(paths, opts, &mut out).unwrap();
+            out.iter()
+                .map(|z| (z.re.to_bits(), z.im.to_bits()))
+                .collect::<Vec<_>>()
+        };
+        let want_a = fresh(&a, 5);
+        plan::clear_plan_cache();
+        assert_eq!(run(&a, 5), want_a, "new plan");
+        assert_eq!(run(&b, 5), fresh(&b, 5), "reused plan, other paths");
+        assert_eq!(run(&a, 5), want_a, "reused plan after other paths");
+        assert_eq!(run(&a, 7), fresh(&a, 7), "other kernel");
+        assert_eq!(run(&a, 5), want_a, "rebuilt plan");
+        plan::clear_plan_cache();
+        assert_eq!(run(&a, 5), want_a, "after clearing");
+    }
+
     #[test]
     fn nufft_rejects_moving_paths_that_need_migration() {
         let cfg = small_radar(32, 8, 1, 1, MimoScheme::Tdm);

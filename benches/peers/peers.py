@@ -8,6 +8,9 @@ on the 256 x 128 x 8 cube) and prints one JSON object per line per peer:
 * ``finufft-<version>-double`` / ``-single``: ``finufft.nufft3d1``, one thread,
   at each tolerance, median of several runs, error against beatsim's f64
   reference at the exported cells;
+* ``...-plan-reused``: the same through the guru interface, its plan made
+  once and ``setpts`` + ``execute`` timed (beatsim's planner keeps its NUFFT
+  plan across frames, so this is the like-for-like reuse figure);
 * ``numpy-direct``: numpy evaluation of the sum (float64), timed on a
   subset of paths and scaled to all of them (its cost is linear in the
   number of paths).
@@ -87,6 +90,19 @@ def main():
                 t = median_time(lambda: finufft.nufft3d1(xs, ys, zs, cs, (k_len, j_len, v_len), eps=tol, isign=1, nthreads=1))
                 out.append(row(f"finufft-{finufft.__version__}-{precision}", meta, tol, t, rel, mx,
                                "nufft3d1, nthreads=1, same grid and tolerance"))
+                # The guru interface with its plan made once, as beatsim's
+                # planner keeps its plan across frames: setpts + execute.
+                plan = finufft.Plan(1, (k_len, j_len, v_len), n_trans=1, eps=tol, isign=1, nthreads=1, dtype=cdt)
+
+                def guru():
+                    plan.setpts(xs, ys, zs)
+                    return plan.execute(cs)
+
+                f = guru()
+                rel, mx = errors(f[kk, jj, vv].astype(np.complex128), ref)
+                t = median_time(guru)
+                out.append(row(f"finufft-{finufft.__version__}-{precision}-plan-reused", meta, tol, t, rel, mx,
+                               "guru Plan made once; setpts + execute timed, nthreads=1"))
     except ImportError:
         print(json.dumps({"method": "finufft", "note": "finufft not installed"}), file=sys.stderr)
     # numpy direct evaluation on a subset of paths, scaled.

@@ -454,7 +454,7 @@ pub fn run(
         }
         #[cfg(feature = "std")]
         Method::Nufft { kernel, terms } => {
-            super::nufft::Plan::new(config, kernel, terms)?.synthesize(paths, options, out)
+            with_nufft_plan(config, kernel, terms, |p| p.synthesize(paths, options, out))
         }
         #[cfg(feature = "std")]
         Method::Hybrid {
@@ -504,8 +504,9 @@ fn split_static(
 ) -> Result<crate::reference::SynthesisReport, Error> {
     let (fixed, moving): (std::vec::Vec<Path>, std::vec::Vec<Path>) =
         paths.iter().partition(|p| p.range_rate_mps == 0.0);
-    let report =
-        super::nufft::Plan::new(config, kernel, terms)?.synthesize(&fixed, options, out)?;
+    let report = with_nufft_plan(config, kernel, terms, |p| {
+        p.synthesize(&fixed, options, out)
+    })?;
     let mut rest = std::vec![num_complex::Complex32::new(0.0, 0.0); out.len()];
     let moving_report = moving_method(&moving, &mut rest)?;
     for (o, r) in out.iter_mut().zip(&rest) {
@@ -515,4 +516,47 @@ fn split_static(
         skipped_paths: report.skipped_paths + moving_report.skipped_paths,
         ..report
     })
+}
+
+#[cfg(feature = "std")]
+std::thread_local! {
+    /// The most recent NUFFT plan of this thread (see [`with_nufft_plan`]).
+    static NUFFT_PLAN: core::cell::RefCell<Option<super::nufft::Plan>> =
+        const { core::cell::RefCell::new(None) };
+}
+
+/// Runs `f` on this thread's cached NUFFT plan when it was made for the same
+/// configuration, kernel and terms, otherwise on a new one, which then
+/// replaces it. A plan's buffers (its transposes, strengths and FFT plans,
+/// about 8 MB for the S1 frame) are thus set up once for a run of frames,
+/// as FFTW keeps its plans; every execution overwrites all of them, so the
+/// output does not depend on what ran before (bit for bit, tested).
+/// [`clear_plan_cache`] frees the plan.
+#[cfg(feature = "std")]
+fn with_nufft_plan<R>(
+    config: &RadarConfig,
+    kernel: super::nufft::Kernel,
+    terms: usize,
+    f: impl FnOnce(&mut super::nufft::Plan) -> Result<R, Error>,
+) -> Result<R, Error> {
+    let cached = NUFFT_PLAN.with(|c| c.borrow_mut().take());
+    let mut plan = match cached {
+        Some(p) if p.is_for(config, kernel, terms) => p,
+        _ => super::nufft::Plan::new(config, kernel, terms)?,
+    };
+    let result = f(&mut plan);
+    NUFFT_PLAN.with(|c| *c.borrow_mut() = Some(plan));
+    result
+}
+
+/// Frees the NUFFT plan [`run`] keeps for this thread (it is rebuilt on
+/// the next NUFFT run).
+///
+/// # Examples
+/// ```
+/// beatsim::synth::plan::clear_plan_cache();
+/// ```
+#[cfg(feature = "std")]
+pub fn clear_plan_cache() {
+    NUFFT_PLAN.with(|c| *c.borrow_mut() = None);
 }

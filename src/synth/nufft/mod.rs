@@ -155,6 +155,11 @@ impl Plan {
         })
     }
 
+    /// True when this plan was made for `config`, `kernel` and `terms`.
+    pub fn is_for(&self, config: &RadarConfig, kernel: Kernel, terms: usize) -> bool {
+        self.kernel == kernel && self.terms == terms && self.config == *config
+    }
+
     /// The kernel of this plan.
     pub fn kernel(&self) -> Kernel {
         self.kernel
