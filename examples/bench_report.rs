@@ -179,8 +179,8 @@ mod docs {
             "### Against FINUFFT (S1 frame, 40 000 paths, S1 eq 21)\n"
         )
         .ok();
-        writeln!(md, "beatsim's times are repeated planner runs, which keep the thread's NUFFT plan (its FFT plans and buffers) from one frame to the next; FINUFFT's are `nufft3d1` calls. FINUFFT's guru interface with its plan made once (`-plan-reused` under Peers below) is no faster than `nufft3d1` on this problem, so the ratios compare each library at its best for a run of frames.\n").ok();
-        writeln!(md, "| tolerance | beatsim (planner) | FINUFFT double | FINUFFT single | ratio (ours / double) | ratio (ours / single) |\n|---|---|---|---|---|---|").ok();
+        writeln!(md, "beatsim's times are repeated planner runs, which keep the thread's NUFFT plan (its FFT plans and buffers) from one frame to the next; FINUFFT's are `nufft3d1` calls and, like for like, its guru interface with the plan made once (`setpts` + `execute` timed). The ratios are against the faster of the two.\n").ok();
+        writeln!(md, "| tolerance | beatsim (planner) | FINUFFT double (nufft3d1 / plan reused) | FINUFFT single (nufft3d1 / plan reused) | ratio (ours / double) | ratio (ours / single) |\n|---|---|---|---|---|---|").ok();
         for tol in [1e-6, 1e-3] {
             let ours = report
                 .rows
@@ -200,6 +200,11 @@ mod docs {
                     .and_then(|l| field(l, "median_s"))
             };
             let (d, s) = (peer("double"), peer("single"));
+            let (d_plan, s_plan) = (peer("double-plan-reused"), peer("single-plan-reused"));
+            let best = |a: Option<f64>, b: Option<f64>| match (a, b) {
+                (Some(a), Some(b)) => Some(a.min(b)),
+                (a, b) => a.or(b),
+            };
             let ours_t = ours.map(|r| r.median_s);
             let fmt = |x: Option<f64>| {
                 x.map(|v| format!("{:.2} ms", v * 1e3))
@@ -214,10 +219,10 @@ mod docs {
                 "| {tol:.0e} | {} ({}) | {} | {} | {} | {} |",
                 fmt(ours_t),
                 ours.map(|r| r.method).unwrap_or("—"),
-                fmt(d),
-                fmt(s),
-                ratio(ours_t, d),
-                ratio(ours_t, s)
+                format!("{} / {}", fmt(d), fmt(d_plan)),
+                format!("{} / {}", fmt(s), fmt(s_plan)),
+                ratio(ours_t, best(d, d_plan)),
+                ratio(ours_t, best(s, s_plan))
             )
             .ok();
         }
