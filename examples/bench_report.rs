@@ -216,11 +216,13 @@ mod docs {
             };
             writeln!(
                 md,
-                "| {tol:.0e} | {} ({}) | {} | {} | {} | {} |",
+                "| {tol:.0e} | {} ({}) | {} / {} | {} / {} | {} | {} |",
                 fmt(ours_t),
                 ours.map(|r| r.method).unwrap_or("—"),
-                format!("{} / {}", fmt(d), fmt(d_plan)),
-                format!("{} / {}", fmt(s), fmt(s_plan)),
+                fmt(d),
+                fmt(d_plan),
+                fmt(s),
+                fmt(s_plan),
                 ratio(ours_t, best(d, d_plan)),
                 ratio(ours_t, best(s, s_plan))
             )

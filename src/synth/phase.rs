@@ -111,8 +111,42 @@ impl PhaseConstants {
     /// With `b₀(δ) = B₀ + B₁δ` (`B₀ = 2R/c`, `B₁ = 2·ap/c`) every term of
     /// [`PhaseConstants::pair`] is a polynomial of degree ≤ 2 in `δ`; the
     /// coefficients below are those of its row constant and rate.
-    #[inline]
+    #[cfg(test)]
     pub(crate) fn offset_polynomial(&self, path: &Path, tx: usize, t: f64) -> OffsetPolynomial {
+        self.offset_terms(path, tx).at(t)
+    }
+}
+
+/// The slot-time-free part of [`OffsetPolynomial`] of one path through the
+/// transmitters of one carrier: [`OffsetTerms::at`] finishes it for a slot
+/// time `t` with a handful of operations (TDM gives every transmitter the
+/// same carrier and its own slot time).
+#[cfg_attr(not(feature = "std"), allow(dead_code))]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct OffsetTerms {
+    carrier0: f64,
+    carrier1: f64,
+    rest0: f64,
+    rest1: f64,
+    rest2: f64,
+    theta1_0: f64,
+    theta1_t: f64,
+    theta2: f64,
+    q0: f64,
+    q1: f64,
+}
+
+#[cfg_attr(not(feature = "std"), allow(dead_code))]
+impl PhaseConstants {
+    /// True when every transmitter has the same carrier (all but FDM).
+    pub(crate) fn single_carrier(&self) -> bool {
+        self.carrier_step_hz == 0.0
+    }
+
+    /// [`OffsetTerms`] of `path` through Tx `tx`: the terms of
+    /// [`offset_polynomial`](Self::offset_polynomial) that do not depend on
+    /// the slot time.
+    pub(crate) fn offset_terms(&self, path: &Path, tx: usize) -> OffsetTerms {
         let k = self;
         let f = k.f0 + tx as f64 * k.carrier_step_hz;
         let v = path.range_rate_mps;
@@ -123,20 +157,37 @@ impl PhaseConstants {
         let b1 = k.mig * v * two_over_c;
         let a2 = k.mu * g - k.rvp * 0.5 * k.mu * g * g;
         let slope = k.mu * (1.0 - k.rvp * g);
-        let carrier1 = f * v * two_over_c;
-        let rest0 = -k.rvp * 0.5 * k.mu * big_b0 * big_b0
-            + (f * g + slope * big_b0) * k.ta
-            + a2 * k.ta * k.ta;
-        let rest1 = -k.rvp * k.mu * big_b0 * b1 + slope * b1 * k.ta;
-        let rest2 = -k.rvp * 0.5 * k.mu * b1 * b1;
-        OffsetPolynomial {
-            theta0: frac(f * big_b0 + carrier1 * t) + rest0 + t * (rest1 + t * rest2),
-            theta1: f * two_over_c - k.rvp * k.mu * big_b0 * big_b1 + slope * big_b1 * k.ta
-                - t * k.rvp * k.mu * big_b1 * b1,
+        OffsetTerms {
+            carrier0: f * big_b0,
+            carrier1: f * v * two_over_c,
+            rest0: -k.rvp * 0.5 * k.mu * big_b0 * big_b0
+                + (f * g + slope * big_b0) * k.ta
+                + a2 * k.ta * k.ta,
+            rest1: -k.rvp * k.mu * big_b0 * b1 + slope * b1 * k.ta,
+            rest2: -k.rvp * 0.5 * k.mu * b1 * b1,
+            theta1_0: f * two_over_c - k.rvp * k.mu * big_b0 * big_b1 + slope * big_b1 * k.ta,
+            theta1_t: k.rvp * k.mu * big_b1 * b1,
             theta2: -k.rvp * 0.5 * k.mu * big_b1 * big_b1,
             q0: (f * g + slope * big_b0 + 2.0 * a2 * k.ta) * k.ts,
             q1: slope * big_b1 * k.ts,
-            carrier1,
+        }
+    }
+}
+
+#[cfg_attr(not(feature = "std"), allow(dead_code))]
+impl OffsetTerms {
+    /// The [`OffsetPolynomial`] at slot time `t`.
+    #[inline]
+    pub(crate) fn at(&self, t: f64) -> OffsetPolynomial {
+        OffsetPolynomial {
+            theta0: frac(self.carrier0 + self.carrier1 * t)
+                + self.rest0
+                + t * (self.rest1 + t * self.rest2),
+            theta1: self.theta1_0 - t * self.theta1_t,
+            theta2: self.theta2,
+            q0: self.q0,
+            q1: self.q1,
+            carrier1: self.carrier1,
         }
     }
 }

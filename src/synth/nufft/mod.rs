@@ -33,8 +33,9 @@ use super::{rescale, scaled_gain};
 use crate::config::RadarConfig;
 use crate::effects::Effects;
 use crate::error::{Error, buffer_len};
+use crate::geometry::Vec3;
 use crate::mimo::MimoScheme;
-use crate::path::Path;
+use crate::path::{Path, PathGeometry};
 use crate::reference::{SynthesisOptions, SynthesisReport, is_kept, prepare};
 
 /// Highest number of Taylor terms for the per-channel offsets.
@@ -230,6 +231,13 @@ impl Plan {
             self.strengths.reserve(kept.len() * channels * self.terms);
             let constants = PhaseConstants::new(config, effects);
             let array = config.array();
+            let relative = |positions: &[Vec3]| -> Vec<Vec3> {
+                positions.iter().map(|q| *q - positions[0]).collect()
+            };
+            let (rel_tx, rel_rx) = (
+                relative(array.tx_positions_m()),
+                relative(array.rx_positions_m()),
+            );
             let terms = self.terms;
             let pairs = channels;
             let s = &mut self.scratch;
@@ -243,13 +251,27 @@ impl Plan {
                     .chunks_exact_mut(pairs)
                     .zip(s.rates.chunks_exact_mut(pairs));
                 for (p, (thetas, rates)) in chunk.iter().zip(pair_slots) {
+                    // The slot-free terms once per carrier, the element
+                    // offsets from the positions relative to element 0.
+                    let shared = constants
+                        .single_carrier()
+                        .then(|| constants.offset_terms(p, txs.start));
+                    let (departure, arrival) = match p.geometry {
+                        PathGeometry::FarField => (Some(p.direction), Some(p.direction)),
+                        PathGeometry::Bistatic { departure } => {
+                            (Some(departure), Some(p.direction))
+                        }
+                        PathGeometry::NearField { .. } => (None, None),
+                    };
                     s.polys.clear();
-                    s.polys.extend(txs.clone().map(|m| {
-                        (
-                            constants.offset_polynomial(p, m, slot_offset(m)),
-                            p.tx_offset_m(array, m),
-                        )
-                    }));
+                    for m in txs.clone() {
+                        let terms = shared.unwrap_or_else(|| constants.offset_terms(p, m));
+                        let offset = match departure {
+                            Some(u) => -0.5 * u.dot(rel_tx[m]),
+                            None => p.tx_offset_m(array, m),
+                        };
+                        s.polys.push((terms.at(slot_offset(m)), offset));
+                    }
                     // q₀ and the slow-time rate do not depend on the slot time.
                     let reference = s.polys[0].0;
                     let x = reference.q0;
@@ -260,8 +282,12 @@ impl Plan {
                     let shift = g.engine.index_shift_turns(&point);
                     self.points.push(point);
                     s.rx_offsets.clear();
-                    s.rx_offsets
-                        .extend((0..num_rx).map(|n| p.rx_offset_m(array, n)));
+                    match arrival {
+                        Some(u) => s.rx_offsets.extend(rel_rx.iter().map(|r| -0.5 * u.dot(*r))),
+                        None => s
+                            .rx_offsets
+                            .extend((0..num_rx).map(|n| p.rx_offset_m(array, n))),
+                    }
                     let slots = thetas
                         .chunks_exact_mut(num_rx)
                         .zip(rates.chunks_exact_mut(num_rx));
