@@ -176,6 +176,39 @@ impl SpreadKernel {
         active::spread::horner(&self.coefficients[..=self.degree], self.width, s, &mut out);
         (out, first as i64)
     }
+
+    /// [`weights`](Self::weights) at two positions, bit for bit, with the
+    /// two polynomial evaluations interleaved (each is a chain of dependent
+    /// multiply-adds; side by side they overlap, so a pair costs about one).
+    ///
+    /// # Examples
+    /// ```
+    /// use beatsim_kernels::spread::SpreadKernel;
+    /// let k = SpreadKernel::exponential_semicircle(4, 8.8).unwrap();
+    /// assert_eq!(k.weights_pair(3.3, -7.1), (k.weights(3.3), k.weights(-7.1)));
+    /// ```
+    #[allow(clippy::type_complexity)]
+    pub fn weights_pair(
+        &self,
+        a: f64,
+        b: f64,
+    ) -> (([f32; MAX_WIDTH], i64), ([f32; MAX_WIDTH], i64)) {
+        if !(a.is_finite() && b.is_finite()) {
+            return (self.weights(a), self.weights(b));
+        }
+        let half = 0.5 * self.width as f64;
+        let (first_a, first_b) = (ceil(a - half), ceil(b - half));
+        let s_a = (first_a - a + half - 0.5) as f32;
+        let s_b = (first_b - b + half - 0.5) as f32;
+        let (mut out_a, mut out_b) = ([0.0_f32; MAX_WIDTH], [0.0_f32; MAX_WIDTH]);
+        active::spread::horner_pair(
+            &self.coefficients[..=self.degree],
+            self.width,
+            (s_a, s_b),
+            (&mut out_a, &mut out_b),
+        );
+        ((out_a, first_a as i64), (out_b, first_b as i64))
+    }
 }
 
 /// `⌈x⌉` for finite `x`: round to nearest by the 1.5·2⁵² addition (exact

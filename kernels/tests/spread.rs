@@ -74,6 +74,22 @@ fn simd_weights_are_bit_identical_to_scalar() {
             portable::spread::horner(coef, w, s, &mut q);
             assert_eq!(p.map(f32::to_bits), q.map(f32::to_bits), "w {w} x {x}");
             assert_eq!(a.map(f32::to_bits), p.map(f32::to_bits));
+            // Pairs: each backend's pair equals its single evaluations.
+            let other = -0.37 - 0.5 * x;
+            let s2 = ((other - half).ceil() - other + half - 0.5) as f32;
+            let (mut p2, mut q2) = ([0.0_f32; MAX_WIDTH], [0.0_f32; MAX_WIDTH]);
+            scalar::spread::horner(coef, w, s2, &mut p2);
+            let (mut pa, mut pb) = ([0.0_f32; MAX_WIDTH], [0.0_f32; MAX_WIDTH]);
+            scalar::spread::horner_pair(coef, w, (s, s2), (&mut pa, &mut pb));
+            assert_eq!((pa, pb), (p, p2), "scalar pair w {w} x {x}");
+            portable::spread::horner_pair(coef, w, (s, s2), (&mut q, &mut q2));
+            assert_eq!(q.map(f32::to_bits), p.map(f32::to_bits), "pair w {w} x {x}");
+            assert_eq!(
+                q2.map(f32::to_bits),
+                p2.map(f32::to_bits),
+                "pair w {w} x {x}"
+            );
+            assert_eq!(k.weights_pair(x, other), (k.weights(x), k.weights(other)));
         }
     }
 }

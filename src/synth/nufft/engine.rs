@@ -29,7 +29,7 @@
 use std::sync::Arc;
 use std::vec::Vec;
 
-use beatsim_kernels::spread::{GridShape, SpreadKernel, spread_point};
+use beatsim_kernels::spread::{GridShape, MAX_WIDTH, SpreadKernel, spread_point};
 use num_complex::{Complex, Complex32};
 use rustfft::{Fft, FftPlanner};
 use wide::f64x4;
@@ -452,11 +452,22 @@ impl Engine {
             *slot += 1;
         }
         let order = core::mem::take(&mut self.order);
-        // Static points: the f64 line.
-        for &p in &order[self.row_start[self.n_j] as usize..] {
-            let p = p as usize;
-            let x = crate::turns::frac(points[p].fast);
-            self.spread_line(x, &strengths[p * g_len..(p + 1) * g_len]);
+        // Static points: the f64 line, two at a time (their kernel weights
+        // evaluated side by side).
+        let statics = &order[self.row_start[self.n_j] as usize..];
+        let n_k = self.n_k as f64;
+        let position = |p: usize| crate::turns::frac(points[p].fast) * n_k;
+        let mut two = statics.chunks_exact(2);
+        for pair in &mut two {
+            let (a, b) = (pair[0] as usize, pair[1] as usize);
+            let (wa, wb) = self.spread_kernel.weights_pair(position(a), position(b));
+            self.spread_line(wa, &strengths[a * g_len..(a + 1) * g_len]);
+            self.spread_line(wb, &strengths[b * g_len..(b + 1) * g_len]);
+        }
+        if let [p] = two.remainder() {
+            let p = *p as usize;
+            let weights = self.spread_kernel.weights(position(p));
+            self.spread_line(weights, &strengths[p * g_len..(p + 1) * g_len]);
         }
         if moving > 0 {
             self.spread_rows(points, strengths, &order);
@@ -506,8 +517,9 @@ impl Engine {
                 let point = points[p];
                 let x = crate::turns::frac(point.fast);
                 let y = crate::turns::frac(point.slow);
-                let (wk, k0) = self.spread_kernel.weights(x * self.n_k as f64);
-                let (wj, j0) = self.spread_kernel.weights(y * self.n_j as f64);
+                let ((wk, k0), (wj, j0)) = self
+                    .spread_kernel
+                    .weights_pair(x * self.n_k as f64, y * self.n_j as f64);
                 debug_assert_eq!(wrap(j0, self.n_j), bucket);
                 let k0 = wrap(k0, self.n_k);
                 let mut local = &strengths[p * g_len..(p + 1) * g_len];
@@ -548,11 +560,10 @@ impl Engine {
     }
 
     /// Adds one static point's strengths to the f64 line `[cell][g]`.
-    fn spread_line(&mut self, x: f64, strengths: &[Complex32]) {
+    fn spread_line(&mut self, (wk, k0): ([f32; MAX_WIDTH], i64), strengths: &[Complex32]) {
         self.line_used = true;
         let w = self.kernel.width;
         let g_len = strengths.len();
-        let (wk, k0) = self.spread_kernel.weights(x * self.n_k as f64);
         let k0 = wrap(k0, self.n_k);
         // Eight values (four f64x4 vectors) at a time, widened once per point.
         let floats = 2 * g_len;
@@ -654,18 +665,22 @@ impl Engine {
             }
             self.touched[slot] = false;
             let cells = &mut self.band[slot * row_floats..(slot + 1) * row_floats];
-            // De-interleave the row into one buffer per group value,
-            // folding the padding cells back onto the start of the row.
-            let (body, pad) = cells.split_at(n_k * group * 2);
-            for (g, row) in self.rows.chunks_exact_mut(n_k).take(g_len).enumerate() {
-                for (o, cell) in row.iter_mut().zip(body.chunks_exact(group * 2)) {
-                    *o = Complex32::new(cell[2 * g], cell[2 * g + 1]);
+            // De-interleave the row into one buffer per group value in one
+            // pass over the cells, clearing each as it is read, and fold the
+            // padding cells back onto the start of the row.
+            let (body, pad) = cells.split_at_mut(n_k * group * 2);
+            for (c, cell) in body.chunks_exact_mut(group * 2).enumerate() {
+                for (g, v) in cell.chunks_exact(2).take(g_len).enumerate() {
+                    self.rows[g * n_k + c] = Complex32::new(v[0], v[1]);
                 }
-                for (o, cell) in row.iter_mut().zip(pad.chunks_exact(group * 2)) {
-                    *o += Complex32::new(cell[2 * g], cell[2 * g + 1]);
-                }
+                cell.fill(0.0);
             }
-            cells.fill(0.0);
+            for (c, cell) in pad.chunks_exact_mut(group * 2).enumerate() {
+                for (g, v) in cell.chunks_exact(2).take(g_len).enumerate() {
+                    self.rows[g * n_k + c] += Complex32::new(v[0], v[1]);
+                }
+                cell.fill(0.0);
+            }
             self.fft_k
                 .process_with_scratch(&mut self.rows, &mut self.scratch);
             let half = k_len / 2;

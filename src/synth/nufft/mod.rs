@@ -314,6 +314,18 @@ impl Plan {
                 s.cos.resize(len, 0.0);
                 beatsim_kernels::sincos_turns_fixed_slice(&s.words, &mut s.sin, &mut s.cos)?;
                 // Pass 3: strengths and their Taylor terms (j2πε)^t / t!.
+                if terms == 1 {
+                    // Appended as computed (no zero fill first).
+                    for (i, p) in chunk.iter().enumerate() {
+                        let a = p.amplitude_v * gain;
+                        let a = Complex32::new(a.re as f32, a.im as f32);
+                        let range = i * pairs..(i + 1) * pairs;
+                        let phasors = s.cos[range.clone()].iter().zip(&s.sin[range]);
+                        self.strengths
+                            .extend(phasors.map(|(c, s)| a * Complex32::new(*c, *s)));
+                    }
+                    continue;
+                }
                 let first = self.strengths.len();
                 self.strengths
                     .resize(first + len * terms, Complex32::new(0.0, 0.0));
@@ -323,12 +335,6 @@ impl Plan {
                     let a = Complex32::new(a.re as f32, a.im as f32);
                     let range = i * pairs..(i + 1) * pairs;
                     let phasors = s.cos[range.clone()].iter().zip(&s.sin[range.clone()]);
-                    if terms == 1 {
-                        for (o, (c, s)) in dst.iter_mut().zip(phasors) {
-                            *o = a * Complex32::new(*c, *s);
-                        }
-                        continue;
-                    }
                     let slots = dst
                         .chunks_exact_mut(terms)
                         .zip(phasors.zip(&s.rates[range]));

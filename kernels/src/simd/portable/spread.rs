@@ -31,6 +31,33 @@ pub fn horner(coefficients: &[[f32; MAX_WIDTH]], width: usize, s: f32, out: &mut
     // the scalar version leaves them.
 }
 
+/// See [`crate::simd::scalar::spread::horner_pair`]: both chains in one
+/// loop, sharing the coefficient loads.
+pub fn horner_pair(
+    coefficients: &[[f32; MAX_WIDTH]],
+    width: usize,
+    (s_a, s_b): (f32, f32),
+    (out_a, out_b): (&mut [f32; MAX_WIDTH], &mut [f32; MAX_WIDTH]),
+) {
+    let Some((top, rest)) = coefficients.split_last() else {
+        return;
+    };
+    let (sa, sb) = (f32x8::splat(s_a), f32x8::splat(s_b));
+    let halves = out_a.chunks_exact_mut(8).zip(out_b.chunks_exact_mut(8));
+    for (half, (oa, ob)) in halves.enumerate().take(width.div_ceil(8)) {
+        let lanes = half * 8..half * 8 + 8;
+        let mut acc_a = load(&top[lanes.clone()]);
+        let mut acc_b = acc_a;
+        for c in rest.iter().rev() {
+            let c = load(&c[lanes.clone()]);
+            acc_a = acc_a * sa + c;
+            acc_b = acc_b * sb + c;
+        }
+        oa.copy_from_slice(&acc_a.to_array());
+        ob.copy_from_slice(&acc_b.to_array());
+    }
+}
+
 /// See [`crate::spread::spread_point`]; arguments already checked.
 pub fn spread_point(
     grid: &mut [f32],

@@ -19,6 +19,17 @@ pub fn horner(coefficients: &[[f32; MAX_WIDTH]], width: usize, s: f32, out: &mut
     }
 }
 
+/// [`horner`] at two offsets (the same operations per chain).
+pub fn horner_pair(
+    coefficients: &[[f32; MAX_WIDTH]],
+    width: usize,
+    (s_a, s_b): (f32, f32),
+    (out_a, out_b): (&mut [f32; MAX_WIDTH], &mut [f32; MAX_WIDTH]),
+) {
+    horner(coefficients, width, s_a, out_a);
+    horner(coefficients, width, s_b, out_b);
+}
+
 /// See [`crate::spread::spread_point`]; arguments already checked.
 pub fn spread_point(
     grid: &mut [f32],
