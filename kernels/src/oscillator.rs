@@ -162,7 +162,8 @@ pub fn advance_sum(
 }
 
 /// The output rows of a chain of steps: row `first + j·stride` for step
-/// `j < steps`.
+/// `j < steps`, or `first − j·stride` when `descending` (a bank run
+/// backwards in time from a seed).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Chain {
     /// Row of step 0.
@@ -171,6 +172,8 @@ pub struct Chain {
     pub stride: usize,
     /// Number of steps.
     pub steps: usize,
+    /// Rows run from `first` downwards.
+    pub descending: bool,
 }
 
 /// How [`tiled_to_rows`] updates the rows it reaches.
@@ -191,7 +194,7 @@ pub enum RowUpdate {
 /// [`tiled_len`]`(steps, samples)`, `out` is not a whole number of rows, or
 /// the chain's last row lies beyond `out` (reported as the length `out`
 /// would need); [`KernelError::OutOfDomain`] for a zero stride with more
-/// than one step.
+/// than one step or a descending chain that would pass below row 0.
 ///
 /// # Examples
 /// ```
@@ -201,7 +204,7 @@ pub enum RowUpdate {
 /// re[0] = 1.0; // step 0, sample 0
 /// re[8] = 2.0; // step 1, sample 0
 /// let mut out = [Complex32::new(5.0, 0.0); 3];
-/// let chain = Chain { first: 0, stride: 2, steps: 2 };
+/// let chain = Chain { first: 0, stride: 2, steps: 2, descending: false };
 /// tiled_to_rows(&re, &im, 1, chain, RowUpdate::Add, 0.5, &mut out).unwrap();
 /// assert_eq!((out[0].re, out[1].re, out[2].re), (5.5, 5.0, 6.0));
 /// ```
@@ -238,10 +241,19 @@ pub fn tiled_to_rows(
             actual: out.len(),
         });
     }
-    let last = (chain.steps - 1)
-        .checked_mul(chain.stride)
-        .and_then(|r| r.checked_add(chain.first))
-        .unwrap_or(usize::MAX);
+    let span = (chain.steps - 1).checked_mul(chain.stride);
+    if chain.descending && span.is_none_or(|span| span > chain.first) {
+        return Err(KernelError::OutOfDomain {
+            parameter: "chain",
+            requirement: "a descending chain's last row at or above row 0",
+        });
+    }
+    let last = if chain.descending {
+        chain.first
+    } else {
+        span.and_then(|r| r.checked_add(chain.first))
+            .unwrap_or(usize::MAX)
+    };
     if last >= out.len() / samples {
         return Err(KernelError::LengthMismatch {
             expected: last.saturating_add(1).saturating_mul(samples),
@@ -253,7 +265,11 @@ pub fn tiled_to_rows(
     // would keep evicting each other from the caches); the row's tiles are
     // read from the L1/L2-resident sums.
     for j in 0..chain.steps {
-        let row = (chain.first + j * chain.stride) * samples;
+        let row = if chain.descending {
+            chain.first - j * chain.stride
+        } else {
+            chain.first + j * chain.stride
+        } * samples;
         active::oscillator::tiles_to_row(
             re,
             im,

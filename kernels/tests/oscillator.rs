@@ -153,12 +153,20 @@ fn rows_are_written_or_added_scaled_at_the_chain_positions() {
         let re: Vec<f32> = (0..n).map(|i| i as f32).collect();
         let im: Vec<f32> = (0..n).map(|i| -(i as f32) * 0.5).collect();
         let rows = first + (steps - 1) * stride + 2;
-        for update in [RowUpdate::Write, RowUpdate::Add] {
+        for (update, descending) in [
+            (RowUpdate::Write, false),
+            (RowUpdate::Add, false),
+            (RowUpdate::Write, true),
+            (RowUpdate::Add, true),
+        ] {
             let mut out = vec![Complex32::new(1.0, 2.0); rows * samples];
+            // Descending chains start from the last row of the ascending one.
+            let top = first + (steps - 1) * stride;
             let chain = Chain {
-                first,
+                first: if descending { top } else { first },
                 stride,
                 steps,
+                descending,
             };
             tiled_to_rows(&re, &im, samples, chain, update, 0.25, &mut out).unwrap();
             for row in 0..rows {
@@ -168,7 +176,8 @@ fn rows_are_written_or_added_scaled_at_the_chain_positions() {
                         && (row - first) % stride == 0
                         && (row - first) / stride < steps;
                     let want = if on_chain {
-                        let j = (row - first) / stride;
+                        let up = (row - first) / stride;
+                        let j = if descending { steps - 1 - up } else { up };
                         let i = tiled_index(steps, j, k);
                         let v = Complex32::new(0.25 * re[i], 0.25 * im[i]);
                         match update {
@@ -326,7 +335,20 @@ fn bad_lengths_and_chains_are_errors() {
         first,
         stride,
         steps,
+        descending: false,
     };
+    // A descending chain may not pass below row 0.
+    let down = Chain {
+        first: 1,
+        stride: 1,
+        steps: 3,
+        descending: true,
+    };
+    let (dr, di) = ([0.0_f32; 24], [0.0_f32; 24]);
+    assert!(matches!(
+        tiled_to_rows(&dr, &di, 1, down, RowUpdate::Add, 1.0, &mut out),
+        Err(KernelError::OutOfDomain { .. })
+    ));
     assert_eq!(
         tiled_to_rows(
             &sr,

@@ -14,29 +14,34 @@
 //! to the next the contribution `z_j[k]` is multiplied by
 //! `w[k] = e^{j2π(Δ₀ + q₁Δ·k)}` — exactly, when `r₂ = 0`, with
 //! `Δ₀ = (c₁ + r₁)Δ`. `r₂ = −½μ(2v/c)²` (residual video phase under range
-//! migration) makes the step phase drift by `2r₂Δ²` per step; within a
-//! segment of `n` steps between exact seeds the method uses the chord
-//! `Δ₀ = (c₁ + r₁)Δ + r₂Δ(t_a + t_b)` (`t_a`, `t_b` the segment's first and
-//! last step), which is exact at both ends and wrong by at most
-//! `|r₂|Δ²(n − 1)²/4` turns in between.
+//! migration) makes the step phase drift by `2r₂Δ²` per step. A segment of
+//! `n` steps is seeded in its middle step `s = j₀ + ⌊n/2⌋` and uses the
+//! tangent there, `Δ₀ = (c₁ + r₁)Δ + 2r₂Δ·t_s`, which leaves the phase
+//! error `r₂(t − t_s)²`, between 0 and `r₂(Δd)²` for rows at most `d`
+//! steps from the seed; the seed's phase is raised by half of that, so the
+//! error is at most `|r₂|(Δd)²/2` turns either way.
 //!
 //! Each segment seeds the bank exactly from the fixed-point tone kernel
-//! ([`tones_to_tiled`]), then
-//! [`advance_sum`] forms every step's sum over paths with one complex
-//! multiplication per path and sample, and [`tiled_to_rows`] writes the sums
-//! into the chain's rows (scaled back to volts). A path with zero range rate
+//! ([`tones_to_tiled`]) at its middle step; [`advance_sum`] forms every
+//! step's sum over paths with one complex multiplication per path and
+//! sample, forwards with the step phasors from the seed to the segment's
+//! end and, from a copy of the seed, backwards with their conjugates to its
+//! start, so no row is more than `⌊n/2⌋` steps from a seed (half the
+//! drift of seeding at the start, or one seed where two were needed), and
+//! [`tiled_to_rows`] writes the sums into the chain's rows (ascending,
+//! then descending; scaled back to volts). A path with zero range rate
 //! has no time dependence at all: its contributions to a pair, summed over
 //! the static paths once, are the same in every step (the kernel's base
 //! vector).
 //!
 //! # Error bound (relative to each path's amplitude)
-//! - recurrence drift: `(R − 1)·`[`ROTATION_ERROR`] for segments of `R`
-//!   steps;
-//! - the chord: `2π·|r₂|max·(Δ(R − 1))²/4`;
+//! With `d = ⌊R/2⌋` for segments of `R` steps:
+//! - recurrence drift: `d·`[`ROTATION_ERROR`];
+//! - the tangent: `2π·|r₂|max·(Δd)²/2`;
 //! - shared phasors: a transmitter's receivers share the step phasors of
 //!   its receiver 0; their step phases differ by the residual video
 //!   phase's `r₁` across the aperture, [`Analysis::rate_spread`] turns per
-//!   step, so `2π·spread·(R − 1)`;
+//!   step, so `2π·spread·d`;
 //! - f32 evaluation: [`Analysis::evaluation_bound`] (seeds, codes, and the
 //!   summation, which grows with the number of terms summed);
 //!
@@ -182,10 +187,14 @@ impl Analysis {
         SEED_ERROR + code + depth * UNIT_ROUNDOFF
     }
 
-    /// Bound of the chord approximation for segments of `steps` steps.
-    pub fn chord_bound(&self, steps: usize) -> f64 {
-        let span = self.step_s * steps.saturating_sub(1) as f64;
-        core::f64::consts::TAU * self.max_phase_curvature * span * span / 4.0
+    /// Bound of the tangent approximation up to `distance` steps from a
+    /// seed: step phasors with the phase slope at the seed leave the
+    /// curvature `r₂(t − t_seed)²`, between 0 and `r₂(Δ·distance)²`; the
+    /// seed's phase is offset by half of that, so `|error| ≤ |r₂|(Δ·d)²/2`
+    /// turns.
+    pub fn chord_bound(&self, distance: usize) -> f64 {
+        let span = self.step_s * distance as f64;
+        core::f64::consts::TAU * self.max_phase_curvature * span * span / 2.0
     }
 }
 
@@ -216,12 +225,14 @@ impl Settings {
         Some((settings, settings.error_bound(analysis)))
     }
 
-    /// The relative error bound per path of these settings.
+    /// The relative error bound per path of these settings: segments of
+    /// `R` steps are seeded in their middle step, so no row is more than
+    /// `⌊R/2⌋` steps from its seed.
     pub fn error_bound(&self, analysis: &Analysis) -> f64 {
-        let r = self.reseed_steps.max(1);
+        let d = self.reseed_steps.max(1) / 2;
         let moving = if analysis.moving_paths > 0 {
-            let spread = core::f64::consts::TAU * analysis.rate_spread * (r - 1) as f64;
-            (r - 1) as f64 * ROTATION_ERROR + analysis.chord_bound(r) + spread
+            let spread = core::f64::consts::TAU * analysis.rate_spread * d as f64;
+            d as f64 * ROTATION_ERROR + analysis.chord_bound(d) + spread
         } else {
             0.0
         };
@@ -299,7 +310,8 @@ impl PairChain {
 /// [`Scratch::lengths`]).
 #[derive(Debug)]
 pub struct Scratch<'a> {
-    /// The bank (vectors and phasors), four tiled planes of
+    /// The bank: vectors, their backward copy, phasors and the conjugate
+    /// phasors' imaginary plane, seven tiled planes of
     /// [`tiled_len`]`(PATH_CHUNK, samples)`.
     pub bank: &'a mut [f32],
     /// Per pair, the static paths' sum and its compensation (four planes of
@@ -328,7 +340,7 @@ impl Scratch<'_> {
         let shape = config.raw_shape();
         let steps = settings.reseed_steps.clamp(1, shape.chirps.max(1));
         ScratchLengths {
-            bank: 4 * tiled_len(PATH_CHUNK, shape.samples),
+            bank: 7 * tiled_len(PATH_CHUNK, shape.samples),
             sums: 4 * tiled_len(1, shape.samples) * config.array().virtual_channels()
                 + 2 * tiled_len(steps, shape.samples),
             codes: if config.mimo().is_cdm() { steps } else { 0 },
@@ -492,20 +504,23 @@ struct Frame<'a> {
 }
 
 impl Frame<'_> {
-    /// The tone of path `p` through pair `(tx, rx)` at chain time `t`.
+    /// The tone of path `p` through pair `(tx, rx)` at chain time `t`, its
+    /// phase plus `r₂·span²/2` turns (`r₂` the pair's slow-time curvature:
+    /// the centring offset of [`Analysis::chord_bound`]; `span = 0` for the
+    /// exact tone).
     fn tone(
         &self,
         constants: &PhaseConstants,
         p: &Path,
-        tx: usize,
-        rx: usize,
+        (tx, rx): (usize, usize),
         t: f64,
+        span: f64,
     ) -> QuadraticTone {
         let delta = p.half_path_offset_m(self.config.array(), tx, rx);
         let (q0, q1, p2, phase) = constants.pair(p, tx, delta);
         let a = p.amplitude_v * self.gain;
         QuadraticTone::from_turns(
-            phase.constant_turns(t),
+            phase.constant_turns(t) + 0.5 * phase.rest2 * span * span,
             q0 + q1 * t,
             p2,
             Complex32::new(a.re as f32, a.im as f32),
@@ -533,9 +548,13 @@ impl Frame<'_> {
         let (bases, sums) = scratch.sums.split_at_mut(4 * one * num_tx * num_rx);
         let codes = scratch.codes;
         let full = tiled_len(PATH_CHUNK, samples);
-        let (z, w) = scratch.bank.split_at_mut(2 * full);
+        let (z, rest) = scratch.bank.split_at_mut(2 * full);
+        let (back, w) = rest.split_at_mut(2 * full);
         let (z_re, z_im) = z.split_at_mut(full);
-        let (w_re, w_im) = w.split_at_mut(full);
+        let (back_re, back_im) = back.split_at_mut(full);
+        let (w_re, rest) = w.split_at_mut(full);
+        let (w_im, rest) = rest.split_at_mut(full);
+        let w_conj_im = &mut rest[..full];
 
         // The static paths' sum per pair, the same at every step.
         let has_base = paths.clone().any(|p| p.range_rate_mps == 0.0);
@@ -573,36 +592,70 @@ impl Frame<'_> {
                 let mut j0 = 0;
                 while j0 < chain.steps {
                     let n = r.min(chain.steps - j0);
-                    let (t_a, t_b) = (chain.time(j0), chain.time(j0 + n - 1));
+                    // Seeded in its middle step: `ahead` steps from the seed
+                    // forwards, `behind` backwards (conjugate phasors).
+                    let mid = j0 + n / 2;
+                    let (ahead, behind) = (n - n / 2, n / 2);
+                    let t_mid = chain.time(mid);
+                    // Largest time from the seed (for the centring offset).
+                    let span = chain.step_s * behind.max(ahead - 1) as f64;
                     let (wr, wi) = (&mut w_re[..set], &mut w_im[..set]);
                     // The step phasors of receiver 0's pair, shared by the
-                    // transmitter's receivers (see `Analysis::rate_spread`).
+                    // transmitter's receivers (see `Analysis::rate_spread`),
+                    // with the phase slope at the seed.
                     for (v, p) in chosen.iter().flatten().enumerate() {
                         let delta = p.half_path_offset_m(array, tx, 0);
                         let (_, q1, _, phase) = constants.pair(p, tx, delta);
                         let step = chain.step_s;
                         let d0 = (phase.carrier1 + phase.rest1) * step
-                            + phase.rest2 * step * (t_a + t_b);
+                            + phase.rest2 * step * (2.0 * t_mid);
                         step_phasors(d0, q1 * step, (count, v), samples, wr, wi);
                     }
-                    let codes = if scheme.is_cdm() {
-                        for (j, wgt) in codes[..n].iter_mut().enumerate() {
-                            let l = chain.first_chirp + (j0 + j) * chain.chirp_stride;
+                    let wci = &mut w_conj_im[..set];
+                    for (o, x) in wci.iter_mut().zip(wi.iter()) {
+                        *o = -*x;
+                    }
+                    // Codes of the steps ahead (from the seed on), then of
+                    // those behind (from the seed's predecessor down).
+                    let (codes_ahead, codes_behind) = if scheme.is_cdm() {
+                        let code = |j: usize| {
+                            let l = chain.first_chirp + j * chain.chirp_stride;
                             let c = scheme.code(tx, l, num_tx);
-                            *wgt = Complex32::new(c.re as f32, c.im as f32);
+                            Complex32::new(c.re as f32, c.im as f32)
+                        };
+                        let (a, b) = codes[..n].split_at_mut(ahead);
+                        for (i, wgt) in a.iter_mut().enumerate() {
+                            *wgt = code(mid + i);
                         }
-                        Some(&codes[..n])
+                        for (i, wgt) in b.iter_mut().enumerate() {
+                            *wgt = code(mid - 1 - i);
+                        }
+                        (Some(&*a), Some(&*b))
                     } else {
-                        None
+                        (None, None)
                     };
                     for rx in 0..num_rx {
                         let (zr, zi) = (&mut z_re[..set], &mut z_im[..set]);
                         for (slot, p) in chunk.iter_mut().zip(chosen.iter().flatten()) {
-                            *slot = self.tone(&constants, p, tx, rx, t_a);
+                            *slot = self.tone(&constants, p, (tx, rx), t_mid, span);
                         }
                         // Lengths match by construction.
                         let _ = tones_to_tiled(&chunk[..count], samples, zr, zi);
-                        let steps_len = tiled_len(n, samples);
+                        let (br, bi) = (&mut back_re[..set], &mut back_im[..set]);
+                        br.copy_from_slice(zr);
+                        bi.copy_from_slice(zi);
+                        let pair = tx * num_rx + rx;
+                        let base = &bases[pair * 4 * one..pair * 4 * one + 2 * one];
+                        let base = (first_chunk && has_base).then(|| base.split_at(one));
+                        let update = if first_chunk && (!scheme.is_cdm() || tx == 0) {
+                            RowUpdate::Write
+                        } else {
+                            RowUpdate::Add
+                        };
+                        let pair_chain = PairChain::new(config, self.effects, tx, rx);
+                        let row = |j: usize| pair_chain.rows.0 + j * pair_chain.rows.1;
+                        // Forwards from the seed.
+                        let steps_len = tiled_len(ahead, samples);
                         let (s_re, rest) = sums.split_at_mut(steps_len);
                         let s_im = &mut rest[..steps_len];
                         let bank = Bank {
@@ -613,20 +666,53 @@ impl Frame<'_> {
                             count,
                             samples,
                         };
-                        let pair = tx * num_rx + rx;
-                        let base = &bases[pair * 4 * one..pair * 4 * one + 2 * one];
-                        let base = (first_chunk && has_base).then(|| base.split_at(one));
-                        let _ = advance_sum(bank, base, codes, s_re, s_im);
-                        let update = if first_chunk && (!scheme.is_cdm() || tx == 0) {
-                            RowUpdate::Write
-                        } else {
-                            RowUpdate::Add
-                        };
-                        let pair_chain = PairChain::new(config, self.effects, tx, rx);
+                        let _ = advance_sum(bank, base, codes_ahead, s_re, s_im);
                         let rows = Chain {
-                            first: pair_chain.rows.0 + j0 * pair_chain.rows.1,
+                            first: row(mid),
                             stride: pair_chain.rows.1,
-                            steps: n,
+                            steps: ahead,
+                            descending: false,
+                        };
+                        let _ =
+                            tiled_to_rows(s_re, s_im, samples, rows, update, self.multiplier, out);
+                        if behind == 0 {
+                            continue;
+                        }
+                        // Backwards: one conjugate step to the seed's
+                        // predecessor (its sums unused), then its rows down.
+                        let steps_len = tiled_len(behind, samples);
+                        let (s_re, rest) = sums.split_at_mut(steps_len);
+                        let s_im = &mut rest[..steps_len];
+                        let one_step = tiled_len(1, samples);
+                        let bank = Bank {
+                            re: &mut *br,
+                            im: &mut *bi,
+                            step_re: &*wr,
+                            step_im: &*wci,
+                            count,
+                            samples,
+                        };
+                        let _ = advance_sum(
+                            bank,
+                            None,
+                            None,
+                            &mut s_re[..one_step],
+                            &mut s_im[..one_step],
+                        );
+                        let bank = Bank {
+                            re: br,
+                            im: bi,
+                            step_re: &*wr,
+                            step_im: &*wci,
+                            count,
+                            samples,
+                        };
+                        let _ = advance_sum(bank, base, codes_behind, s_re, s_im);
+                        let rows = Chain {
+                            first: row(mid - 1),
+                            stride: pair_chain.rows.1,
+                            steps: behind,
+                            descending: true,
                         };
                         let _ =
                             tiled_to_rows(s_re, s_im, samples, rows, update, self.multiplier, out);
@@ -679,7 +765,7 @@ impl Frame<'_> {
             }
         };
         for p in paths {
-            tones[count] = self.tone(constants, p, tx, rx, 0.0);
+            tones[count] = self.tone(constants, p, (tx, rx), 0.0, 0.0);
             count += 1;
             if count == STATIC_CHUNK {
                 flush(&tones);
