@@ -52,13 +52,15 @@ const NUFFT_PER_SPREAD_CELL: f64 = 0.5e-9;
 /// Seconds per grid point and FFT stage (log₂ n) of the NUFFT.
 #[cfg(feature = "std")]
 const NUFFT_PER_FFT_POINT_LOG: f64 = 0.7e-9;
-/// Seconds per output sample (deconvolution, placement) of the NUFFT.
+/// Seconds per output sample (deconvolution, placement) of the NUFFT, and
+/// of adding a hybrid's two cubes.
 #[cfg(feature = "std")]
-const NUFFT_PER_OUTPUT: f64 = 3e-9;
-/// Seconds per output sample and Taylor term of planning one NUFFT
-/// (allocating and zeroing the grid and buffers, FFT plans, deconvolution).
+const NUFFT_PER_OUTPUT: f64 = 0.5e-9;
+/// Seconds per output sample and Taylor term of the NUFFT's per-run set-up
+/// (the plan itself is kept per thread: see `with_nufft_plan`; measured
+/// hybrid minus oscillator on the 16-path S1 subset, 0.27 ms).
 #[cfg(feature = "std")]
-const NUFFT_SETUP_PER_OUTPUT_TERM: f64 = 1.0e-9;
+const NUFFT_SETUP_PER_OUTPUT_TERM: f64 = 0.1e-9;
 
 /// A synthesis method with its parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -328,11 +330,13 @@ fn nufft_candidate(
                 .virtual_interval_chirps(config.array().num_tx()) as f64
     };
     let log = libm::log2(grid.max(2.0));
+    let cells = if static_only { w } else { w * w };
     Some(Candidate {
         method: Method::Nufft { kernel, terms },
         error_bound: (kernel.error_estimate_for(count) + truncation)
             * analysis.sources_per_row as f64,
-        predicted_s: NUFFT_PER_SPREAD_CELL * count as f64 * w * w * channels * terms as f64
+        // Static points spread along fast time only (w cells), moving ones w².
+        predicted_s: NUFFT_PER_SPREAD_CELL * count as f64 * cells * channels * terms as f64
             + NUFFT_PER_FFT_POINT_LOG * grid * channels * terms as f64 * log
             + NUFFT_PER_OUTPUT * shape.len() as f64
             + NUFFT_SETUP_PER_OUTPUT_TERM * (shape.len() * terms) as f64,
