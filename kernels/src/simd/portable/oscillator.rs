@@ -166,15 +166,6 @@ pub fn tiles_to_row(
     let rest = tiles.into_remainder();
     if !rest.is_empty() {
         let at = (whole * steps + j) * TILE;
-        for (lane, o) in rest.iter_mut().enumerate() {
-            let v = Complex32::new(scale * re[at + lane], scale * im[at + lane]);
-            match update {
-                RowUpdate::Write => *o = v,
-                RowUpdate::Add => {
-                    o.re += v.re;
-                    o.im += v.im;
-                }
-            }
-        }
+        super::super::scalar::oscillator::scale_tile(&re[at..], &im[at..], update, scale, rest);
     }
 }

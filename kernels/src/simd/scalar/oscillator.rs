@@ -57,14 +57,20 @@ pub fn tiles_to_row(
 ) {
     for (t, tile) in out.chunks_mut(TILE).enumerate() {
         let at = (t * steps + j) * TILE;
-        for (lane, o) in tile.iter_mut().enumerate() {
-            let v = Complex32::new(scale * re[at + lane], scale * im[at + lane]);
-            match update {
-                RowUpdate::Write => *o = v,
-                RowUpdate::Add => {
-                    o.re += v.re;
-                    o.im += v.im;
-                }
+        scale_tile(&re[at..], &im[at..], update, scale, tile);
+    }
+}
+
+/// The first `out.len()` (≤ 8) values of `re`, `im`, scaled, into `out`
+/// (one tile of [`tiles_to_row`]; the SIMD version's partial last tile).
+pub fn scale_tile(re: &[f32], im: &[f32], update: RowUpdate, scale: f32, out: &mut [Complex32]) {
+    for (lane, o) in out.iter_mut().enumerate() {
+        let v = Complex32::new(scale * re[lane], scale * im[lane]);
+        match update {
+            RowUpdate::Write => *o = v,
+            RowUpdate::Add => {
+                o.re += v.re;
+                o.im += v.im;
             }
         }
     }
