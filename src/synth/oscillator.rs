@@ -492,6 +492,18 @@ const ZERO_TONE: QuadraticTone = QuadraticTone {
     amplitude: Complex32::new(0.0, 0.0),
 };
 
+/// One leg of a seeded segment in [`Frame::run`]: its phasors' imaginary
+/// plane (the conjugate's for the backward leg), codes, whether one step is
+/// taken unrecorded first, and its rows.
+struct Leg<'a> {
+    step_im: &'a [f32],
+    codes: Option<&'a [Complex32]>,
+    skip: bool,
+    steps: usize,
+    first: usize,
+    descending: bool,
+}
+
 /// The per-frame constants.
 struct Frame<'a> {
     config: &'a RadarConfig,
@@ -654,68 +666,65 @@ impl Frame<'_> {
                         };
                         let pair_chain = PairChain::new(config, self.effects, tx, rx);
                         let row = |j: usize| pair_chain.rows.0 + j * pair_chain.rows.1;
-                        // Forwards from the seed.
-                        let steps_len = tiled_len(ahead, samples);
-                        let (s_re, rest) = sums.split_at_mut(steps_len);
-                        let s_im = &mut rest[..steps_len];
-                        let bank = Bank {
-                            re: zr,
-                            im: zi,
-                            step_re: &*wr,
-                            step_im: &*wi,
-                            count,
-                            samples,
+                        let multiplier = self.multiplier;
+                        // One leg of the segment: `skip` unrecorded steps,
+                        // then `steps` rows from `first` (down if descending).
+                        let mut leg = |re: &mut [f32], im: &mut [f32], leg: Leg<'_>| {
+                            let steps_len = tiled_len(leg.steps, samples);
+                            let (s_re, rest) = sums.split_at_mut(steps_len);
+                            let s_im = &mut rest[..steps_len];
+                            let bank = Bank {
+                                re,
+                                im,
+                                step_re: &*wr,
+                                step_im: leg.step_im,
+                                count,
+                                samples,
+                            };
+                            if leg.skip {
+                                let one_step = tiled_len(1, samples);
+                                let skipped = Bank {
+                                    re: &mut *bank.re,
+                                    im: &mut *bank.im,
+                                    ..bank
+                                };
+                                let (r, i) = (&mut s_re[..one_step], &mut s_im[..one_step]);
+                                let _ = advance_sum(skipped, None, None, r, i);
+                            }
+                            let _ = advance_sum(bank, base, leg.codes, s_re, s_im);
+                            let rows = Chain {
+                                first: leg.first,
+                                stride: pair_chain.rows.1,
+                                steps: leg.steps,
+                                descending: leg.descending,
+                            };
+                            let _ =
+                                tiled_to_rows(s_re, s_im, samples, rows, update, multiplier, out);
                         };
-                        let _ = advance_sum(bank, base, codes_ahead, s_re, s_im);
-                        let rows = Chain {
-                            first: row(mid),
-                            stride: pair_chain.rows.1,
+                        // Forwards from the seed.
+                        let forwards = Leg {
+                            step_im: &*wi,
+                            codes: codes_ahead,
+                            skip: false,
                             steps: ahead,
+                            first: row(mid),
                             descending: false,
                         };
-                        let _ =
-                            tiled_to_rows(s_re, s_im, samples, rows, update, self.multiplier, out);
-                        if behind == 0 {
-                            continue;
+                        leg(zr, zi, forwards);
+                        // Backwards from its copy: one conjugate step to the
+                        // seed's predecessor (its sums unused), then its rows
+                        // down.
+                        if behind > 0 {
+                            let backwards = Leg {
+                                step_im: &*wci,
+                                codes: codes_behind,
+                                skip: true,
+                                steps: behind,
+                                first: row(mid - 1),
+                                descending: true,
+                            };
+                            leg(br, bi, backwards);
                         }
-                        // Backwards: one conjugate step to the seed's
-                        // predecessor (its sums unused), then its rows down.
-                        let steps_len = tiled_len(behind, samples);
-                        let (s_re, rest) = sums.split_at_mut(steps_len);
-                        let s_im = &mut rest[..steps_len];
-                        let one_step = tiled_len(1, samples);
-                        let bank = Bank {
-                            re: &mut *br,
-                            im: &mut *bi,
-                            step_re: &*wr,
-                            step_im: &*wci,
-                            count,
-                            samples,
-                        };
-                        let _ = advance_sum(
-                            bank,
-                            None,
-                            None,
-                            &mut s_re[..one_step],
-                            &mut s_im[..one_step],
-                        );
-                        let bank = Bank {
-                            re: br,
-                            im: bi,
-                            step_re: &*wr,
-                            step_im: &*wci,
-                            count,
-                            samples,
-                        };
-                        let _ = advance_sum(bank, base, codes_behind, s_re, s_im);
-                        let rows = Chain {
-                            first: row(mid - 1),
-                            stride: pair_chain.rows.1,
-                            steps: behind,
-                            descending: true,
-                        };
-                        let _ =
-                            tiled_to_rows(s_re, s_im, samples, rows, update, self.multiplier, out);
                     }
                     j0 += n;
                 }
