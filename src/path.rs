@@ -140,11 +140,22 @@ impl Path {
         let t0 = txs[0];
         let t = txs.get(tx).copied().unwrap_or(t0);
         match self.geometry {
-            PathGeometry::FarField => -0.5 * self.direction.dot(t - t0),
-            PathGeometry::Bistatic { departure } => -0.5 * departure.dot(t - t0),
+            PathGeometry::FarField => plane_wave_offset_m(self.direction, t - t0),
+            PathGeometry::Bistatic { departure } => plane_wave_offset_m(departure, t - t0),
             PathGeometry::NearField { first_point_m, .. } => {
                 0.5 * (first_point_m.distance(t) - first_point_m.distance(t0))
             }
+        }
+    }
+
+    /// Departure and arrival directions of a far-field or bistatic path,
+    /// whose element offsets are plane-wave ([`plane_wave_offset_m`]);
+    /// `None` for a near-field path.
+    pub(crate) fn plane_wave_directions(&self) -> Option<(Vec3, Vec3)> {
+        match self.geometry {
+            PathGeometry::FarField => Some((self.direction, self.direction)),
+            PathGeometry::Bistatic { departure } => Some((departure, self.direction)),
+            PathGeometry::NearField { .. } => None,
         }
     }
 
@@ -156,7 +167,7 @@ impl Path {
         let r = rxs.get(rx).copied().unwrap_or(r0);
         match self.geometry {
             PathGeometry::FarField | PathGeometry::Bistatic { .. } => {
-                -0.5 * self.direction.dot(r - r0)
+                plane_wave_offset_m(self.direction, r - r0)
             }
             PathGeometry::NearField { last_point_m, .. } => {
                 0.5 * (last_point_m.distance(r) - last_point_m.distance(r0))
@@ -165,33 +176,37 @@ impl Path {
     }
 }
 
+/// The plane-wave share `−½u·Δp` of the half-path offset, m, for an element
+/// `relative_m` from its side's reference element and the path's direction
+/// `u` on that side.
+#[inline]
+pub(crate) fn plane_wave_offset_m(u: Vec3, relative_m: Vec3) -> f64 {
+    -0.5 * u.dot(relative_m)
+}
+
 impl Path {
     /// Smallest and largest [half-path offset](Self::half_path_offset_m)
     /// over every Tx–Rx pair of `array`, m.
     pub fn half_path_offset_range(&self, array: &AntennaArray) -> (f64, f64) {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        match self.geometry {
-            PathGeometry::FarField | PathGeometry::Bistatic { .. } => {
+        match self.plane_wave_directions() {
+            Some((departure, arrival)) => {
                 // Separable: −½(u_dep·Δtx + u_arr·Δrx), extremes per side.
-                let departure = match self.geometry {
-                    PathGeometry::Bistatic { departure } => departure,
-                    _ => self.direction,
-                };
                 let side = |positions: &[Vec3], u: Vec3| {
                     let p0 = positions[0];
                     positions
                         .iter()
                         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-                            let d = -0.5 * u.dot(*p - p0);
+                            let d = plane_wave_offset_m(u, *p - p0);
                             (a.min(d), b.max(d))
                         })
                 };
                 let (t_lo, t_hi) = side(array.tx_positions_m(), departure);
-                let (r_lo, r_hi) = side(array.rx_positions_m(), self.direction);
+                let (r_lo, r_hi) = side(array.rx_positions_m(), arrival);
                 lo = t_lo + r_lo;
                 hi = t_hi + r_hi;
             }
-            PathGeometry::NearField { .. } => {
+            None => {
                 for e in array.virtual_elements() {
                     let d = self.half_path_offset_m(array, e.tx, e.rx);
                     lo = lo.min(d);

@@ -189,7 +189,7 @@ pub struct Engine {
     /// complex values as interleaved f32: rows are spread, transformed
     /// along fast time and cleared block after block, so the grid never
     /// exists whole (the ring stays in L2, and costs no page faults).
-    band: Vec<f32>,
+    ring: Vec<f32>,
     /// Ring rows some point was spread into (the others stay zero).
     touched: Vec<bool>,
     /// Points with zero slow-time frequency (static paths) spread along fast
@@ -268,6 +268,12 @@ fn centred_index(k: usize, len: usize, n: usize) -> usize {
 /// slow-time columns (8 complex values = one 64-byte line per column).
 const ROW_BLOCK: usize = 8;
 
+/// Rows in the spreading ring for a kernel of `width` cells: a block being
+/// transformed plus the `w − 1` rows the points of its last row reach beyond.
+fn ring_rows(width: usize) -> usize {
+    ROW_BLOCK + width - 1
+}
+
 /// Output samples per block of the final transpose.
 const K_BLOCK: usize = 16;
 
@@ -329,8 +335,8 @@ impl Engine {
             n_j,
             group,
             stride,
-            band: std::vec![0.0; (ROW_BLOCK + kernel.width - 1) * stride * group * 2],
-            touched: std::vec![false; ROW_BLOCK + kernel.width - 1],
+            ring: std::vec![0.0; ring_rows(kernel.width) * stride * group * 2],
+            touched: std::vec![false; ring_rows(kernel.width)],
             line: std::vec![Complex::new(0.0, 0.0); g_len * stride],
             line_used: false,
             keys: Vec::new(),
@@ -492,7 +498,7 @@ impl Engine {
         let g_len = self.channels * self.terms;
         let w = self.kernel.width;
         let n_j = self.n_j as i64;
-        let ring = self.ring_rows();
+        let ring = ring_rows(self.kernel.width);
         let shape = GridShape {
             rows: ring,
             stride: self.stride,
@@ -531,7 +537,7 @@ impl Engine {
                 // Shapes hold by construction (k0 < n_k, stride = n_k + w,
                 // at most `w` rows of the ring).
                 let spread = spread_point(
-                    &mut self.band,
+                    &mut self.ring,
                     shape,
                     row0,
                     k0,
@@ -551,12 +557,6 @@ impl Engine {
             }
         }
         self.padded = padded;
-    }
-
-    /// Rows in the spreading ring: a block being transformed plus the
-    /// `w − 1` rows the points of its last row reach beyond it.
-    fn ring_rows(&self) -> usize {
-        ROW_BLOCK + self.kernel.width - 1
     }
 
     /// Adds one static point's strengths to the f64 line `[cell][g]`.
@@ -647,7 +647,7 @@ impl Engine {
     /// rows that reuse their slots) and stores their kept outputs in the
     /// slow-time columns.
     fn transform_rows(&mut self, r0: usize, block: usize) {
-        let ring = self.ring_rows();
+        let ring = ring_rows(self.kernel.width);
         let (n_k, n_j, stride, group) = (self.n_k, self.n_j, self.stride, self.group);
         let k_len = self.k_len;
         let g_len = self.channels * self.terms;
@@ -655,7 +655,7 @@ impl Engine {
         let zero = Complex32::new(0.0, 0.0);
         let row_floats = stride * group * 2;
         // Each row's kept outputs go to the stage `[b][g·K + k]`, then the
-        // band to `columns[g·K + k][j]`.
+        // block to `columns[g·K + k][j]`.
         for b in 0..block {
             let staged = &mut self.stage[b * columns_per_row..(b + 1) * columns_per_row];
             let slot = (r0 + b) % ring;
@@ -664,7 +664,7 @@ impl Engine {
                 continue;
             }
             self.touched[slot] = false;
-            let cells = &mut self.band[slot * row_floats..(slot + 1) * row_floats];
+            let cells = &mut self.ring[slot * row_floats..(slot + 1) * row_floats];
             // De-interleave the row into one buffer per group value in one
             // pass over the cells, clearing each as it is read, and fold the
             // padding cells back onto the start of the row.

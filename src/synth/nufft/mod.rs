@@ -35,7 +35,7 @@ use crate::effects::Effects;
 use crate::error::{Error, buffer_len};
 use crate::geometry::Vec3;
 use crate::mimo::MimoScheme;
-use crate::path::{Path, PathGeometry};
+use crate::path::{Path, plane_wave_offset_m};
 use crate::reference::{SynthesisOptions, SynthesisReport, is_kept, prepare};
 
 /// Highest number of Taylor terms for the per-channel offsets.
@@ -256,18 +256,12 @@ impl Plan {
                     let shared = constants
                         .single_carrier()
                         .then(|| constants.offset_terms(p, txs.start));
-                    let (departure, arrival) = match p.geometry {
-                        PathGeometry::FarField => (Some(p.direction), Some(p.direction)),
-                        PathGeometry::Bistatic { departure } => {
-                            (Some(departure), Some(p.direction))
-                        }
-                        PathGeometry::NearField { .. } => (None, None),
-                    };
+                    let plane_wave = p.plane_wave_directions();
                     s.polys.clear();
                     for m in txs.clone() {
                         let terms = shared.unwrap_or_else(|| constants.offset_terms(p, m));
-                        let offset = match departure {
-                            Some(u) => -0.5 * u.dot(rel_tx[m]),
+                        let offset = match plane_wave {
+                            Some((u, _)) => plane_wave_offset_m(u, rel_tx[m]),
                             None => p.tx_offset_m(array, m),
                         };
                         s.polys.push((terms.at(slot_offset(m)), offset));
@@ -282,8 +276,10 @@ impl Plan {
                     let shift = g.engine.index_shift_turns(&point);
                     self.points.push(point);
                     s.rx_offsets.clear();
-                    match arrival {
-                        Some(u) => s.rx_offsets.extend(rel_rx.iter().map(|r| -0.5 * u.dot(*r))),
+                    match plane_wave {
+                        Some((_, u)) => s
+                            .rx_offsets
+                            .extend(rel_rx.iter().map(|r| plane_wave_offset_m(u, *r))),
                         None => s
                             .rx_offsets
                             .extend((0..num_rx).map(|n| p.rx_offset_m(array, n))),
