@@ -266,6 +266,60 @@ mod oscillator_method {
         }
     }
 
+    /// Adding a second set of paths to a cube equals synthesizing both
+    /// sets at once, to f32 rounding, in every scheme (CDM rows are fed by
+    /// every transmitter, so each must add rather than write); with no kept
+    /// path the cube is left as it was.
+    #[test]
+    fn adding_paths_equals_synthesizing_them_together() {
+        let schemes = [
+            MimoScheme::Tdm,
+            MimoScheme::Ddm,
+            MimoScheme::Bpm,
+            MimoScheme::Fdm {
+                carrier_step_hz: 1e9,
+            },
+        ];
+        let opts = SynthesisOptions {
+            fidelity: Fidelity::Exact,
+            out_of_band: OutOfBand::Reject,
+        };
+        for scheme in schemes {
+            let cfg = small_radar(64, 32, 2, 4, scheme);
+            let paths: Vec<Path> = (0..12)
+                .map(|i| {
+                    let v = if i % 3 == 0 {
+                        0.0
+                    } else {
+                        -9.0 + 1.7 * i as f64
+                    };
+                    Path::far_field(
+                        1.0 + 3.1 * i as f64,
+                        v,
+                        Complex::from_polar(1e-3, 0.9 * i as f64),
+                        Vec3::from_az_el(-0.8 + 0.13 * i as f64, 0.1),
+                    )
+                    .unwrap()
+                })
+                .collect();
+            let settings = Settings { reseed_steps: 8 };
+            let len = cfg.raw_shape().len();
+            let mut whole = vec![Complex32::new(0.0, 0.0); len];
+            oscillator::synthesize(&cfg, &paths, opts, settings, &mut whole).unwrap();
+            let mut parts = vec![Complex32::new(7.0, -7.0); len];
+            oscillator::synthesize(&cfg, &paths[..5], opts, settings, &mut parts).unwrap();
+            oscillator::add(&cfg, &paths[5..], opts, settings, &mut parts).unwrap();
+            let scale: f32 = paths.iter().map(|p| p.amplitude_v.norm() as f32).sum();
+            for (a, b) in whole.iter().zip(&parts) {
+                assert!((a - b).norm() <= 1e-6 * scale, "{scheme:?}: {a} vs {b}");
+            }
+            // Nothing kept: unchanged, bit for bit.
+            let before = parts.clone();
+            oscillator::add(&cfg, &[], opts, settings, &mut parts).unwrap();
+            assert!(before.iter().zip(&parts).all(|(a, b)| a == b), "{scheme:?}");
+        }
+    }
+
     /// Seeding every step, one segment for the whole frame, more moving
     /// paths than one bank holds, only static paths, and the residual video
     /// phase's curvature under fast migration: all within their bounds.

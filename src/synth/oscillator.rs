@@ -364,6 +364,53 @@ pub fn synthesize_with_scratch(
     out: &mut [Complex32],
     scratch: Scratch<'_>,
 ) -> Result<SynthesisReport, Error> {
+    run(
+        config,
+        paths,
+        options,
+        settings,
+        RowUpdate::Write,
+        out,
+        scratch,
+    )
+}
+
+/// Adds the paths' contribution to the raw f32 cube `out` (a cube from
+/// another method, or a recorded background), with the oscillator method
+/// and caller-provided scratch; `out` is left unchanged when no path is
+/// kept. As [`synthesize_with_scratch`] otherwise.
+///
+/// # Errors
+/// As [`synthesize_with_scratch`].
+pub fn add_with_scratch(
+    config: &RadarConfig,
+    paths: &[Path],
+    options: SynthesisOptions,
+    settings: Settings,
+    out: &mut [Complex32],
+    scratch: Scratch<'_>,
+) -> Result<SynthesisReport, Error> {
+    run(
+        config,
+        paths,
+        options,
+        settings,
+        RowUpdate::Add,
+        out,
+        scratch,
+    )
+}
+
+/// [`synthesize_with_scratch`] (`update` = write) or [`add_with_scratch`].
+fn run(
+    config: &RadarConfig,
+    paths: &[Path],
+    options: SynthesisOptions,
+    settings: Settings,
+    update: RowUpdate,
+    out: &mut [Complex32],
+    scratch: Scratch<'_>,
+) -> Result<SynthesisReport, Error> {
     let shape = config.raw_shape();
     buffer_len("raw cube", shape.len(), out.len())?;
     if settings.reseed_steps == 0 {
@@ -383,7 +430,9 @@ pub fn synthesize_with_scratch(
     let (gain, multiplier) = scaled_gain(config, paths);
     let kept = |p: &&Path| skipped_paths == 0 || is_kept(config, p, options.out_of_band);
     if shape.samples == 0 || !paths.iter().any(|p| kept(&p)) {
-        out.fill(Complex32::new(0.0, 0.0));
+        if update == RowUpdate::Write {
+            out.fill(Complex32::new(0.0, 0.0));
+        }
     } else {
         let frame = Frame {
             config,
@@ -391,6 +440,7 @@ pub fn synthesize_with_scratch(
             settings,
             gain,
             multiplier,
+            update,
         };
         frame.run(paths.iter().filter(kept), scratch, out);
     }
@@ -413,16 +463,64 @@ pub fn synthesize(
     settings: Settings,
     out: &mut [Complex32],
 ) -> Result<SynthesisReport, Error> {
+    with_scratch(config, settings, |scratch| {
+        synthesize_with_scratch(config, paths, options, settings, out, scratch)
+    })
+}
+
+/// [`add_with_scratch`] with its scratch allocated internally.
+///
+/// # Errors
+/// As [`synthesize_with_scratch`].
+///
+/// # Examples
+/// ```
+/// use beatsim::bench::scenes::{firmware_paths, s1_chamber_radar};
+/// use beatsim::reference::SynthesisOptions;
+/// use beatsim::synth::oscillator::{self, Settings};
+/// use num_complex::Complex32;
+/// let config = s1_chamber_radar().unwrap();
+/// let paths = firmware_paths().unwrap();
+/// let options = SynthesisOptions::default();
+/// let settings = Settings { reseed_steps: 16 };
+/// let mut whole = vec![Complex32::new(0.0, 0.0); config.raw_shape().len()];
+/// oscillator::synthesize(&config, &paths, options, settings, &mut whole).unwrap();
+/// // The same cube, built in two parts.
+/// let mut parts = vec![Complex32::new(0.0, 0.0); whole.len()];
+/// oscillator::synthesize(&config, &paths[..8], options, settings, &mut parts).unwrap();
+/// oscillator::add(&config, &paths[8..], options, settings, &mut parts).unwrap();
+/// let worst = whole.iter().zip(&parts).map(|(a, b)| (a - b).norm()).fold(0.0, f32::max);
+/// assert!(worst < 1e-8, "{worst}");
+/// ```
+#[cfg(feature = "alloc")]
+pub fn add(
+    config: &RadarConfig,
+    paths: &[Path],
+    options: SynthesisOptions,
+    settings: Settings,
+    out: &mut [Complex32],
+) -> Result<SynthesisReport, Error> {
+    with_scratch(config, settings, |scratch| {
+        add_with_scratch(config, paths, options, settings, out, scratch)
+    })
+}
+
+/// Runs `f` on freshly allocated scratch for `settings`.
+#[cfg(feature = "alloc")]
+fn with_scratch<R>(
+    config: &RadarConfig,
+    settings: Settings,
+    f: impl FnOnce(Scratch<'_>) -> R,
+) -> R {
     let len = Scratch::lengths(config, settings);
     let mut bank = alloc::vec![0.0_f32; len.bank];
     let mut sums = alloc::vec![0.0_f32; len.sums];
     let mut codes = alloc::vec![Complex32::new(0.0, 0.0); len.codes];
-    let scratch = Scratch {
+    f(Scratch {
         bank: &mut bank,
         sums: &mut sums,
         codes: &mut codes,
-    };
-    synthesize_with_scratch(config, paths, options, settings, out, scratch)
+    })
 }
 
 /// Writes the step phasor `w[k] = e^{j2π(d0 + rate·k)}` of vector `v` of a
@@ -513,6 +611,8 @@ struct Frame<'a> {
     gain: f64,
     /// Output multiplier undoing the internal scaling.
     multiplier: f32,
+    /// Whether the cube is overwritten or added to.
+    update: RowUpdate,
 }
 
 impl Frame<'_> {
@@ -659,7 +759,8 @@ impl Frame<'_> {
                         let pair = tx * num_rx + rx;
                         let base = &bases[pair * 4 * one..pair * 4 * one + 2 * one];
                         let base = (first_chunk && has_base).then(|| base.split_at(one));
-                        let update = if first_chunk && (!scheme.is_cdm() || tx == 0) {
+                        let writes = self.update == RowUpdate::Write;
+                        let update = if writes && first_chunk && (!scheme.is_cdm() || tx == 0) {
                             RowUpdate::Write
                         } else {
                             RowUpdate::Add

@@ -469,10 +469,18 @@ pub fn run(
             config,
             paths,
             options,
-            kernel,
-            terms,
+            (kernel, terms),
             out,
-            |moving, rest| factored::synthesize(config, moving, options, settings, rest),
+            |moving, out| {
+                // The factored method rescales its whole output: into a second
+                // cube, added.
+                let mut rest = std::vec![num_complex::Complex32::new(0.0, 0.0); out.len()];
+                let report = factored::synthesize(config, moving, options, settings, &mut rest)?;
+                for (o, r) in out.iter_mut().zip(&rest) {
+                    *o += *r;
+                }
+                Ok(report)
+            },
         ),
         #[cfg(feature = "std")]
         Method::HybridOscillator {
@@ -483,25 +491,23 @@ pub fn run(
             config,
             paths,
             options,
-            kernel,
-            terms,
+            (kernel, terms),
             out,
-            |moving, rest| oscillator::synthesize(config, moving, options, settings, rest),
+            |moving, out| oscillator::add(config, moving, options, settings, out),
         ),
     }
 }
 
-/// The hybrids: the static paths through the NUFFT into `out`, the moving
-/// ones through `moving_method` into a second cube, added.
+/// The hybrids: the static paths through the NUFFT into `out`, then the
+/// moving ones added by `add_moving`.
 #[cfg(feature = "std")]
 fn split_static(
     config: &RadarConfig,
     paths: &[Path],
     options: SynthesisOptions,
-    kernel: super::nufft::Kernel,
-    terms: usize,
+    (kernel, terms): (super::nufft::Kernel, usize),
     out: &mut [num_complex::Complex32],
-    moving_method: impl FnOnce(
+    add_moving: impl FnOnce(
         &[Path],
         &mut [num_complex::Complex32],
     ) -> Result<crate::reference::SynthesisReport, Error>,
@@ -511,11 +517,7 @@ fn split_static(
     let report = with_nufft_plan(config, kernel, terms, |p| {
         p.synthesize(&fixed, options, out)
     })?;
-    let mut rest = std::vec![num_complex::Complex32::new(0.0, 0.0); out.len()];
-    let moving_report = moving_method(&moving, &mut rest)?;
-    for (o, r) in out.iter_mut().zip(&rest) {
-        *o += *r;
-    }
+    let moving_report = add_moving(&moving, out)?;
     Ok(crate::reference::SynthesisReport {
         skipped_paths: report.skipped_paths + moving_report.skipped_paths,
         ..report
