@@ -209,29 +209,36 @@ pub fn candidates(
 
 /// The hybrid of a static-path NUFFT candidate `n` and a moving-path
 /// candidate `m` (factored or oscillator) on a cube of `outputs` samples:
-/// the larger bound, both costs plus adding the two cubes.
+/// the larger bound, both costs, plus adding the two cubes for the factored
+/// method (the oscillator adds onto the NUFFT's cube as it writes).
 #[cfg(feature = "std")]
 fn hybrid(n: Candidate, m: Candidate, outputs: usize) -> Option<Candidate> {
     let Method::Nufft { kernel, terms } = n.method else {
         return None;
     };
-    let method = match m.method {
-        Method::Factored(settings) => Method::Hybrid {
-            kernel,
-            terms,
-            settings,
-        },
-        Method::Oscillator(settings) => Method::HybridOscillator {
-            kernel,
-            terms,
-            settings,
-        },
+    let (method, second_cube) = match m.method {
+        Method::Factored(settings) => (
+            Method::Hybrid {
+                kernel,
+                terms,
+                settings,
+            },
+            NUFFT_PER_OUTPUT * outputs as f64,
+        ),
+        Method::Oscillator(settings) => (
+            Method::HybridOscillator {
+                kernel,
+                terms,
+                settings,
+            },
+            0.0,
+        ),
         _ => return None,
     };
     Some(Candidate {
         method,
         error_bound: n.error_bound.max(m.error_bound),
-        predicted_s: n.predicted_s + m.predicted_s + NUFFT_PER_OUTPUT * outputs as f64,
+        predicted_s: n.predicted_s + m.predicted_s + second_cube,
     })
 }
 
