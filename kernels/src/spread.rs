@@ -211,6 +211,105 @@ impl SpreadKernel {
     }
 }
 
+impl SpreadKernel {
+    /// [`weights`](Self::weights) at many positions, bit for bit, with the
+    /// polynomials evaluated across positions (8 at a time on the SIMD
+    /// backends): `firsts[i]` is the first cell of `positions[i]` and
+    /// `weights[c·n + i]` (cell-major, `n = positions.len()`) the weight of
+    /// its cell `c < width`.
+    ///
+    /// # Errors
+    /// [`KernelError::LengthMismatch`] when `firsts` is not `n` long or
+    /// `weights` not `width·n`.
+    ///
+    /// # Examples
+    /// ```
+    /// use beatsim_kernels::spread::SpreadKernel;
+    /// let k = SpreadKernel::exponential_semicircle(4, 8.8).unwrap();
+    /// let positions = [3.3, -7.1, 100.5];
+    /// let mut firsts = [0_i64; 3];
+    /// let mut weights = [0.0_f32; 12];
+    /// k.weights_batch(&positions, &mut firsts, &mut weights).unwrap();
+    /// let (w, first) = k.weights(-7.1);
+    /// assert_eq!(firsts[1], first);
+    /// assert_eq!([weights[1], weights[4], weights[7], weights[10]], w[..4]);
+    /// ```
+    pub fn weights_batch(
+        &self,
+        positions: &[f64],
+        firsts: &mut [i64],
+        weights: &mut [f32],
+    ) -> Result<(), KernelError> {
+        let n = positions.len();
+        if firsts.len() != n {
+            return Err(KernelError::LengthMismatch {
+                expected: n,
+                actual: firsts.len(),
+            });
+        }
+        if weights.len() != self.width * n {
+            return Err(KernelError::LengthMismatch {
+                expected: self.width * n,
+                actual: weights.len(),
+            });
+        }
+        let half = 0.5 * self.width as f64;
+        // The offsets go into the first row of `weights` until the
+        // polynomials overwrite it (each backend reads an offset before it
+        // writes that position's weights).
+        let (offsets, _) = weights.split_at_mut(n);
+        // Common case: every position finite and below 2⁵⁰ cells, where
+        // `ceil` is the branch-free round-and-correct (vectorizable).
+        const LIMIT: f64 = 1_125_899_906_842_624.0;
+        let in_range = positions
+            .iter()
+            .fold(true, |ok, p| ok & (libm::fabs(*p) < LIMIT));
+        if in_range {
+            const MAGIC: f64 = 6_755_399_441_055_744.0;
+            for ((p, f), o) in positions
+                .iter()
+                .zip(firsts.iter_mut())
+                .zip(offsets.iter_mut())
+            {
+                let x = p - half;
+                let r = (x + MAGIC) - MAGIC;
+                let first = r + if r < x { 1.0 } else { 0.0 };
+                *o = (first - p + half - 0.5) as f32;
+                *f = first as i64;
+            }
+            active::spread::horner_batch(&self.coefficients[..=self.degree], self.width, weights);
+            return Ok(());
+        }
+        let mut non_finite = false;
+        for ((p, f), o) in positions
+            .iter()
+            .zip(firsts.iter_mut())
+            .zip(offsets.iter_mut())
+        {
+            if p.is_finite() {
+                let first = ceil(p - half);
+                *o = (first - p + half - 0.5) as f32;
+                *f = first as i64;
+            } else {
+                *o = 0.0;
+                *f = 0;
+                non_finite = true;
+            }
+        }
+        active::spread::horner_batch(&self.coefficients[..=self.degree], self.width, weights);
+        if non_finite {
+            for (i, p) in positions.iter().enumerate() {
+                if !p.is_finite() {
+                    for c in 0..self.width {
+                        weights[c * n + i] = 0.0;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 /// `⌈x⌉` for finite `x`: round to nearest by the 1.5·2⁵² addition (exact
 /// for `|x| < 2⁵¹`, no call into `libm`), then up if below.
 #[inline(always)]

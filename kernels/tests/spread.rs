@@ -94,6 +94,79 @@ fn simd_weights_are_bit_identical_to_scalar() {
     }
 }
 
+#[test]
+fn batched_weights_equal_single_ones_on_both_backends() {
+    let mut st = 17u64;
+    for w in 2..=MAX_WIDTH {
+        let k = kernel(w);
+        let coef = k.coefficients();
+        // Lengths around the vector width, edge offsets and non-finite input.
+        for n in [0usize, 1, 7, 8, 9, 23, 64] {
+            let mut positions: Vec<f64> = (0..n).map(|_| 600.0 * lcg(&mut st)).collect();
+            let edges = [
+                0.0,
+                0.5,
+                -0.5,
+                2.5,
+                1e-12,
+                1e6 + 0.25,
+                f64::NAN,
+                f64::INFINITY,
+            ];
+            for (p, e) in positions.iter_mut().zip(edges.iter().cycle().skip(n % 3)) {
+                if n % 2 == 1 {
+                    *p = *e;
+                }
+            }
+            let mut firsts = vec![7_i64; n];
+            let mut weights = vec![9.0_f32; w * n];
+            k.weights_batch(&positions, &mut firsts, &mut weights)
+                .unwrap();
+            for (i, x) in positions.iter().enumerate() {
+                let (single, first) = k.weights(*x);
+                assert_eq!(firsts[i], first, "w {w} n {n} x {x}");
+                for c in 0..w {
+                    assert_eq!(
+                        weights[c * n + i].to_bits(),
+                        single[c].to_bits(),
+                        "w {w} n {n} x {x} cell {c}"
+                    );
+                }
+            }
+            // The backends directly, on the same offsets.
+            let half = 0.5 * w as f64;
+            let offsets: Vec<f32> = positions
+                .iter()
+                .filter(|x| x.is_finite())
+                .map(|x| ((x - half).ceil() - x + half - 0.5) as f32)
+                .collect();
+            let m = offsets.len();
+            let (mut a, mut b) = (vec![0.0_f32; w * m], vec![0.0_f32; w * m]);
+            a[..m].copy_from_slice(&offsets);
+            b[..m].copy_from_slice(&offsets);
+            scalar::spread::horner_batch(coef, w, &mut a);
+            portable::spread::horner_batch(coef, w, &mut b);
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&a), bits(&b), "w {w} n {n}");
+        }
+    }
+    let k = kernel(4);
+    assert_eq!(
+        k.weights_batch(&[1.0, 2.0], &mut [0; 1], &mut [0.0; 8]),
+        Err(KernelError::LengthMismatch {
+            expected: 2,
+            actual: 1
+        })
+    );
+    assert_eq!(
+        k.weights_batch(&[1.0, 2.0], &mut [0; 2], &mut [0.0; 7]),
+        Err(KernelError::LengthMismatch {
+            expected: 8,
+            actual: 7
+        })
+    );
+}
+
 fn random_strengths(st: &mut u64, n: usize) -> Vec<Complex32> {
     (0..n)
         .map(|_| Complex32::new(lcg(st) as f32, lcg(st) as f32 * 1e-3))

@@ -221,6 +221,15 @@ pub struct Engine {
     stage: Vec<Complex32>,
     /// Shifted strengths of [`Engine::execute`].
     shifted: Vec<Complex32>,
+    /// The moving points added since [`Engine::begin`] and their strengths.
+    moving_points: Vec<Point>,
+    moving_strengths: Vec<Complex32>,
+    /// One [`Engine::add_shifted`] call's static points: their indices,
+    /// fast-time grid positions, first cells and weights `[cell][i]`.
+    static_index: Vec<u32>,
+    static_positions: Vec<f64>,
+    static_firsts: Vec<i64>,
+    static_weights: Vec<f32>,
 }
 
 impl core::fmt::Debug for Engine {
@@ -277,8 +286,45 @@ fn ring_rows(width: usize) -> usize {
 /// Output samples per block of the final transpose.
 const K_BLOCK: usize = 16;
 
-/// Group values the line spreads per pass (widened to f64 on the stack).
-const LINE_CHUNK: usize = 8;
+/// Adds static points `index[i]` (strengths `values[p·floats ..][..floats]`,
+/// interleaved f32) to the f64 line `[cell][floats]` with their first cells
+/// and cell-major weights (`weights[c·n + i]`, [`SpreadKernel::weights_batch`]),
+/// four values per f64 vector.
+fn spread_statics(
+    line: &mut [f64],
+    n_k: usize,
+    w: usize,
+    (firsts, weights): (&[i64], &[f32]),
+    index: &[u32],
+    values: &[f32],
+    floats: usize,
+) {
+    let n = firsts.len();
+    let vecs = floats / 4;
+    for (i, (&first, &p)) in firsts.iter().zip(index).enumerate() {
+        let k0 = wrap(first, n_k);
+        let src = &values[p as usize * floats..][..floats];
+        let cells = &mut line[k0 * floats..(k0 + w) * floats];
+        let mut wk = [0.0_f64; MAX_WIDTH];
+        for (c, o) in wk[..w].iter_mut().enumerate() {
+            *o = weights[c * n + i] as f64;
+        }
+        for (v, s) in src.chunks_exact(4).enumerate() {
+            let sv = f64x4::from([s[0] as f64, s[1] as f64, s[2] as f64, s[3] as f64]);
+            for (cell, &wv) in cells.chunks_exact_mut(floats).zip(&wk[..w]) {
+                let d = &mut cell[4 * v..4 * v + 4];
+                let r = sv.mul_add(f64x4::splat(wv), f64x4::from(load4(d)));
+                d.copy_from_slice(&r.to_array());
+            }
+        }
+        for j in 4 * vecs..floats {
+            let s = src[j] as f64;
+            for (cell, &wv) in cells.chunks_exact_mut(floats).zip(&wk[..w]) {
+                cell[j] = s.mul_add(wv, cell[j]);
+            }
+        }
+    }
+}
 
 /// The first four values of `s`.
 #[inline(always)]
@@ -363,6 +409,12 @@ impl Engine {
             },
             stage: std::vec![zero; ROW_BLOCK * g_len * k_len],
             shifted: Vec::new(),
+            moving_points: Vec::new(),
+            moving_strengths: Vec::new(),
+            static_index: Vec::new(),
+            static_positions: Vec::new(),
+            static_firsts: Vec::new(),
+            static_weights: Vec::new(),
         })
     }
 
@@ -409,36 +461,95 @@ impl Engine {
     }
 
     /// [`execute`](Self::execute) for strengths that already carry the
-    /// [index-shift phase](Self::index_shift_turns) of their point.
+    /// [index-shift phase](Self::index_shift_turns) of their point:
+    /// [`begin`](Self::begin), [`add_shifted`](Self::add_shifted) and
+    /// [`finish`](Self::finish) in one call.
     pub fn execute_shifted(
         &mut self,
         points: &[Point],
         strengths: &[Complex32],
         out: &mut [Complex32],
     ) {
+        self.begin();
+        self.add_shifted(points, strengths);
+        self.finish(out);
+    }
+
+    /// Starts a transform whose points come in parts
+    /// ([`add_shifted`](Self::add_shifted)), forgetting any earlier ones.
+    pub fn begin(&mut self) {
         self.line.fill(Complex::new(0.0, 0.0));
         self.line_used = false;
+        self.moving_points.clear();
+        self.moving_strengths.clear();
+    }
+
+    /// Adds points whose strengths carry their
+    /// [index-shift phase](Self::index_shift_turns),
+    /// `strengths[(p·D + d)·T + t]`: static points (zero slow-time frequency)
+    /// are spread into the f64 line at once, while their strengths are
+    /// still in cache; moving ones are kept for [`finish`](Self::finish).
+    /// The sums do not depend on how the points are split into calls.
+    pub fn add_shifted(&mut self, points: &[Point], strengths: &[Complex32]) {
         let g_len = self.channels * self.terms;
+        let n_k = self.n_k as f64;
+        self.static_index.clear();
+        self.static_positions.clear();
+        for (p, point) in points.iter().enumerate() {
+            if crate::turns::frac(point.slow) == 0.0 {
+                self.static_index.push(p as u32);
+                self.static_positions
+                    .push(crate::turns::frac(point.fast) * n_k);
+            } else {
+                self.moving_points.push(*point);
+                self.moving_strengths
+                    .extend_from_slice(&strengths[p * g_len..(p + 1) * g_len]);
+            }
+        }
+        let n = self.static_index.len();
+        if n == 0 {
+            return;
+        }
+        let w = self.kernel.width;
+        self.static_firsts.resize(n, 0);
+        self.static_weights.resize(w * n, 0.0);
+        // Lengths hold by construction.
+        let batch = self.spread_kernel.weights_batch(
+            &self.static_positions,
+            &mut self.static_firsts,
+            &mut self.static_weights,
+        );
+        debug_assert!(batch.is_ok(), "{batch:?}");
+        self.line_used = true;
+        let line: &mut [f64] = bytemuck::cast_slice_mut(&mut self.line);
+        spread_statics(
+            line,
+            self.n_k,
+            w,
+            (&self.static_firsts, &self.static_weights),
+            &self.static_index,
+            bytemuck::cast_slice(strengths),
+            2 * g_len,
+        );
+    }
+
+    /// Spreads the moving points added since [`begin`](Self::begin),
+    /// transforms, and writes `out[(j·D + d)·K + k]` (overwritten).
+    pub fn finish(&mut self, out: &mut [Complex32]) {
         let w = self.kernel.width;
         let buckets_per_row = self.n_k.div_ceil(BUCKET_CELLS);
-        // Counting sort of the moving points by (row, bucket); static points
-        // go straight to the line.
+        // Counting sort of the moving points by (row, bucket).
+        let points = core::mem::take(&mut self.moving_points);
+        let strengths = core::mem::take(&mut self.moving_strengths);
         self.keys.clear();
         self.counts.fill(0);
-        let line_key = (self.counts.len() - 1) as u32;
-        let mut moving = 0_usize;
-        for point in points {
+        for point in &points {
             let y = crate::turns::frac(point.slow);
-            let key = if y == 0.0 {
-                line_key
-            } else {
-                let x = crate::turns::frac(point.fast);
-                let half = 0.5 * w as f64;
-                let j0 = wrap((y * self.n_j as f64 - half).ceil() as i64, self.n_j);
-                let k0 = wrap((x * self.n_k as f64 - half).ceil() as i64, self.n_k);
-                moving += 1;
-                (j0 * buckets_per_row + k0 / BUCKET_CELLS) as u32
-            };
+            let x = crate::turns::frac(point.fast);
+            let half = 0.5 * w as f64;
+            let j0 = wrap((y * self.n_j as f64 - half).ceil() as i64, self.n_j);
+            let k0 = wrap((x * self.n_k as f64 - half).ceil() as i64, self.n_k);
+            let key = (j0 * buckets_per_row + k0 / BUCKET_CELLS) as u32;
             self.keys.push(key);
             self.counts[key as usize] += 1;
         }
@@ -458,31 +569,16 @@ impl Engine {
             *slot += 1;
         }
         let order = core::mem::take(&mut self.order);
-        // Static points: the f64 line, two at a time (their kernel weights
-        // evaluated side by side).
-        let statics = &order[self.row_start[self.n_j] as usize..];
-        let n_k = self.n_k as f64;
-        let position = |p: usize| crate::turns::frac(points[p].fast) * n_k;
-        let mut two = statics.chunks_exact(2);
-        for pair in &mut two {
-            let (a, b) = (pair[0] as usize, pair[1] as usize);
-            let (wa, wb) = self.spread_kernel.weights_pair(position(a), position(b));
-            self.spread_line(wa, &strengths[a * g_len..(a + 1) * g_len]);
-            self.spread_line(wb, &strengths[b * g_len..(b + 1) * g_len]);
-        }
-        if let [p] = two.remainder() {
-            let p = *p as usize;
-            let weights = self.spread_kernel.weights(position(p));
-            self.spread_line(weights, &strengths[p * g_len..(p + 1) * g_len]);
-        }
-        if moving > 0 {
-            self.spread_rows(points, strengths, &order);
+        if !points.is_empty() {
+            self.spread_rows(&points, &strengths, &order);
             self.transform_columns(out);
         } else {
             // Only static points: the 2-D grid is empty.
             out.fill(Complex32::new(0.0, 0.0));
         }
         self.order = order;
+        self.moving_points = points;
+        self.moving_strengths = strengths;
         if self.line_used {
             self.transform_line(out);
         }
@@ -557,42 +653,6 @@ impl Engine {
             }
         }
         self.padded = padded;
-    }
-
-    /// Adds one static point's strengths to the f64 line `[cell][g]`.
-    fn spread_line(&mut self, (wk, k0): ([f32; MAX_WIDTH], i64), strengths: &[Complex32]) {
-        self.line_used = true;
-        let w = self.kernel.width;
-        let g_len = strengths.len();
-        let k0 = wrap(k0, self.n_k);
-        // Eight values (four f64x4 vectors) at a time, widened once per point.
-        let floats = 2 * g_len;
-        let line: &mut [f64] = bytemuck::cast_slice_mut(&mut self.line);
-        for (c, chunk) in strengths.chunks(LINE_CHUNK).enumerate() {
-            let mut wide = [0.0_f64; 2 * LINE_CHUNK];
-            for (o, s) in wide.chunks_exact_mut(2).zip(chunk) {
-                o[0] = s.re as f64;
-                o[1] = s.im as f64;
-            }
-            let n = 2 * chunk.len();
-            let v: [f64x4; LINE_CHUNK / 2] =
-                core::array::from_fn(|i| f64x4::from(load4(&wide[4 * i..])));
-            for (cell, &wv) in wk[..w].iter().enumerate() {
-                let at = (k0 + cell) * floats + c * 2 * LINE_CHUNK;
-                let dst = &mut line[at..at + n];
-                if n == 2 * LINE_CHUNK {
-                    let wv = f64x4::splat(wv as f64);
-                    for (d, v) in dst.chunks_exact_mut(4).zip(&v) {
-                        let r = v.mul_add(wv, f64x4::from(load4(d)));
-                        d.copy_from_slice(&r.to_array());
-                    }
-                } else {
-                    for (d, s) in dst.iter_mut().zip(&wide[..n]) {
-                        *d = s.mul_add(wv as f64, *d);
-                    }
-                }
-            }
-        }
     }
 
     /// FFTs the line, deconvolves along fast time and adds it to every
@@ -824,6 +884,40 @@ mod tests {
             );
         }
         assert!(Kernel::for_tolerance(1e-8).is_none());
+    }
+
+    #[test]
+    fn points_added_in_parts_give_the_same_transform() {
+        let (k_len, j_len, d_len, t_len) = (32, 16, 3, 2);
+        let mut st = 21u64;
+        let points: Vec<Point> = (0..90)
+            .map(|i| Point {
+                fast: lcg(&mut st) * 0.8,
+                slow: if i % 3 == 0 { 0.0 } else { lcg(&mut st) },
+            })
+            .collect();
+        let g = d_len * t_len;
+        let s: Vec<Complex32> = (0..90 * g)
+            .map(|_| Complex32::new(lcg(&mut st) as f32, lcg(&mut st) as f32))
+            .collect();
+        let kernel = Kernel::for_tolerance(1e-5).unwrap();
+        let mut e = Engine::new(k_len, j_len, d_len, t_len, kernel).unwrap();
+        let mut whole = std::vec![Complex32::new(0.0, 0.0); j_len * d_len * k_len];
+        e.execute_shifted(&points, &s, &mut whole);
+        // Parts of 0, 1, 40 and 49 points, after a stale execution.
+        let mut parts = std::vec![Complex32::new(3.0, 3.0); whole.len()];
+        e.execute_shifted(&points[..5], &s[..5 * g], &mut parts);
+        e.begin();
+        for (a, b) in [(0, 0), (0, 1), (1, 41), (41, 90)] {
+            e.add_shifted(&points[a..b], &s[a * g..b * g]);
+        }
+        e.finish(&mut parts);
+        let bits = |v: &[Complex32]| {
+            v.iter()
+                .map(|z| (z.re.to_bits(), z.im.to_bits()))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(bits(&parts), bits(&whole));
     }
 
     #[test]

@@ -225,10 +225,7 @@ impl Plan {
                 MimoScheme::Tdm if effects.tdm_slot_timing => m as f64 * tp,
                 _ => 0.0,
             };
-            self.points.clear();
-            self.strengths.clear();
-            self.points.reserve(kept.len());
-            self.strengths.reserve(kept.len() * channels * self.terms);
+            g.engine.begin();
             let constants = PhaseConstants::new(config, effects);
             let array = config.array();
             let relative = |positions: &[Vec3]| -> Vec<Vec3> {
@@ -242,6 +239,10 @@ impl Plan {
             let pairs = channels;
             let s = &mut self.scratch;
             for chunk in kept.chunks(PATH_CHUNK) {
+                // The chunk's points and strengths, handed to the engine at
+                // its end (static points are spread while in cache).
+                self.points.clear();
+                self.strengths.clear();
                 // Pass 1: the point, and every pair's phase (turns) and rate offset.
                 let len = chunk.len() * pairs;
                 s.thetas.resize(len, 0.0);
@@ -320,12 +321,11 @@ impl Plan {
                         self.strengths
                             .extend(phasors.map(|(c, s)| a * Complex32::new(*c, *s)));
                     }
+                    g.engine.add_shifted(&self.points, &self.strengths);
                     continue;
                 }
-                let first = self.strengths.len();
-                self.strengths
-                    .resize(first + len * terms, Complex32::new(0.0, 0.0));
-                let out_pairs = self.strengths[first..].chunks_exact_mut(pairs * terms);
+                self.strengths.resize(len * terms, Complex32::new(0.0, 0.0));
+                let out_pairs = self.strengths.chunks_exact_mut(pairs * terms);
                 for (i, (p, dst)) in chunk.iter().zip(out_pairs).enumerate() {
                     let a = p.amplitude_v * gain;
                     let a = Complex32::new(a.re as f32, a.im as f32);
@@ -344,17 +344,17 @@ impl Plan {
                         }
                     }
                 }
+                g.engine.add_shifted(&self.points, &self.strengths);
             }
             if scheme == MimoScheme::Tdm {
                 // The transform's `[j][m·R + n][k]` is the raw cube's
                 // `[j·M + m][n][k]`: write it in place.
-                g.engine.execute_shifted(&self.points, &self.strengths, out);
+                g.engine.finish(out);
                 continue;
             }
             let output_len = g.engine.output_len();
             g.output.resize(output_len, Complex32::new(0.0, 0.0));
-            g.engine
-                .execute_shifted(&self.points, &self.strengths, &mut g.output);
+            g.engine.finish(&mut g.output);
             // Place the group's channels into the raw cube.
             let j_len = g.output.len() / (channels * k_len);
             for j in 0..j_len {

@@ -58,6 +58,36 @@ pub fn horner_pair(
     }
 }
 
+/// See [`crate::simd::scalar::spread::horner_batch`]: eight offsets per
+/// vector, the same operations per lane.
+pub fn horner_batch(coefficients: &[[f32; MAX_WIDTH]], width: usize, out: &mut [f32]) {
+    let Some((top, rest)) = coefficients.split_last() else {
+        return;
+    };
+    let n = out.len() / width;
+    let full = n / 8 * 8;
+    for i in (0..full).step_by(8) {
+        let s = load(&out[i..i + 8]);
+        for c in (0..width).rev() {
+            let mut acc = f32x8::splat(top[c]);
+            for q in rest.iter().rev() {
+                acc = acc * s + f32x8::splat(q[c]);
+            }
+            out[c * n + i..c * n + i + 8].copy_from_slice(&acc.to_array());
+        }
+    }
+    for i in full..n {
+        let s = out[i];
+        for c in (0..width).rev() {
+            let mut acc = top[c];
+            for q in rest.iter().rev() {
+                acc = acc * s + q[c];
+            }
+            out[c * n + i] = acc;
+        }
+    }
+}
+
 /// See [`crate::spread::spread_point`]; arguments already checked.
 pub fn spread_point(
     grid: &mut [f32],

@@ -30,6 +30,28 @@ pub fn horner_pair(
     horner(coefficients, width, s_b, out_b);
 }
 
+/// Horner evaluation across positions: on entry `out[..n]` holds the `n`
+/// sub-cell offsets (`n = out.len() / width`), on return `out[c·n + i]` is
+/// cell `c`'s weight at offset `i`; see
+/// [`crate::spread::SpreadKernel::weights_batch`].
+pub fn horner_batch(coefficients: &[[f32; MAX_WIDTH]], width: usize, out: &mut [f32]) {
+    let Some((top, rest)) = coefficients.split_last() else {
+        return;
+    };
+    let n = out.len() / width;
+    for i in 0..n {
+        let s = out[i];
+        // Cell 0 last: its slot holds the offset.
+        for c in (0..width).rev() {
+            let mut acc = top[c];
+            for q in rest.iter().rev() {
+                acc = acc * s + q[c];
+            }
+            out[c * n + i] = acc;
+        }
+    }
+}
+
 /// See [`crate::spread::spread_point`]; arguments already checked.
 pub fn spread_point(
     grid: &mut [f32],
