@@ -146,13 +146,20 @@ impl PhaseConstants {
     /// [`OffsetTerms`] of `path` through Tx `tx`: the terms of
     /// [`offset_polynomial`](Self::offset_polynomial) that do not depend on
     /// the slot time.
+    #[cfg(test)]
     pub(crate) fn offset_terms(&self, path: &Path, tx: usize) -> OffsetTerms {
+        self.offset_terms_of(path.range_m, path.range_rate_mps, tx)
+    }
+
+    /// [`offset_terms`](Self::offset_terms) of a path of range `range_m`
+    /// and range rate `v` (branch-free: vectorizes over paths).
+    #[inline(always)]
+    pub(crate) fn offset_terms_of(&self, range_m: f64, v: f64, tx: usize) -> OffsetTerms {
         let k = self;
         let f = k.f0 + tx as f64 * k.carrier_step_hz;
-        let v = path.range_rate_mps;
         let two_over_c = 2.0 * k.inv_c;
         let g = k.cpl * v * two_over_c;
-        let big_b0 = path.range_m * two_over_c;
+        let big_b0 = range_m * two_over_c;
         let big_b1 = k.ap * two_over_c;
         let b1 = k.mig * v * two_over_c;
         let a2 = k.mu * g - k.rvp * 0.5 * k.mu * g * g;
@@ -177,10 +184,24 @@ impl PhaseConstants {
 #[cfg_attr(not(feature = "std"), allow(dead_code))]
 impl OffsetTerms {
     /// The [`OffsetPolynomial`] at slot time `t`.
-    #[inline]
+    #[cfg(test)]
     pub(crate) fn at(&self, t: f64) -> OffsetPolynomial {
+        self.at_with(t, frac)
+    }
+
+    /// The carrier phase `c₀ + c₁t` at slot time `t`, turns (unreduced).
+    #[inline(always)]
+    pub(crate) fn carrier_phase_turns(&self, t: f64) -> f64 {
+        self.carrier0 + self.carrier1 * t
+    }
+
+    /// [`at`](Self::at) with the carrier phase `c₀ + c₁t` reduced by
+    /// `reduce` (the branch-free [`frac`] of a caller that checked its
+    /// range, which vectorizes).
+    #[inline(always)]
+    pub(crate) fn at_with(&self, t: f64, reduce: impl Fn(f64) -> f64) -> OffsetPolynomial {
         OffsetPolynomial {
-            theta0: frac(self.carrier0 + self.carrier1 * t)
+            theta0: reduce(self.carrier_phase_turns(t))
                 + self.rest0
                 + t * (self.rest1 + t * self.rest2),
             theta1: self.theta1_0 - t * self.theta1_t,

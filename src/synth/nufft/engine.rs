@@ -434,8 +434,14 @@ impl Engine {
     /// reduced to `[−½, ½]`). [`execute`](Self::execute) applies it;
     /// [`execute_shifted`](Self::execute_shifted) expects it applied.
     pub fn index_shift_turns(&self, point: &Point) -> f64 {
-        crate::turns::frac(point.fast) * (self.k_len / 2) as f64
-            + crate::turns::frac(point.slow) * (self.j_len / 2) as f64
+        let (k_factor, j_factor) = self.index_shift_factors();
+        crate::turns::frac(point.fast) * k_factor + crate::turns::frac(point.slow) * j_factor
+    }
+
+    /// The multipliers `(⌊K/2⌋, ⌊J/2⌋)` of the reduced frequencies in
+    /// [`index_shift_turns`](Self::index_shift_turns).
+    pub fn index_shift_factors(&self) -> (f64, f64) {
+        ((self.k_len / 2) as f64, (self.j_len / 2) as f64)
     }
 
     /// Spreads the points and transforms; `strengths[(p·D + d)·T + t]`,

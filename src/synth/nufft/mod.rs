@@ -20,6 +20,7 @@
 //! truncation `(π·ε_max·(K − 1))^T / T!`.
 
 pub mod engine;
+mod setup;
 
 use std::vec::Vec;
 
@@ -28,15 +29,16 @@ use num_complex::Complex32;
 pub use engine::{Engine, Kernel, Point};
 
 use super::factored::Analysis;
-use super::phase::{OffsetPolynomial, PhaseConstants};
+use super::phase::PhaseConstants;
 use super::{rescale, scaled_gain};
 use crate::config::RadarConfig;
 use crate::effects::Effects;
 use crate::error::{Error, buffer_len};
 use crate::geometry::Vec3;
 use crate::mimo::MimoScheme;
-use crate::path::{Path, plane_wave_offset_m};
+use crate::path::Path;
 use crate::reference::{SynthesisOptions, SynthesisReport, is_kept, prepare};
+use setup::PATH_CHUNK;
 
 /// Highest number of Taylor terms for the per-channel offsets.
 pub const MAX_TERMS: usize = 4;
@@ -75,34 +77,7 @@ pub struct Plan {
     groups: Vec<Group>,
     strengths: Vec<Complex32>,
     points: Vec<Point>,
-    scratch: Scratch,
-}
-
-/// Paths whose phases are formed per pass (their pair phases stay in L1).
-const PATH_CHUNK: usize = 256;
-
-/// The nearest 2⁻³² turn (modulo one turn) of a phase `|θ| < 2⁵¹` turns,
-/// without branches (vectorizable): the round-to-integer of `θ` by the
-/// 1.5·2⁵² addition, then that of the fractional part scaled by 2³² (both
-/// exact), read from the low mantissa bits. Equal to
-/// [`beatsim_kernels::turns_to_fixed32`] on that range.
-#[inline(always)]
-fn small_turns_to_fixed32(theta: f64) -> u32 {
-    const MAGIC: f64 = 6_755_399_441_055_744.0;
-    let fraction = theta - ((theta + MAGIC) - MAGIC);
-    (fraction * 4_294_967_296.0 + MAGIC).to_bits() as u32
-}
-
-/// Per-chunk buffers of [`Plan::synthesize`].
-#[derive(Debug, Default)]
-struct Scratch {
-    polys: Vec<(OffsetPolynomial, f64)>,
-    rx_offsets: Vec<f64>,
-    thetas: Vec<f64>,
-    words: Vec<u32>,
-    rates: Vec<f64>,
-    sin: Vec<f32>,
-    cos: Vec<f32>,
+    scratch: setup::Scratch,
 }
 
 impl Plan {
@@ -152,7 +127,7 @@ impl Plan {
             groups,
             strengths: Vec::new(),
             points: Vec::new(),
-            scratch: Scratch::default(),
+            scratch: setup::Scratch::default(),
         })
     }
 
@@ -221,12 +196,14 @@ impl Plan {
             } else {
                 tp
             };
-            let slot_offset = |m: usize| match scheme {
-                MimoScheme::Tdm if effects.tdm_slot_timing => m as f64 * tp,
-                _ => 0.0,
-            };
+            let slot_offsets: Vec<f64> = txs
+                .clone()
+                .map(|m| match scheme {
+                    MimoScheme::Tdm if effects.tdm_slot_timing => m as f64 * tp,
+                    _ => 0.0,
+                })
+                .collect();
             g.engine.begin();
-            let constants = PhaseConstants::new(config, effects);
             let array = config.array();
             let relative = |positions: &[Vec3]| -> Vec<Vec3> {
                 positions.iter().map(|q| *q - positions[0]).collect()
@@ -235,115 +212,28 @@ impl Plan {
                 relative(array.tx_positions_m()),
                 relative(array.rx_positions_m()),
             );
-            let terms = self.terms;
-            let pairs = channels;
-            let s = &mut self.scratch;
+            let setup = setup::Group {
+                constants: PhaseConstants::new(config, effects),
+                array,
+                txs: txs.clone(),
+                slot_offsets: &slot_offsets,
+                rel_tx: &rel_tx,
+                rel_rx: &rel_rx[..num_rx],
+                step,
+                k0,
+                terms: self.terms,
+                gain,
+            };
             for chunk in kept.chunks(PATH_CHUNK) {
-                // The chunk's points and strengths, handed to the engine at
-                // its end (static points are spread while in cache).
-                self.points.clear();
-                self.strengths.clear();
-                // Pass 1: the point, and every pair's phase (turns) and rate offset.
-                let len = chunk.len() * pairs;
-                s.thetas.resize(len, 0.0);
-                s.rates.resize(len, 0.0);
-                let pair_slots = s
-                    .thetas
-                    .chunks_exact_mut(pairs)
-                    .zip(s.rates.chunks_exact_mut(pairs));
-                for (p, (thetas, rates)) in chunk.iter().zip(pair_slots) {
-                    // The slot-free terms once per carrier, the element
-                    // offsets from the positions relative to element 0.
-                    let shared = constants
-                        .single_carrier()
-                        .then(|| constants.offset_terms(p, txs.start));
-                    let plane_wave = p.plane_wave_directions();
-                    s.polys.clear();
-                    for m in txs.clone() {
-                        let terms = shared.unwrap_or_else(|| constants.offset_terms(p, m));
-                        let offset = match plane_wave {
-                            Some((u, _)) => plane_wave_offset_m(u, rel_tx[m]),
-                            None => p.tx_offset_m(array, m),
-                        };
-                        s.polys.push((terms.at(slot_offset(m)), offset));
-                    }
-                    // q₀ and the slow-time rate do not depend on the slot time.
-                    let reference = s.polys[0].0;
-                    let x = reference.q0;
-                    let point = Point {
-                        fast: x,
-                        slow: reference.carrier1 * step,
-                    };
-                    let shift = g.engine.index_shift_turns(&point);
-                    self.points.push(point);
-                    s.rx_offsets.clear();
-                    match plane_wave {
-                        Some((_, u)) => s
-                            .rx_offsets
-                            .extend(rel_rx.iter().map(|r| plane_wave_offset_m(u, *r))),
-                        None => s
-                            .rx_offsets
-                            .extend((0..num_rx).map(|n| p.rx_offset_m(array, n))),
-                    }
-                    let slots = thetas
-                        .chunks_exact_mut(num_rx)
-                        .zip(rates.chunks_exact_mut(num_rx));
-                    for ((poly, tx_offset), (thetas, rates)) in s.polys.iter().zip(slots) {
-                        let eps0 = poly.q0 - x;
-                        for ((theta, rate), &rx_offset) in
-                            thetas.iter_mut().zip(rates.iter_mut()).zip(&s.rx_offsets)
-                        {
-                            let delta = tx_offset + rx_offset;
-                            let eps = eps0 + poly.q1 * delta;
-                            *theta = poly.theta0
-                                + delta * (poly.theta1 + delta * poly.theta2)
-                                + eps * k0
-                                + shift;
-                            *rate = eps;
-                        }
-                    }
-                }
-                // Pass 2: the phase words, then the phasors (both vectorized).
-                s.words.clear();
-                s.words
-                    .extend(s.thetas.iter().map(|&theta| small_turns_to_fixed32(theta)));
-                s.sin.resize(len, 0.0);
-                s.cos.resize(len, 0.0);
-                beatsim_kernels::sincos_turns_fixed_slice(&s.words, &mut s.sin, &mut s.cos)?;
-                // Pass 3: strengths and their Taylor terms (j2πε)^t / t!.
-                if terms == 1 {
-                    // Appended as computed (no zero fill first).
-                    for (i, p) in chunk.iter().enumerate() {
-                        let a = p.amplitude_v * gain;
-                        let a = Complex32::new(a.re as f32, a.im as f32);
-                        let range = i * pairs..(i + 1) * pairs;
-                        let phasors = s.cos[range.clone()].iter().zip(&s.sin[range]);
-                        self.strengths
-                            .extend(phasors.map(|(c, s)| a * Complex32::new(*c, *s)));
-                    }
-                    g.engine.add_shifted(&self.points, &self.strengths);
-                    continue;
-                }
-                self.strengths.resize(len * terms, Complex32::new(0.0, 0.0));
-                let out_pairs = self.strengths.chunks_exact_mut(pairs * terms);
-                for (i, (p, dst)) in chunk.iter().zip(out_pairs).enumerate() {
-                    let a = p.amplitude_v * gain;
-                    let a = Complex32::new(a.re as f32, a.im as f32);
-                    let range = i * pairs..(i + 1) * pairs;
-                    let phasors = s.cos[range.clone()].iter().zip(&s.sin[range.clone()]);
-                    let slots = dst
-                        .chunks_exact_mut(terms)
-                        .zip(phasors.zip(&s.rates[range]));
-                    for (o, ((c, s), rate)) in slots {
-                        let mut c = a * Complex32::new(*c, *s);
-                        o[0] = c;
-                        let step = (core::f64::consts::TAU * rate) as f32;
-                        for (t, o) in o.iter_mut().enumerate().skip(1) {
-                            c = Complex32::new(-c.im * step, c.re * step) * (1.0 / t as f32);
-                            *o = c;
-                        }
-                    }
-                }
+                // The chunk's points and strengths go to the engine at once
+                // (static points are spread while in cache).
+                self.scratch.chunk(
+                    &setup,
+                    &g.engine,
+                    chunk,
+                    &mut self.points,
+                    &mut self.strengths,
+                )?;
                 g.engine.add_shifted(&self.points, &self.strengths);
             }
             if scheme == MimoScheme::Tdm {
@@ -406,29 +296,4 @@ fn group(
         // Allocated on first use: TDM transforms straight into the raw cube.
         output: Vec::new(),
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::small_turns_to_fixed32;
-
-    #[test]
-    fn small_turn_words_equal_the_kernel_conversion() {
-        let mut state = 0x5eed_u64;
-        let mut values = std::vec![0.0, -0.0, 0.5, -0.5, 1.0 / 8_589_934_592.0, 1e5 + 0.25];
-        for i in 0..100_000 {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
-            values.push(u * [1.0, 300.0, 4e5, 1e9][i % 4]);
-        }
-        for v in values {
-            assert_eq!(
-                small_turns_to_fixed32(v),
-                beatsim_kernels::turns_to_fixed32(v),
-                "{v:e}"
-            );
-        }
-    }
 }

@@ -7,9 +7,9 @@ use wide::f32x8;
 
 use crate::spread::{GridShape, MAX_WIDTH};
 
-/// Vectors of a group's strengths held at once (groups of up to 128
-/// complex values in one pass).
-const GROUP_VECS: usize = 32;
+/// Vectors of a group's strengths held at once, in registers (groups of up
+/// to 16 complex values in one pass; larger ones take several).
+const GROUP_VECS: usize = 4;
 
 use super::load8 as load;
 
