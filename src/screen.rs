@@ -17,7 +17,8 @@ use crate::reference::{OutOfBand, SynthesisOptions};
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Screen<'a> {
     config: &'a RadarConfig,
-    c: f64,
+    /// `2/c`, s/m: every delay is a length times it (multiplied, not divided).
+    two_over_c: f64,
     mu: f64,
     f0: f64,
     f_max: f64,
@@ -36,7 +37,7 @@ impl<'a> Screen<'a> {
         let f_span = config.mimo().carrier_offset_hz(num_tx - 1).max(0.0);
         Screen {
             config,
-            c: w.wave_speed_mps(),
+            two_over_c: 2.0 / w.wave_speed_mps(),
             mu: w.slope_hz_per_s(),
             f0: w.start_frequency_hz(),
             f_max: w.start_frequency_hz() + f_span,
@@ -61,22 +62,22 @@ impl<'a> Screen<'a> {
 
     /// [`EffectBounds::for_path`] with the offset range given.
     pub(crate) fn bounds(&self, path: &Path, (d_lo, d_hi): (f64, f64)) -> EffectBounds {
-        let (c, mu, t_fast, t_last, f_max) =
-            (self.c, self.mu, self.t_fast, self.t_last, self.f_max);
+        let (two_over_c, mu, t_fast, t_last, f_max) =
+            (self.two_over_c, self.mu, self.t_fast, self.t_last, self.f_max);
         let speed = libm::fabs(path.range_rate_mps);
         let delta_max = libm::fabs(d_lo).max(libm::fabs(d_hi));
         let range_max = path.range_m + speed * (t_last + t_fast);
-        let tau_max = 2.0 * (range_max + delta_max) / c;
-        let dtau = 2.0 * speed * t_fast / c;
+        let tau_max = (range_max + delta_max) * two_over_c;
+        let dtau = speed * t_fast * two_over_c;
         EffectBounds {
             range_doppler_coupling_rad: TAU
                 * ((f_max + mu * t_fast + mu * tau_max) * dtau + 0.5 * mu * dtau * dtau),
             residual_video_phase_rad: 0.5 * TAU * mu * tau_max * tau_max,
-            range_migration_rad: TAU * mu * (t_fast + tau_max) * 2.0 * speed * t_last / c,
+            range_migration_rad: TAU * mu * (t_fast + tau_max) * speed * t_last * two_over_c,
             tdm_slot_timing_rad: TAU
-                * (2.0 * speed * self.slot_shift / c)
+                * (speed * self.slot_shift * two_over_c)
                 * (f_max + mu * (t_fast + tau_max)),
-            aperture_delay_rad: TAU * mu * (t_fast + tau_max) * 2.0 * delta_max / c,
+            aperture_delay_rad: TAU * mu * (t_fast + tau_max) * delta_max * two_over_c,
         }
     }
 
@@ -90,18 +91,18 @@ impl<'a> Screen<'a> {
     /// signed spans (taken independently; for FDM this may widen the band by
     /// the carrier spread times 2v/c, tens of hertz).
     pub(crate) fn band_hz(&self, path: &Path, (d_lo, d_hi): (f64, f64)) -> (f64, f64) {
-        let (c, mu, t_adc) = (self.c, self.mu, self.t_adc);
+        let (two_over_c, mu, t_adc) = (self.two_over_c, self.mu, self.t_adc);
         let v = path.range_rate_mps;
-        let gamma = 2.0 * v / c;
+        let gamma = v * two_over_c;
         let slope = mu * (1.0 - gamma);
         let corner = self.f0 * gamma
-            + slope * 2.0 * (path.range_m + v * t_adc + d_lo) / c
+            + slope * (path.range_m + v * t_adc + d_lo) * two_over_c
             + mu * t_adc * gamma;
         // (coefficient, span) of every variable from the corner.
         let spans = [
-            (slope * 2.0 * v / c, self.t_last),
-            (slope * 2.0 * v / c + mu * gamma, self.t_fast - t_adc),
-            (slope * 2.0 / c, d_hi - d_lo),
+            (slope * gamma, self.t_last),
+            (slope * gamma + mu * gamma, self.t_fast - t_adc),
+            (slope * two_over_c, d_hi - d_lo),
             (gamma, self.f_span),
         ];
         let (mut lo, mut hi) = (corner, corner);
