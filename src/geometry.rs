@@ -138,8 +138,15 @@ impl Vec3 {
     ///
     /// # Errors
     /// [`Error::NotFinite`] or [`Error::NotUnitVector`] naming `parameter`.
+    #[inline]
     pub fn check_unit(self, parameter: &'static str) -> Result<Vec3, Error> {
         self.check_finite(parameter)?;
+        // Clearly inside the accepted band by the squared norm (no square
+        // root): |n² − 1| ≤ 1.9·10⁻⁶ puts |n − 1| below 0.96·10⁻⁶.
+        let squared = self.dot(self);
+        if libm::fabs(squared - 1.0) <= 1.9e-6 {
+            return Ok(self);
+        }
         let norm = self.norm();
         if libm::fabs(norm - 1.0) <= 1e-6 {
             Ok(self)

@@ -95,6 +95,7 @@ impl Path {
     ///
     /// # Errors
     /// [`Error::NotFinite`], [`Error::Negative`] or [`Error::NotUnitVector`].
+    #[inline]
     pub fn validate(&self) -> Result<(), Error> {
         non_negative("path.range_m", self.range_m)?;
         finite("path.range_rate_mps", self.range_rate_mps)?;

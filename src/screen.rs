@@ -9,7 +9,20 @@ use crate::config::RadarConfig;
 use crate::effects::{EffectBounds, Effects};
 use crate::error::Error;
 use crate::mimo::MimoScheme;
-use crate::path::Path;
+use crate::array::{MAX_RX, MAX_TX};
+use crate::geometry::Vec3;
+use crate::path::{Path, plane_wave_offset_m};
+
+/// Positions relative to the first, padded with zeros.
+fn relative<const N: usize>(positions: &[Vec3]) -> [Vec3; N] {
+    let mut out = [Vec3::ZERO; N];
+    if let Some(first) = positions.first() {
+        for (o, p) in out.iter_mut().zip(positions) {
+            *o = *p - *first;
+        }
+    }
+    out
+}
 use crate::reference::{OutOfBand, SynthesisOptions};
 
 /// The configuration constants of [`EffectBounds::for_path`] and of the beat
@@ -28,6 +41,12 @@ pub(crate) struct Screen<'a> {
     t_adc: f64,
     slot_shift: f64,
     fs: f64,
+    /// Element positions relative to element 0 of their side (the first
+    /// `num_tx` / `num_rx` entries), for the plane-wave offsets.
+    rel_tx: [Vec3; MAX_TX],
+    rel_rx: [Vec3; MAX_RX],
+    num_tx: usize,
+    num_rx: usize,
 }
 
 impl<'a> Screen<'a> {
@@ -51,16 +70,38 @@ impl<'a> Screen<'a> {
                 0.0
             },
             fs: w.sample_rate_hz(),
+            rel_tx: relative(config.array().tx_positions_m()),
+            rel_rx: relative(config.array().rx_positions_m()),
+            num_tx,
+            num_rx: config.array().num_rx(),
         }
     }
 
-    /// The path's [half-path offset range](Path::half_path_offset_range).
-    #[inline]
+    /// The path's [half-path offset range](Path::half_path_offset_range)
+    /// (the same values; plane-wave paths from the relative positions
+    /// computed once).
+    #[inline(always)]
     pub(crate) fn offsets(&self, path: &Path) -> (f64, f64) {
-        path.half_path_offset_range(self.config.array())
+        let side = |relative: &[Vec3], u: Vec3| {
+            relative
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| {
+                    let d = plane_wave_offset_m(u, *r);
+                    (a.min(d), b.max(d))
+                })
+        };
+        match path.plane_wave_directions() {
+            Some((departure, arrival)) => {
+                let (t_lo, t_hi) = side(&self.rel_tx[..self.num_tx], departure);
+                let (r_lo, r_hi) = side(&self.rel_rx[..self.num_rx], arrival);
+                (t_lo + r_lo, t_hi + r_hi)
+            }
+            None => path.half_path_offset_range(self.config.array()),
+        }
     }
 
     /// [`EffectBounds::for_path`] with the offset range given.
+    #[inline(always)]
     pub(crate) fn bounds(&self, path: &Path, (d_lo, d_hi): (f64, f64)) -> EffectBounds {
         let (two_over_c, mu, t_fast, t_last, f_max) =
             (self.two_over_c, self.mu, self.t_fast, self.t_last, self.f_max);
@@ -90,6 +131,7 @@ impl<'a> Screen<'a> {
     /// extremes over their ranges are the value at one corner plus the
     /// signed spans (taken independently; for FDM this may widen the band by
     /// the carrier spread times 2v/c, tens of hertz).
+    #[inline(always)]
     pub(crate) fn band_hz(&self, path: &Path, (d_lo, d_hi): (f64, f64)) -> (f64, f64) {
         let (two_over_c, mu, t_adc) = (self.two_over_c, self.mu, self.t_adc);
         let v = path.range_rate_mps;
@@ -120,6 +162,7 @@ impl<'a> Screen<'a> {
     /// True when the path's beat frequency stays inside the ADC band
     /// `[0, fs)` over the whole frame; otherwise also the extreme frequency,
     /// Hz.
+    #[inline(always)]
     pub(crate) fn in_band(&self, path: &Path, offsets: (f64, f64)) -> (bool, f64) {
         let (lo, hi) = self.band_hz(path, offsets);
         (lo >= 0.0 && hi < self.fs, if lo < 0.0 { lo } else { hi })

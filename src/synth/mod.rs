@@ -92,16 +92,18 @@ pub(crate) fn row_sources(config: &RadarConfig, channel: usize) -> (Range<usize>
 }
 
 /// Power-of-two scaling of the f32 arithmetic: the receiver's voltage gain
-/// times `internal` brings the largest path amplitude into `[½, 1)`, and the
-/// f32 result is multiplied by `output` (exact) at the end. Amplitudes from
-/// 10⁻³⁰ to 10¹⁰ V thus never meet f32 subnormals or overflow inside the
-/// kernels. Returns `(scaled gain, output multiplier)`.
+/// times `internal` brings the largest path amplitude into `[½, √2)` (the
+/// largest `max(|re|, |im|)` into `[½, 1)`: no square root per path), and
+/// the f32 result is multiplied by `output` (exact) at the end. Amplitudes
+/// from 10⁻³⁰ to 10¹⁰ V thus never meet f32 subnormals or overflow inside
+/// the kernels. Returns `(scaled gain, output multiplier)`.
 pub(crate) fn scaled_gain(config: &RadarConfig, paths: &[Path]) -> (f64, f32) {
     let gain = config.front_end().rx_voltage_gain();
     let largest = paths
         .iter()
-        .map(|p| p.amplitude_v.norm() * gain)
-        .fold(0.0_f64, f64::max);
+        .map(|p| libm::fabs(p.amplitude_v.re).max(libm::fabs(p.amplitude_v.im)))
+        .fold(0.0_f64, f64::max)
+        * gain;
     if !(largest > 0.0 && largest.is_finite()) {
         return (gain, 1.0);
     }
