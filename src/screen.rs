@@ -5,12 +5,12 @@
 
 use core::f64::consts::TAU;
 
+use crate::array::{MAX_RX, MAX_TX};
 use crate::config::RadarConfig;
 use crate::effects::{EffectBounds, Effects};
 use crate::error::Error;
-use crate::mimo::MimoScheme;
-use crate::array::{MAX_RX, MAX_TX};
 use crate::geometry::Vec3;
+use crate::mimo::MimoScheme;
 use crate::path::{Path, plane_wave_offset_m};
 
 /// Positions relative to the first, padded with zeros.
@@ -103,8 +103,13 @@ impl<'a> Screen<'a> {
     /// [`EffectBounds::for_path`] with the offset range given.
     #[inline(always)]
     pub(crate) fn bounds(&self, path: &Path, (d_lo, d_hi): (f64, f64)) -> EffectBounds {
-        let (two_over_c, mu, t_fast, t_last, f_max) =
-            (self.two_over_c, self.mu, self.t_fast, self.t_last, self.f_max);
+        let (two_over_c, mu, t_fast, t_last, f_max) = (
+            self.two_over_c,
+            self.mu,
+            self.t_fast,
+            self.t_last,
+            self.f_max,
+        );
         let speed = libm::fabs(path.range_rate_mps);
         let delta_max = libm::fabs(d_lo).max(libm::fabs(d_hi));
         let range_max = path.range_m + speed * (t_last + t_fast);

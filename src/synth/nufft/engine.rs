@@ -209,16 +209,18 @@ pub struct Engine {
     padded: Vec<Complex32>,
     /// One grid row per group value, `[g][n_k]`, for the fast-time FFTs.
     rows: Vec<Complex32>,
-    /// The kept fast-time outputs, `[g][k][n_j]`, for the slow-time FFTs.
+    /// The kept fast-time outputs of every grid row, `[row][g·K + k]`
+    /// (row-major: each row's outputs are stored contiguously).
     columns: Vec<Complex32>,
+    /// One slab of [`SLAB`] kept columns, transposed to `[s][n_j]` in L1
+    /// for the slow-time FFTs.
+    slab: Vec<Complex32>,
     fft_k: Arc<dyn Fft<f32>>,
     fft_j: Arc<dyn Fft<f32>>,
     scratch: Vec<Complex32>,
     deconv_j: Vec<f32>,
     /// `deconv_k[k]·(k − (K − 1)/2)^t`, `[t][k]`.
     deconv_kt: Vec<f32>,
-    /// Staged row outputs `[b][g·K + k]` of one block of rows.
-    stage: Vec<Complex32>,
     /// Shifted strengths of [`Engine::execute`].
     shifted: Vec<Complex32>,
     /// The moving points added since [`Engine::begin`] and their strengths.
@@ -273,8 +275,8 @@ fn centred_index(k: usize, len: usize, n: usize) -> usize {
     if k < half { n - half + k } else { k - half }
 }
 
-/// Grid rows staged together before their outputs are transposed into the
-/// slow-time columns (8 complex values = one 64-byte line per column).
+/// Grid rows transformed along fast time together (the ring holds them and
+/// the `w − 1` rows beyond).
 const ROW_BLOCK: usize = 8;
 
 /// Rows in the spreading ring for a kernel of `width` cells: a block being
@@ -283,8 +285,14 @@ fn ring_rows(width: usize) -> usize {
     ROW_BLOCK + width - 1
 }
 
-/// Output samples per block of the final transpose.
-const K_BLOCK: usize = 16;
+/// Kept columns per slow-time slab: `SLAB × n_j` complex values (16 KiB
+/// for `n_j = 128`) gathered from the row-major outputs, transformed and
+/// deconvolved in L1.
+const SLAB: usize = 16;
+
+/// Padding of the slab's column pitch, complex values: a pitch of `n_j`
+/// (a power of two) would map every column to the same few L1 sets.
+const SLAB_STRIDE_PAD: usize = 4;
 
 /// Adds static points `index[i]` (strengths `values[p·floats ..][..floats]`,
 /// interleaved f32) to the f64 line `[cell][floats]` with their first cells
@@ -407,7 +415,7 @@ impl Engine {
                     })
                     .collect()
             },
-            stage: std::vec![zero; ROW_BLOCK * g_len * k_len],
+            slab: std::vec![zero; SLAB * (n_j + SLAB_STRIDE_PAD)],
             shifted: Vec::new(),
             moving_points: Vec::new(),
             moving_strengths: Vec::new(),
@@ -710,23 +718,22 @@ impl Engine {
 
     /// Folds the padding of grid rows `r0 .. r0 + block` (held in the
     /// ring), FFTs the touched ones along fast time (clearing them for the
-    /// rows that reuse their slots) and stores their kept outputs in the
-    /// slow-time columns.
+    /// rows that reuse their slots) and stores their kept outputs in their
+    /// rows of the row-major outputs.
     fn transform_rows(&mut self, r0: usize, block: usize) {
         let ring = ring_rows(self.kernel.width);
-        let (n_k, n_j, stride, group) = (self.n_k, self.n_j, self.stride, self.group);
+        let (n_k, stride, group) = (self.n_k, self.stride, self.group);
         let k_len = self.k_len;
         let g_len = self.channels * self.terms;
         let columns_per_row = g_len * k_len;
         let zero = Complex32::new(0.0, 0.0);
         let row_floats = stride * group * 2;
-        // Each row's kept outputs go to the stage `[b][g·K + k]`, then the
-        // block to `columns[g·K + k][j]`.
         for b in 0..block {
-            let staged = &mut self.stage[b * columns_per_row..(b + 1) * columns_per_row];
-            let slot = (r0 + b) % ring;
+            let r = r0 + b;
+            let kept = &mut self.columns[r * columns_per_row..(r + 1) * columns_per_row];
+            let slot = r % ring;
             if !self.touched[slot] {
-                staged.fill(zero);
+                kept.fill(zero);
                 continue;
             }
             self.touched[slot] = false;
@@ -752,55 +759,59 @@ impl Engine {
             let half = k_len / 2;
             for g in 0..g_len {
                 let row = &self.rows[g * n_k..(g + 1) * n_k];
-                let dst = &mut staged[g * k_len..(g + 1) * k_len];
+                let dst = &mut kept[g * k_len..(g + 1) * k_len];
                 dst[..half].copy_from_slice(&row[n_k - half..]);
                 dst[half..].copy_from_slice(&row[..k_len - half]);
             }
         }
-        for c in 0..columns_per_row {
-            let column = &mut self.columns[c * n_j + r0..c * n_j + r0 + block];
-            for (b, v) in column.iter_mut().enumerate() {
-                *v = self.stage[b * columns_per_row + c];
-            }
-        }
     }
 
-    /// FFTs the kept columns along slow time, deconvolves and writes `out`.
+    /// FFTs the kept columns along slow time, deconvolves and writes `out`,
+    /// [`SLAB`] columns at a time: gathered from the row-major outputs into
+    /// `[s][n_j]`, transformed, and written back as rows of `out`; the first
+    /// term of each channel overwrites, the others add.
     fn transform_columns(&mut self, out: &mut [Complex32]) {
         let n_j = self.n_j;
         let (k_len, j_len) = (self.k_len, self.j_len);
         let (d_len, t_len) = (self.channels, self.terms);
-        let g_len = d_len * t_len;
-        // All kept columns of all group values in one batch.
-        self.fft_j
-            .process_with_scratch(&mut self.columns, &mut self.scratch);
-        // Deconvolve and transpose to `out[(j·D + d)·K + k]`, K_BLOCK
-        // columns at a time; the first term of each channel overwrites.
-        for g in 0..g_len {
+        let columns_per_row = d_len * t_len * k_len;
+        let mut c0 = 0;
+        while c0 < columns_per_row {
+            // A slab stays within one group value's K columns.
+            let g = c0 / k_len;
+            let k0 = c0 % k_len;
+            let width = SLAB.min(k_len - k0);
+            let pitch = n_j + SLAB_STRIDE_PAD;
+            let slab = &mut self.slab[..width * pitch];
+            for r in 0..n_j {
+                let src = &self.columns[r * columns_per_row + c0..][..width];
+                for (s, v) in src.iter().enumerate() {
+                    slab[s * pitch + r] = *v;
+                }
+            }
+            for s in 0..width {
+                self.fft_j
+                    .process_with_scratch(&mut slab[s * pitch..s * pitch + n_j], &mut self.scratch);
+            }
             let (d, t) = (g / t_len, g % t_len);
-            let factors = &self.deconv_kt[t * k_len..(t + 1) * k_len];
-            let mut k0 = 0;
-            while k0 < k_len {
-                let kn = K_BLOCK.min(k_len - k0);
-                let base = (g * k_len + k0) * n_j;
-                for j in 0..j_len {
-                    let jp = centred_index(j, j_len, n_j);
-                    let dj = self.deconv_j[j];
-                    let start = (j * d_len + d) * k_len + k0;
-                    let dst = &mut out[start..start + kn];
-                    let source = (0..kn).map(|kk| self.columns[base + kk * n_j + jp]);
-                    if t == 0 {
-                        for ((o, v), f) in dst.iter_mut().zip(source).zip(&factors[k0..]) {
-                            *o = v * (*f * dj);
-                        }
-                    } else {
-                        for ((o, v), f) in dst.iter_mut().zip(source).zip(&factors[k0..]) {
-                            *o += v * (*f * dj);
-                        }
+            let factors = &self.deconv_kt[t * k_len + k0..][..width];
+            for j in 0..j_len {
+                let jp = centred_index(j, j_len, n_j);
+                let dj = self.deconv_j[j];
+                let start = (j * d_len + d) * k_len + k0;
+                let dst = &mut out[start..start + width];
+                let source = (0..width).map(|s| slab[s * pitch + jp]);
+                if t == 0 {
+                    for ((o, v), f) in dst.iter_mut().zip(source).zip(factors) {
+                        *o = v * (*f * dj);
+                    }
+                } else {
+                    for ((o, v), f) in dst.iter_mut().zip(source).zip(factors) {
+                        *o += v * (*f * dj);
                     }
                 }
-                k0 += kn;
             }
+            c0 += width;
         }
     }
 }
