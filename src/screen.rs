@@ -102,7 +102,14 @@ impl<'a> Screen<'a> {
 
     /// [`EffectBounds::for_path`] with the offset range given.
     #[inline(always)]
-    pub(crate) fn bounds(&self, path: &Path, (d_lo, d_hi): (f64, f64)) -> EffectBounds {
+    pub(crate) fn bounds(&self, path: &Path, offsets: (f64, f64)) -> EffectBounds {
+        self.bounds_of(path.range_m, path.range_rate_mps, offsets)
+    }
+
+    /// [`bounds`](Self::bounds) of a path of range `range_m` and range rate
+    /// `rate_mps` (branch-free: vectorizes over paths).
+    #[inline(always)]
+    fn bounds_of(&self, range_m: f64, rate_mps: f64, (d_lo, d_hi): (f64, f64)) -> EffectBounds {
         let (two_over_c, mu, t_fast, t_last, f_max) = (
             self.two_over_c,
             self.mu,
@@ -110,9 +117,9 @@ impl<'a> Screen<'a> {
             self.t_last,
             self.f_max,
         );
-        let speed = libm::fabs(path.range_rate_mps);
+        let speed = libm::fabs(rate_mps);
         let delta_max = libm::fabs(d_lo).max(libm::fabs(d_hi));
-        let range_max = path.range_m + speed * (t_last + t_fast);
+        let range_max = range_m + speed * (t_last + t_fast);
         let tau_max = (range_max + delta_max) * two_over_c;
         let dtau = speed * t_fast * two_over_c;
         EffectBounds {
@@ -136,14 +143,14 @@ impl<'a> Screen<'a> {
     /// extremes over their ranges are the value at one corner plus the
     /// signed spans (taken independently; for FDM this may widen the band by
     /// the carrier spread times 2v/c, tens of hertz).
+    /// (Of a path of range `range_m` and range rate `v`.)
     #[inline(always)]
-    pub(crate) fn band_hz(&self, path: &Path, (d_lo, d_hi): (f64, f64)) -> (f64, f64) {
+    fn band_of(&self, range_m: f64, v: f64, (d_lo, d_hi): (f64, f64)) -> (f64, f64) {
         let (two_over_c, mu, t_adc) = (self.two_over_c, self.mu, self.t_adc);
-        let v = path.range_rate_mps;
         let gamma = v * two_over_c;
         let slope = mu * (1.0 - gamma);
         let corner = self.f0 * gamma
-            + slope * (path.range_m + v * t_adc + d_lo) * two_over_c
+            + slope * (range_m + v * t_adc + d_lo) * two_over_c
             + mu * t_adc * gamma;
         // (coefficient, span) of every variable from the corner.
         let spans = [
@@ -169,8 +176,43 @@ impl<'a> Screen<'a> {
     /// Hz.
     #[inline(always)]
     pub(crate) fn in_band(&self, path: &Path, offsets: (f64, f64)) -> (bool, f64) {
-        let (lo, hi) = self.band_hz(path, offsets);
-        (lo >= 0.0 && hi < self.fs, if lo < 0.0 { lo } else { hi })
+        self.in_band_of(path.range_m, path.range_rate_mps, offsets)
+    }
+
+    #[inline(always)]
+    fn in_band_of(&self, range_m: f64, rate_mps: f64, offsets: (f64, f64)) -> (bool, f64) {
+        let (lo, hi) = self.band_of(range_m, rate_mps, offsets);
+        ((lo >= 0.0) & (hi < self.fs), if lo < 0.0 { lo } else { hi })
+    }
+
+    /// Plane-wave offset ranges of `N` paths from their departure and
+    /// arrival directions (`[axis][i]`), as [`offsets`](Self::offsets)
+    /// computes them, across the paths.
+    #[inline(always)]
+    fn plane_wave_offsets<const N: usize>(
+        &self,
+        (departure, arrival): (&[[f64; N]; 3], &[[f64; N]; 3]),
+        lo: &mut [f64; N],
+        hi: &mut [f64; N],
+    ) {
+        let side = |relative: &[Vec3], u: &[[f64; N]; 3]| {
+            let mut lo = [f64::INFINITY; N];
+            let mut hi = [f64::NEG_INFINITY; N];
+            for r in relative {
+                for i in 0..N {
+                    let d = -0.5 * (u[0][i] * r.x + u[1][i] * r.y + u[2][i] * r.z);
+                    lo[i] = lo[i].min(d);
+                    hi[i] = hi[i].max(d);
+                }
+            }
+            (lo, hi)
+        };
+        let (t_lo, t_hi) = side(&self.rel_tx[..self.num_tx], departure);
+        let (r_lo, r_hi) = side(&self.rel_rx[..self.num_rx], arrival);
+        for i in 0..N {
+            lo[i] = t_lo[i] + r_lo[i];
+            hi[i] = t_hi[i] + r_hi[i];
+        }
     }
 
     /// The sample rate, Hz.
@@ -178,6 +220,10 @@ impl<'a> Screen<'a> {
         self.fs
     }
 }
+
+/// Paths [`prepare`] screens together (its per-path arrays stay small on the
+/// stack: 16 paths take 1.9 KiB).
+const PREPARE_CHUNK: usize = 16;
 
 /// [`Fidelity::resolve`](crate::Fidelity::resolve) and the Nyquist screen
 /// in one pass over the paths (each path's offset range is found once):
@@ -197,14 +243,51 @@ pub(crate) fn prepare(
     let mut bounds = EffectBounds::default();
     let mut first_out: Option<(usize, f64)> = None;
     let mut outside = 0;
-    for (i, p) in paths.iter().enumerate() {
-        p.validate()?;
-        let offsets = screen.offsets(p);
-        bounds.include(&screen.bounds(p, offsets));
-        let (inside, extreme) = screen.in_band(p, offsets);
-        if !inside {
-            outside += 1;
-            first_out.get_or_insert((i, extreme));
+    for (c, chunk) in paths.chunks(PREPARE_CHUNK).enumerate() {
+        // One read of each path (validated in order), then the offsets,
+        // bounds and band across the chunk.
+        const N: usize = PREPARE_CHUNK;
+        let (mut range, mut rate) = ([0.0; N], [0.0; N]);
+        let (mut departure, mut arrival) = ([[0.0; N]; 3], [[0.0; N]; 3]);
+        let (mut lo, mut hi) = ([0.0; N], [0.0; N]);
+        let mut near = [false; N];
+        for (i, p) in chunk.iter().enumerate() {
+            p.validate()?;
+            range[i] = p.range_m;
+            rate[i] = p.range_rate_mps;
+            match p.plane_wave_directions() {
+                Some((d, a)) => {
+                    for (axis, (v, w)) in
+                        [(d.x, a.x), (d.y, a.y), (d.z, a.z)].into_iter().enumerate()
+                    {
+                        departure[axis][i] = v;
+                        arrival[axis][i] = w;
+                    }
+                }
+                None => {
+                    near[i] = true;
+                    (lo[i], hi[i]) = p.half_path_offset_range(config.array());
+                }
+            }
+        }
+        let (mut plane_lo, mut plane_hi) = ([0.0; N], [0.0; N]);
+        screen.plane_wave_offsets((&departure, &arrival), &mut plane_lo, &mut plane_hi);
+        let mut each = [EffectBounds::default(); N];
+        let mut inside = [true; N];
+        let mut extreme = [0.0; N];
+        for i in 0..chunk.len() {
+            if !near[i] {
+                (lo[i], hi[i]) = (plane_lo[i], plane_hi[i]);
+            }
+            each[i] = screen.bounds_of(range[i], rate[i], (lo[i], hi[i]));
+            (inside[i], extreme[i]) = screen.in_band_of(range[i], rate[i], (lo[i], hi[i]));
+        }
+        for i in 0..chunk.len() {
+            bounds.include(&each[i]);
+            if !inside[i] {
+                outside += 1;
+                first_out.get_or_insert((c * N + i, extreme[i]));
+            }
         }
     }
     let (effects, error_bound_rad) = options.fidelity.select(&bounds)?;
@@ -218,5 +301,102 @@ pub(crate) fn prepare(
         }
         (OutOfBand::Skip, _) => Ok((effects, error_bound_rad, outside)),
         _ => Ok((effects, error_bound_rad, 0)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::effects::Fidelity;
+    use crate::path::PathGeometry;
+    use num_complex::Complex;
+    use std::vec::Vec;
+
+    /// The screen one path at a time, as [`prepare`] defines it.
+    fn per_path(config: &RadarConfig, paths: &[Path]) -> (EffectBounds, usize, Option<usize>) {
+        let screen = Screen::new(config);
+        let mut bounds = EffectBounds::default();
+        let (mut outside, mut first) = (0, None);
+        for (i, p) in paths.iter().enumerate() {
+            let offsets = p.half_path_offset_range(config.array());
+            bounds.include(&screen.bounds(p, offsets));
+            if !screen.in_band(p, offsets).0 {
+                outside += 1;
+                first.get_or_insert(i);
+            }
+        }
+        (bounds, outside, first)
+    }
+
+    #[test]
+    fn chunked_screen_equals_the_per_path_one_across_chunks() {
+        let config = crate::bench::scenes::s1_chamber_radar().unwrap();
+        let mut state = 99_u64;
+        let mut u = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        // 53 paths (three full chunks and a partial one), every geometry,
+        // out-of-band ones (too far) from path 21 on.
+        let paths: Vec<Path> = (0..53)
+            .map(|i| {
+                let range = if i % 10 == 1 && i > 20 {
+                    4e3
+                } else {
+                    0.5 + 9.0 * u()
+                };
+                let dir = Vec3::from_az_el(u() - 0.5, 0.4 * (u() - 0.5));
+                let mut p =
+                    Path::far_field(range, 3.0 * u() - 1.5, Complex::new(1e-3, 0.0), dir).unwrap();
+                match i % 3 {
+                    1 => {
+                        p.geometry = PathGeometry::Bistatic {
+                            departure: Vec3::from_az_el(u() - 0.5, 0.0),
+                        }
+                    }
+                    2 => {
+                        p.geometry = PathGeometry::NearField {
+                            first_point_m: dir * 2.0,
+                            last_point_m: Vec3::new(1.5, -0.2, 0.1),
+                        }
+                    }
+                    _ => {}
+                }
+                p
+            })
+            .collect();
+        let (want, outside, first) = per_path(&config, &paths);
+        assert_eq!((outside, first), (4, Some(21)));
+        let skip = SynthesisOptions {
+            fidelity: Fidelity::Exact,
+            out_of_band: OutOfBand::Skip,
+        };
+        let (_, bound, skipped) = prepare(&config, &paths, skip).unwrap();
+        assert_eq!(skipped, outside);
+        assert_eq!(bound, want.error_bound_rad(Effects::ALL));
+        let custom = SynthesisOptions {
+            fidelity: Fidelity::Custom(Effects::NONE),
+            out_of_band: OutOfBand::Skip,
+        };
+        let (_, bound, _) = prepare(&config, &paths, custom).unwrap();
+        assert_eq!(bound, want.error_bound_rad(Effects::NONE));
+        let reject = SynthesisOptions {
+            out_of_band: OutOfBand::Reject,
+            ..custom
+        };
+        assert!(matches!(
+            prepare(&config, &paths, reject),
+            Err(Error::BeatFrequencyOutOfBand { path: 21, .. })
+        ));
+        // An invalid path after the out-of-band ones still wins (validation
+        // comes first), in a later chunk.
+        let mut bad = paths.clone();
+        bad[40].range_rate_mps = f64::NAN;
+        assert!(matches!(
+            prepare(&config, &bad, reject),
+            Err(Error::NotFinite { .. })
+        ));
     }
 }
