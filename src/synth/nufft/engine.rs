@@ -32,7 +32,7 @@ use std::vec::Vec;
 use beatsim_kernels::spread::{GridShape, MAX_WIDTH, SpreadKernel, spread_point};
 use num_complex::{Complex, Complex32};
 use rustfft::{Fft, FftPlanner};
-use wide::f64x4;
+use wide::{f32x8, f64x4};
 
 use crate::error::Error;
 
@@ -194,8 +194,12 @@ pub struct Engine {
     touched: Vec<bool>,
     /// Points with zero slow-time frequency (static paths) spread along fast
     /// time only, accumulated in f64: their sum is constant over slow time.
-    /// `[g][cell]`.
+    /// `[cell][g]`. Empty when [`Engine::line32`] is used.
     line: Vec<Complex<f64>>,
+    /// The same line in f32, for kernels whose error estimate is at least
+    /// [`LINE_F32_FROM`] (the f32 sum's rounding, ~10⁻⁶ relative, is then
+    /// below a hundredth of it). Empty when [`Engine::line`] is used.
+    line32: Vec<Complex32>,
     /// Whether any point went to the line in this execution.
     line_used: bool,
     /// Bucket keys and the spreading order (points sorted by grid cell).
@@ -294,6 +298,46 @@ const SLAB: usize = 16;
 /// (a power of two) would map every column to the same few L1 sets.
 const SLAB_STRIDE_PAD: usize = 4;
 
+/// Smallest kernel error estimate for which the static line is summed in
+/// f32 (kernels of width ≤ 5, estimates ≥ 1.1·10⁻⁴).
+const LINE_F32_FROM: f64 = 1e-4;
+
+/// [`spread_statics`] into an f32 line, eight values per vector.
+fn spread_statics_f32(
+    line: &mut [f32],
+    n_k: usize,
+    w: usize,
+    (firsts, weights): (&[i64], &[f32]),
+    index: &[u32],
+    values: &[f32],
+    floats: usize,
+) {
+    let n = firsts.len();
+    let vecs = floats / 8;
+    for (i, (&first, &p)) in firsts.iter().zip(index).enumerate() {
+        let k0 = wrap(first, n_k);
+        let src = &values[p as usize * floats..][..floats];
+        let cells = &mut line[k0 * floats..(k0 + w) * floats];
+        for (c, cell) in cells.chunks_exact_mut(floats).enumerate() {
+            let wv = weights[c * n + i];
+            let wide_w = f32x8::splat(wv);
+            for (d, s) in cell.chunks_exact_mut(8).zip(src.chunks_exact(8)) {
+                let r = f32x8::from(load8(s)).mul_add(wide_w, f32x8::from(load8(d)));
+                d.copy_from_slice(&r.to_array());
+            }
+            for (d, s) in cell[8 * vecs..].iter_mut().zip(&src[8 * vecs..]) {
+                *d = s.mul_add(wv, *d);
+            }
+        }
+    }
+}
+
+/// The first eight values of `s`.
+#[inline(always)]
+fn load8(s: &[f32]) -> [f32; 8] {
+    [s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]]
+}
+
 /// Adds static points `index[i]` (strengths `values[p·floats ..][..floats]`,
 /// interleaved f32) to the f64 line `[cell][floats]` with their first cells
 /// and cell-major weights (`weights[c·n + i]`, [`SpreadKernel::weights_batch`]),
@@ -391,7 +435,16 @@ impl Engine {
             stride,
             ring: std::vec![0.0; ring_rows(kernel.width) * stride * group * 2],
             touched: std::vec![false; ring_rows(kernel.width)],
-            line: std::vec![Complex::new(0.0, 0.0); g_len * stride],
+            line: if kernel.error_estimate() >= LINE_F32_FROM {
+                Vec::new()
+            } else {
+                std::vec![Complex::new(0.0, 0.0); g_len * stride]
+            },
+            line32: if kernel.error_estimate() >= LINE_F32_FROM {
+                std::vec![zero; g_len * stride]
+            } else {
+                Vec::new()
+            },
             line_used: false,
             keys: Vec::new(),
             order: Vec::new(),
@@ -493,6 +546,7 @@ impl Engine {
     /// ([`add_shifted`](Self::add_shifted)), forgetting any earlier ones.
     pub fn begin(&mut self) {
         self.line.fill(Complex::new(0.0, 0.0));
+        self.line32.fill(Complex32::new(0.0, 0.0));
         self.line_used = false;
         self.moving_points.clear();
         self.moving_strengths.clear();
@@ -535,16 +589,31 @@ impl Engine {
         );
         debug_assert!(batch.is_ok(), "{batch:?}");
         self.line_used = true;
-        let line: &mut [f64] = bytemuck::cast_slice_mut(&mut self.line);
-        spread_statics(
-            line,
-            self.n_k,
-            w,
-            (&self.static_firsts, &self.static_weights),
-            &self.static_index,
-            bytemuck::cast_slice(strengths),
-            2 * g_len,
-        );
+        let weights = (&self.static_firsts[..], &self.static_weights[..]);
+        let values = bytemuck::cast_slice(strengths);
+        if self.line.is_empty() {
+            let line: &mut [f32] = bytemuck::cast_slice_mut(&mut self.line32);
+            spread_statics_f32(
+                line,
+                self.n_k,
+                w,
+                weights,
+                &self.static_index,
+                values,
+                2 * g_len,
+            );
+        } else {
+            let line: &mut [f64] = bytemuck::cast_slice_mut(&mut self.line);
+            spread_statics(
+                line,
+                self.n_k,
+                w,
+                weights,
+                &self.static_index,
+                values,
+                2 * g_len,
+            );
+        }
     }
 
     /// Spreads the moving points added since [`begin`](Self::begin),
@@ -679,11 +748,19 @@ impl Engine {
         for g in 0..g_len {
             let t = g % t_len;
             for (k, o) in buffer.iter_mut().enumerate() {
-                let mut v = self.line[k * g_len + g];
-                if k < stride - n_k {
-                    v += self.line[(n_k + k) * g_len + g];
-                }
-                *o = Complex32::new(v.re as f32, v.im as f32);
+                *o = if self.line.is_empty() {
+                    let mut v = self.line32[k * g_len + g];
+                    if k < stride - n_k {
+                        v += self.line32[(n_k + k) * g_len + g];
+                    }
+                    v
+                } else {
+                    let mut v = self.line[k * g_len + g];
+                    if k < stride - n_k {
+                        v += self.line[(n_k + k) * g_len + g];
+                    }
+                    Complex32::new(v.re as f32, v.im as f32)
+                };
             }
             self.fft_k.process_with_scratch(buffer, &mut self.scratch);
             // The deconvolved fast-time spectrum of this value, into the
@@ -935,6 +1012,48 @@ mod tests {
                 .collect::<Vec<_>>()
         };
         assert_eq!(bits(&parts), bits(&whole));
+    }
+
+    #[test]
+    fn the_f32_line_rounds_far_below_its_kernels_error() {
+        // 20 000 static points on a 64-sample line (~1 250 per cell), the
+        // narrow kernel whose line is summed in f32, against the same engine
+        // summing in f64.
+        let (k_len, j_len, d_len, t_len) = (64, 4, 2, 1);
+        let mut st = 33u64;
+        let points: Vec<Point> = (0..20_000)
+            .map(|_| Point {
+                fast: lcg(&mut st) * 0.5,
+                slow: 0.0,
+            })
+            .collect();
+        let s: Vec<Complex32> = (0..20_000 * d_len)
+            .map(|_| Complex32::new(lcg(&mut st) as f32, lcg(&mut st) as f32))
+            .collect();
+        let kernel = Kernel::with_width(4);
+        assert!(kernel.error_estimate() >= LINE_F32_FROM);
+        let mut e32 = Engine::new(k_len, j_len, d_len, t_len, kernel).unwrap();
+        assert!(e32.line.is_empty() && !e32.line32.is_empty());
+        let mut e64 = Engine::new(k_len, j_len, d_len, t_len, kernel).unwrap();
+        e64.line = std::vec![Complex::new(0.0, 0.0); e64.line32.len()];
+        e64.line32 = Vec::new();
+        let mut a = std::vec![Complex32::new(0.0, 0.0); j_len * d_len * k_len];
+        let mut b = a.clone();
+        e32.execute_shifted(&points, &s, &mut a);
+        e64.execute_shifted(&points, &s, &mut b);
+        let (mut num, mut den) = (0.0_f64, 0.0_f64);
+        for (x, y) in a.iter().zip(&b) {
+            num += ((x - y).norm_sqr()) as f64;
+            den += y.norm_sqr() as f64;
+        }
+        let rel = (num / den).sqrt();
+        assert!(
+            rel > 0.0 && rel < 1e-2 * kernel.error_estimate() && rel < 2e-6,
+            "{rel:e}"
+        );
+        // Wider kernels keep the f64 line.
+        let wide = Engine::new(k_len, j_len, d_len, t_len, Kernel::with_width(6)).unwrap();
+        assert!(wide.line32.is_empty() && !wide.line.is_empty());
     }
 
     #[test]
