@@ -816,21 +816,21 @@ impl Engine {
             self.touched[slot] = false;
             let cells = &mut self.ring[slot * row_floats..(slot + 1) * row_floats];
             // De-interleave the row into one buffer per group value in one
-            // pass over the cells, clearing each as it is read, and fold the
-            // padding cells back onto the start of the row.
-            let (body, pad) = cells.split_at_mut(n_k * group * 2);
-            for (c, cell) in body.chunks_exact_mut(group * 2).enumerate() {
+            // pass over the cells, and fold the padding cells back onto the
+            // start of the row.
+            let (body, pad) = cells.split_at(n_k * group * 2);
+            for (c, cell) in body.chunks_exact(group * 2).enumerate() {
                 for (g, v) in cell.chunks_exact(2).take(g_len).enumerate() {
                     self.rows[g * n_k + c] = Complex32::new(v[0], v[1]);
                 }
-                cell.fill(0.0);
             }
-            for (c, cell) in pad.chunks_exact_mut(group * 2).enumerate() {
+            for (c, cell) in pad.chunks_exact(group * 2).enumerate() {
                 for (g, v) in cell.chunks_exact(2).take(g_len).enumerate() {
                     self.rows[g * n_k + c] += Complex32::new(v[0], v[1]);
                 }
-                cell.fill(0.0);
             }
+            // Cleared in one pass for the rows that reuse the slot.
+            cells.fill(0.0);
             self.fft_k
                 .process_with_scratch(&mut self.rows, &mut self.scratch);
             let half = k_len / 2;
