@@ -275,10 +275,11 @@ pub(crate) fn prepare(
         let mut each = [EffectBounds::default(); N];
         let mut inside = [true; N];
         let mut extreme = [0.0; N];
-        for i in 0..chunk.len() {
-            if !near[i] {
-                (lo[i], hi[i]) = (plane_lo[i], plane_hi[i]);
-            }
+        // Every lane (the ones past a short chunk hold zeros and are not
+        // read), with selects rather than conditional stores.
+        for i in 0..N {
+            lo[i] = if near[i] { lo[i] } else { plane_lo[i] };
+            hi[i] = if near[i] { hi[i] } else { plane_hi[i] };
             each[i] = screen.bounds_of(range[i], rate[i], (lo[i], hi[i]));
             (inside[i], extreme[i]) = screen.in_band_of(range[i], rate[i], (lo[i], hi[i]));
         }
