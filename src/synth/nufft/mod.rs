@@ -167,8 +167,9 @@ impl Plan {
                 what: "the NUFFT method needs paths without range migration and coupling curvature",
             });
         }
-        let kept: Vec<&Path> = if skipped_paths == 0 {
-            paths.iter().collect()
+        // The kept paths: all of them (no copy), or those in band.
+        let filtered: Vec<&Path> = if skipped_paths == 0 {
+            Vec::new()
         } else {
             paths
                 .iter()
@@ -224,17 +225,22 @@ impl Plan {
                 terms: self.terms,
                 gain,
             };
-            for chunk in kept.chunks(PATH_CHUNK) {
-                // The chunk's points and strengths go to the engine at once
-                // (static points are spread while in cache).
-                self.scratch.chunk(
-                    &setup,
-                    &g.engine,
-                    chunk,
-                    &mut self.points,
-                    &mut self.strengths,
-                )?;
-                g.engine.add_shifted(&self.points, &self.strengths);
+            // The chunks' points and strengths go to the engine at once
+            // (static points are spread while in cache).
+            if skipped_paths == 0 {
+                for chunk in paths.chunks(PATH_CHUNK) {
+                    let (points, strengths) = (&mut self.points, &mut self.strengths);
+                    self.scratch
+                        .chunk(&setup, &g.engine, chunk, points, strengths)?;
+                    g.engine.add_shifted(points, strengths);
+                }
+            } else {
+                for chunk in filtered.chunks(PATH_CHUNK) {
+                    let (points, strengths) = (&mut self.points, &mut self.strengths);
+                    self.scratch
+                        .chunk(&setup, &g.engine, chunk, points, strengths)?;
+                    g.engine.add_shifted(points, strengths);
+                }
             }
             if scheme == MimoScheme::Tdm {
                 // The transform's `[j][m·R + n][k]` is the raw cube's

@@ -153,7 +153,7 @@ impl Scratch {
         &mut self,
         g: &Group<'_>,
         engine: &Engine,
-        chunk: &[&Path],
+        chunk: &[impl core::borrow::Borrow<Path>],
         points: &mut Vec<Point>,
         strengths: &mut Vec<Complex32>,
     ) -> Result<(), Error> {
@@ -180,6 +180,7 @@ impl Scratch {
         self.slow.resize(len, 0.0);
         // Per path: one read of the path, its element offsets and amplitude.
         for (i, p) in chunk.iter().enumerate() {
+            let p: &Path = p.borrow();
             self.range[i] = p.range_m;
             self.rate[i] = p.range_rate_mps;
             let plane_wave = p.plane_wave_directions();
