@@ -4,7 +4,9 @@
 
 use beatsim_kernels::KernelError;
 use beatsim_kernels::backends::{portable, scalar};
-use beatsim_kernels::spread::{GridShape, MAX_WIDTH, SpreadKernel, spread_point};
+use beatsim_kernels::spread::{
+    GridShape, MAX_WIDTH, PlanarShape, SpreadKernel, spread_point, spread_point_planar,
+};
 use num_complex::Complex32;
 
 fn lcg(state: &mut u64) -> f64 {
@@ -261,4 +263,93 @@ fn bad_arguments_are_typed_errors() {
     assert!(SpreadKernel::exponential_semicircle(6, f64::NAN).is_err());
     assert!(SpreadKernel::exponential_semicircle(6, 0.0).is_err());
     assert_eq!(kernel(6).weights(f64::INFINITY), ([0.0; MAX_WIDTH], 0));
+}
+
+#[test]
+fn planar_spread_equals_the_interleaved_one_on_both_backends() {
+    let mut st = 41u64;
+    // Widths around the vector of four cells; groups of 1 to 12 values.
+    for (rows, stride, planes) in [
+        (4_usize, 12_usize, 4_usize),
+        (16, 40, 8),
+        (9, 30, 3),
+        (5, 21, 12),
+        (1, 7, 1),
+    ] {
+        let group = planes.next_multiple_of(4);
+        let interleaved = GridShape {
+            rows,
+            stride,
+            group,
+        };
+        let planar = PlanarShape {
+            rows,
+            planes,
+            stride,
+        };
+        let mut want = vec![0.0_f32; interleaved.len()];
+        let (mut a, mut b) = (vec![0.0_f32; planar.len()], vec![0.0_f32; planar.len()]);
+        for point in 0..60 {
+            let nu = 1 + point % rows.min(6);
+            let nv = 1 + point % stride.min(9);
+            let row0 = point * 5 % rows;
+            let col0 = point * 3 % (stride - nv + 1);
+            let rw: Vec<f32> = (0..nu).map(|_| lcg(&mut st) as f32).collect();
+            let cw: Vec<f32> = (0..nv).map(|_| lcg(&mut st) as f32).collect();
+            let s = random_strengths(&mut st, planes);
+            let mut padded = s.clone();
+            padded.resize(group, Complex32::new(0.0, 0.0));
+            spread_point(&mut want, interleaved, row0, col0, &rw, &cw, &padded).unwrap();
+            spread_point_planar(&mut a, planar, row0, col0, &rw, &cw, &s).unwrap();
+            portable::spread::spread_point_planar(&mut b, planar, row0, col0, &rw, &cw, &s);
+            let mut c = vec![0.0_f32; planar.len()];
+            scalar::spread::spread_point_planar(&mut c, planar, row0, col0, &rw, &cw, &s);
+            let mut d = vec![0.0_f32; planar.len()];
+            portable::spread::spread_point_planar(&mut d, planar, row0, col0, &rw, &cw, &s);
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&c), bits(&d), "one point, shape {planar:?}");
+        }
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&a), bits(&b), "{planar:?}");
+        for row in 0..rows {
+            for g in 0..planes {
+                for col in 0..stride {
+                    for part in 0..2 {
+                        let p = ((row * planes + g) * stride + col) * 2 + part;
+                        let i = ((row * stride + col) * group + g) * 2 + part;
+                        assert_eq!(a[p].to_bits(), want[i].to_bits(), "{planar:?}");
+                    }
+                }
+            }
+        }
+    }
+    let shape = PlanarShape {
+        rows: 2,
+        planes: 2,
+        stride: 4,
+    };
+    let mut grid = vec![0.0_f32; shape.len()];
+    let s = [Complex32::new(1.0, 0.0); 2];
+    assert_eq!(
+        spread_point_planar(&mut grid, shape, 0, 0, &[1.0], &[1.0], &s[..1]),
+        Err(KernelError::LengthMismatch {
+            expected: 2,
+            actual: 1
+        })
+    );
+    assert_eq!(
+        spread_point_planar(&mut grid, shape, 2, 0, &[1.0], &[1.0], &s),
+        Err(KernelError::OutOfRange { parameter: "row0" })
+    );
+    assert_eq!(
+        spread_point_planar(&mut grid, shape, 0, 2, &[1.0], &[1.0; 3], &s),
+        Err(KernelError::OutOfRange { parameter: "col0" })
+    );
+    assert_eq!(
+        spread_point_planar(&mut grid[1..], shape, 0, 0, &[1.0], &[1.0], &s),
+        Err(KernelError::LengthMismatch {
+            expected: 32,
+            actual: 31
+        })
+    );
 }

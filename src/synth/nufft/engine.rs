@@ -29,7 +29,7 @@
 use std::sync::Arc;
 use std::vec::Vec;
 
-use beatsim_kernels::spread::{GridShape, MAX_WIDTH, SpreadKernel, spread_point};
+use beatsim_kernels::spread::{MAX_WIDTH, PlanarShape, SpreadKernel, spread_point_planar};
 use num_complex::{Complex, Complex32};
 use rustfft::{Fft, FftPlanner};
 use wide::{f32x8, f64x4};
@@ -181,14 +181,13 @@ pub struct Engine {
     spread_kernel: SpreadKernel,
     n_k: usize,
     n_j: usize,
-    /// Complex values per grid cell: `channels · terms` rounded up to 4.
-    group: usize,
     /// Cells per grid row: `n_k` plus the padding cells.
     stride: usize,
-    /// A ring of `ROW_BLOCK + w − 1` grid rows, `[row][cell][group]`
-    /// complex values as interleaved f32: rows are spread, transformed
-    /// along fast time and cleared block after block, so the grid never
-    /// exists whole (the ring stays in L2, and costs no page faults).
+    /// A ring of `ROW_BLOCK + w − 1` grid rows, plane-major
+    /// (`[row][g][cell]`, [`PlanarShape`]) complex values as interleaved
+    /// f32: rows are spread, transformed along fast time in place and
+    /// cleared block after block, so the grid never exists whole (the ring
+    /// stays in L2, and costs no page faults).
     ring: Vec<f32>,
     /// Ring rows some point was spread into (the others stay zero).
     touched: Vec<bool>,
@@ -209,9 +208,7 @@ pub struct Engine {
     /// Where each start row's points begin in `order` (`n_j + 1` entries,
     /// the last the static points').
     row_start: Vec<u32>,
-    /// One point's strengths padded to the group (zeros beyond `D·T`).
-    padded: Vec<Complex32>,
-    /// One grid row per group value, `[g][n_k]`, for the fast-time FFTs.
+    /// One grid row, `n_k` values, for the static line's fast-time FFTs.
     rows: Vec<Complex32>,
     /// The kept fast-time outputs of every grid row, `[row][g·K + k]`
     /// (row-major: each row's outputs are stored contiguously).
@@ -406,7 +403,6 @@ impl Engine {
         let n_k = grid_len(k_len, kernel.width);
         let n_j = grid_len(j_len, kernel.width);
         let stride = n_k + kernel.width;
-        let group = (channels * terms).next_multiple_of(4).max(4);
         let mut planner = FftPlanner::<f32>::new();
         let fft_k = planner.plan_fft_inverse(n_k);
         let fft_j = planner.plan_fft_inverse(n_j);
@@ -431,9 +427,8 @@ impl Engine {
             spread_kernel,
             n_k,
             n_j,
-            group,
             stride,
-            ring: std::vec![0.0; ring_rows(kernel.width) * stride * group * 2],
+            ring: std::vec![0.0; ring_rows(kernel.width) * g_len * stride * 2],
             touched: std::vec![false; ring_rows(kernel.width)],
             line: if kernel.error_estimate() >= LINE_F32_FROM {
                 Vec::new()
@@ -450,8 +445,7 @@ impl Engine {
             order: Vec::new(),
             counts: std::vec![0; n_j * n_k.div_ceil(BUCKET_CELLS) + 1],
             row_start: std::vec![0; n_j + 1],
-            padded: std::vec![zero; group],
-            rows: std::vec![zero; g_len * n_k],
+            rows: std::vec![zero; n_k],
             columns: std::vec![zero; g_len * k_len * n_j],
             fft_k,
             fft_j,
@@ -678,12 +672,11 @@ impl Engine {
         let w = self.kernel.width;
         let n_j = self.n_j as i64;
         let ring = ring_rows(self.kernel.width);
-        let shape = GridShape {
+        let shape = PlanarShape {
             rows: ring,
+            planes: g_len,
             stride: self.stride,
-            group: self.group,
         };
-        let mut padded = core::mem::take(&mut self.padded);
         let mut next_final = 0_usize;
         for src in -(w as i64 - 1)..n_j {
             let bucket = src.rem_euclid(n_j) as usize;
@@ -707,15 +700,10 @@ impl Engine {
                     .weights_pair(x * self.n_k as f64, y * self.n_j as f64);
                 debug_assert_eq!(wrap(j0, self.n_j), bucket);
                 let k0 = wrap(k0, self.n_k);
-                let mut local = &strengths[p * g_len..(p + 1) * g_len];
-                if g_len < self.group {
-                    // The grid's group is padded to a multiple of four values.
-                    padded[..g_len].copy_from_slice(local);
-                    local = &padded[..self.group];
-                }
+                let local = &strengths[p * g_len..(p + 1) * g_len];
                 // Shapes hold by construction (k0 < n_k, stride = n_k + w,
                 // at most `w` rows of the ring).
-                let spread = spread_point(
+                let spread = spread_point_planar(
                     &mut self.ring,
                     shape,
                     row0,
@@ -735,7 +723,6 @@ impl Engine {
                 }
             }
         }
-        self.padded = padded;
     }
 
     /// FFTs the line, deconvolves along fast time and adds it to every
@@ -799,12 +786,12 @@ impl Engine {
     /// rows of the row-major outputs.
     fn transform_rows(&mut self, r0: usize, block: usize) {
         let ring = ring_rows(self.kernel.width);
-        let (n_k, stride, group) = (self.n_k, self.stride, self.group);
+        let (n_k, stride) = (self.n_k, self.stride);
         let k_len = self.k_len;
         let g_len = self.channels * self.terms;
         let columns_per_row = g_len * k_len;
         let zero = Complex32::new(0.0, 0.0);
-        let row_floats = stride * group * 2;
+        let row_floats = stride * g_len * 2;
         for b in 0..block {
             let r = r0 + b;
             let kept = &mut self.columns[r * columns_per_row..(r + 1) * columns_per_row];
@@ -814,31 +801,21 @@ impl Engine {
                 continue;
             }
             self.touched[slot] = false;
-            let cells = &mut self.ring[slot * row_floats..(slot + 1) * row_floats];
-            // De-interleave the row into one buffer per group value in one
-            // pass over the cells, and fold the padding cells back onto the
-            // start of the row.
-            let (body, pad) = cells.split_at(n_k * group * 2);
-            for (c, cell) in body.chunks_exact(group * 2).enumerate() {
-                for (g, v) in cell.chunks_exact(2).take(g_len).enumerate() {
-                    self.rows[g * n_k + c] = Complex32::new(v[0], v[1]);
-                }
-            }
-            for (c, cell) in pad.chunks_exact(group * 2).enumerate() {
-                for (g, v) in cell.chunks_exact(2).take(g_len).enumerate() {
-                    self.rows[g * n_k + c] += Complex32::new(v[0], v[1]);
-                }
-            }
-            // Cleared in one pass for the rows that reuse the slot.
-            cells.fill(0.0);
-            self.fft_k
-                .process_with_scratch(&mut self.rows, &mut self.scratch);
+            let planes = &mut self.ring[slot * row_floats..(slot + 1) * row_floats];
             let half = k_len / 2;
-            for g in 0..g_len {
-                let row = &self.rows[g * n_k..(g + 1) * n_k];
+            for (g, plane) in planes.chunks_exact_mut(stride * 2).enumerate() {
+                // The plane's row in place: fold the padding cells back onto
+                // the start, FFT, keep the centred outputs, clear.
+                let row: &mut [Complex32] = bytemuck::cast_slice_mut(plane);
+                let (body, pad) = row.split_at_mut(n_k);
+                for (b, p) in body.iter_mut().zip(pad.iter()) {
+                    *b += *p;
+                }
+                self.fft_k.process_with_scratch(body, &mut self.scratch);
                 let dst = &mut kept[g * k_len..(g + 1) * k_len];
-                dst[..half].copy_from_slice(&row[n_k - half..]);
-                dst[half..].copy_from_slice(&row[..k_len - half]);
+                dst[..half].copy_from_slice(&body[n_k - half..]);
+                dst[half..].copy_from_slice(&body[..k_len - half]);
+                plane.fill(0.0);
             }
         }
     }

@@ -5,7 +5,7 @@
 use num_complex::Complex32;
 use wide::f32x8;
 
-use crate::spread::{GridShape, MAX_WIDTH};
+use crate::spread::{GridShape, MAX_WIDTH, PlanarShape};
 
 /// Vectors of a group's strengths held at once, in registers (groups of up
 /// to 16 complex values in one pass; larger ones take several).
@@ -127,6 +127,50 @@ pub fn spread_point(
                     let r = load(c) + *t * wv;
                     c.copy_from_slice(&r.to_array());
                 }
+            }
+        }
+    }
+}
+
+/// See [`crate::spread::spread_point_planar`]: four cells (one complex pair
+/// of weights per cell) per vector, the scalar operations per lane.
+pub fn spread_point_planar(
+    grid: &mut [f32],
+    shape: PlanarShape,
+    row0: usize,
+    col0: usize,
+    row_weights: &[f32],
+    col_weights: &[f32],
+    strengths: &[Complex32],
+) {
+    let plane_len = shape.stride * 2;
+    let w = col_weights.len();
+    let full = w / 4 * 4;
+    // The column weights doubled for (re, im), four cells per vector.
+    let mut doubled = [f32x8::ZERO; MAX_WIDTH / 4];
+    for (v, cells) in doubled.iter_mut().zip(col_weights[..full].chunks_exact(4)) {
+        *v = f32x8::new([
+            cells[0], cells[0], cells[1], cells[1], cells[2], cells[2], cells[3], cells[3],
+        ]);
+    }
+    for (u, &wu) in row_weights.iter().enumerate() {
+        let mut row = row0 + u;
+        if row >= shape.rows {
+            row -= shape.rows;
+        }
+        for (g, s) in strengths.iter().enumerate() {
+            let base = (row * shape.planes + g) * plane_len + col0 * 2;
+            let cells = &mut grid[base..base + w * 2];
+            let (re, im) = (s.re * wu, s.im * wu);
+            let pattern = f32x8::new([re, im, re, im, re, im, re, im]);
+            let (head, tail) = cells.split_at_mut(full * 2);
+            for (c, wv) in head.chunks_exact_mut(8).zip(&doubled) {
+                let r = load(c) + pattern * *wv;
+                c.copy_from_slice(&r.to_array());
+            }
+            for (c, &wv) in tail.chunks_exact_mut(2).zip(&col_weights[full..]) {
+                c[0] += re * wv;
+                c[1] += im * wv;
             }
         }
     }

@@ -2,7 +2,7 @@
 
 use num_complex::Complex32;
 
-use crate::spread::{GridShape, MAX_WIDTH};
+use crate::spread::{GridShape, MAX_WIDTH, PlanarShape};
 
 /// Horner evaluation of the per-cell polynomials at `s` for the first
 /// `width` cells; see [`crate::spread::SpreadKernel::weights`].
@@ -75,6 +75,34 @@ pub fn spread_point(
             for (c, s) in cell.chunks_exact_mut(2).zip(strengths) {
                 c[0] += (s.re * wu) * wv;
                 c[1] += (s.im * wu) * wv;
+            }
+        }
+    }
+}
+
+/// See [`crate::spread::spread_point_planar`]; arguments already checked.
+pub fn spread_point_planar(
+    grid: &mut [f32],
+    shape: PlanarShape,
+    row0: usize,
+    col0: usize,
+    row_weights: &[f32],
+    col_weights: &[f32],
+    strengths: &[Complex32],
+) {
+    let plane_len = shape.stride * 2;
+    for (u, &wu) in row_weights.iter().enumerate() {
+        let mut row = row0 + u;
+        if row >= shape.rows {
+            row -= shape.rows;
+        }
+        for (g, s) in strengths.iter().enumerate() {
+            let base = (row * shape.planes + g) * plane_len + col0 * 2;
+            let cells = &mut grid[base..base + col_weights.len() * 2];
+            let (re, im) = (s.re * wu, s.im * wu);
+            for (c, &wv) in cells.chunks_exact_mut(2).zip(col_weights) {
+                c[0] += re * wv;
+                c[1] += im * wv;
             }
         }
     }
