@@ -151,6 +151,36 @@ impl PhaseConstants {
         self.offset_terms_of(path.range_m, path.range_rate_mps, tx)
     }
 
+    /// True when none of the four effects that enter [`OffsetTerms`] is on
+    /// (residual video phase, range migration, coupling, aperture delay).
+    pub(crate) fn is_plain(&self) -> bool {
+        self.rvp == 0.0 && self.mig == 0.0 && self.cpl == 0.0 && self.ap == 0.0
+    }
+
+    /// [`offset_terms_of`](Self::offset_terms_of) when
+    /// [`is_plain`](Self::is_plain): the terms the switched-off effects
+    /// multiply by zero left out (the same values, up to the sign of zeros).
+    #[inline(always)]
+    pub(crate) fn plain_offset_terms_of(&self, range_m: f64, v: f64, tx: usize) -> OffsetTerms {
+        let k = self;
+        let f = k.f0 + tx as f64 * k.carrier_step_hz;
+        let two_over_c = 2.0 * k.inv_c;
+        let big_b0 = range_m * two_over_c;
+        let slope_b0 = k.mu * big_b0;
+        OffsetTerms {
+            carrier0: f * big_b0,
+            carrier1: f * v * two_over_c,
+            rest0: slope_b0 * k.ta,
+            rest1: 0.0,
+            rest2: 0.0,
+            theta1_0: f * two_over_c,
+            theta1_t: 0.0,
+            theta2: 0.0,
+            q0: slope_b0 * k.ts,
+            q1: 0.0,
+        }
+    }
+
     /// [`offset_terms`](Self::offset_terms) of a path of range `range_m`
     /// and range rate `v` (branch-free: vectorizes over paths).
     #[inline(always)]

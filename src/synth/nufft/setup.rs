@@ -19,7 +19,7 @@ use crate::array::AntennaArray;
 use crate::error::Error;
 use crate::geometry::Vec3;
 use crate::path::{Path, plane_wave_offset_m};
-use crate::synth::phase::PhaseConstants;
+use crate::synth::phase::{OffsetTerms, PhaseConstants};
 use crate::turns::{FRAC_SMALL_LIMIT, frac, frac_small};
 
 /// Paths whose set-up is formed together (the per-pair rows of one chunk
@@ -90,8 +90,28 @@ impl Scratch {
     fn polynomials(
         &mut self,
         g: &Group<'_>,
+        factors: (f64, f64),
+        reduce: impl Fn(f64) -> f64 + Copy,
+    ) -> bool {
+        // The effects off (S1 eq 21): the terms they zero are left out.
+        if g.constants.is_plain() {
+            let c = g.constants;
+            self.polynomials_with(g, factors, reduce, |r, v, tx| {
+                c.plain_offset_terms_of(r, v, tx)
+            })
+        } else {
+            let c = g.constants;
+            self.polynomials_with(g, factors, reduce, |r, v, tx| c.offset_terms_of(r, v, tx))
+        }
+    }
+
+    #[inline(always)]
+    fn polynomials_with(
+        &mut self,
+        g: &Group<'_>,
         (k_factor, j_factor): (f64, f64),
         reduce: impl Fn(f64) -> f64 + Copy,
+        offset_terms: impl Fn(f64, f64, usize) -> OffsetTerms,
     ) -> bool {
         let len = self.range.len();
         let shared_carrier = g.constants.single_carrier();
@@ -114,7 +134,7 @@ impl Scratch {
             if local == 0 {
                 // q₀ and the slow-time rate do not depend on the slot time.
                 for i in 0..len {
-                    let terms = g.constants.offset_terms_of(range[i], rate[i], tx);
+                    let terms = offset_terms(range[i], rate[i], tx);
                     let poly = terms.at_with(t, reduce);
                     x[i] = poly.q0;
                     slow[i] = poly.carrier1 * g.step;
@@ -131,7 +151,7 @@ impl Scratch {
                 continue;
             }
             for i in 0..len {
-                let terms = g.constants.offset_terms_of(range[i], rate[i], tx);
+                let terms = offset_terms(range[i], rate[i], tx);
                 let poly = terms.at_with(t, reduce);
                 in_range &= libm::fabs(terms.carrier_phase_turns(t)) < FRAC_SMALL_LIMIT;
                 theta0[i] = poly.theta0;
@@ -380,11 +400,17 @@ mod tests {
             })
             .collect();
         let refs: Vec<&Path> = paths.iter().collect();
-        for terms in [1, 3] {
+        // Every effect on, and all off (the plain offset terms).
+        for (terms, effects) in [
+            (1, Effects::ALL),
+            (3, Effects::ALL),
+            (1, Effects::NONE),
+            (3, Effects::NONE),
+        ] {
             let kernel = Kernel::with_width(5);
             let engine = Engine::new(256, 64, 8, terms, kernel).unwrap();
             let g = Group {
-                constants: PhaseConstants::new(&config, Effects::ALL),
+                constants: PhaseConstants::new(&config, effects),
                 array,
                 txs: 0..2,
                 slot_offsets: &slot_offsets,
