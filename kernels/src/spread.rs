@@ -21,14 +21,12 @@
 //! f32 evaluation adds ~10⁻⁷ (absolute, weights peak at 1).
 //!
 //! # Grid layout
-//! A grid of `rows × stride` cells, each a group of `group` complex values
-//! (interleaved re, im; `group` a multiple of 4), stored as `f32`:
-//! `grid[((row·stride + col)·group + g)·2 + {0, 1}]`. Rows wrap (the slow
-//! axis is periodic); columns do not: the caller leaves `w` padding cells
-//! at the end of each row and folds them back.
-//!
-//! [`spread_point_planar`] spreads onto the plane-major layout of
-//! [`PlanarShape`] instead (one plane per group value).
+//! [`spread_point_planar`] spreads onto a plane-major grid
+//! ([`PlanarShape`]): `rows × planes × stride` complex values, one plane per
+//! value of a point's group, so a plane row is a contiguous complex sequence
+//! an FFT can run on in place. Rows wrap (the slow axis is periodic);
+//! columns do not: the caller leaves `w` padding cells at the end of each
+//! row and folds them back.
 //!
 //! The functions run on the backend chosen in [`crate::backend`]; the SIMD
 //! version performs the scalar operations in the same order (no fused
@@ -381,92 +379,6 @@ fn chebyshev_fit(f: impl Fn(f64) -> f64, n: usize) -> [f64; MAX_DEGREE + 1] {
     mono
 }
 
-/// Shape of a spreading grid (see the module docs for the layout).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct GridShape {
-    /// Rows (the periodic slow axis).
-    pub rows: usize,
-    /// Cells per row, including the padding cells.
-    pub stride: usize,
-    /// Complex values per cell, a multiple of 4.
-    pub group: usize,
-}
-
-impl GridShape {
-    /// `f32` values in the grid: `rows · stride · group · 2`.
-    pub fn len(&self) -> usize {
-        self.rows * self.stride * self.group * 2
-    }
-
-    /// True for a grid without cells.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-}
-
-/// Adds one point to the grid: cell `(row₀ + u mod rows, col₀ + v)` gets
-/// `strengths[g]·row_weights[u]·col_weights[v]` in its value `g`, for every
-/// `u`, `v` and `g` (computed as `(s·w_u)·w_v`).
-///
-/// # Errors
-/// [`KernelError::LengthMismatch`] when `grid` is not `shape.len()` or
-/// `strengths` not `shape.group` long; [`KernelError::OutOfDomain`] for a
-/// group that is not a positive multiple of 4;
-/// [`KernelError::OutOfRange`] when `row0 ≥ rows`, more row weights than
-/// rows, or `col0 + col_weights.len() > stride`.
-///
-/// # Examples
-/// ```
-/// use beatsim_kernels::spread::{GridShape, spread_point};
-/// use num_complex::Complex32;
-///
-/// let shape = GridShape { rows: 4, stride: 8, group: 4 };
-/// let mut grid = vec![0.0_f32; shape.len()];
-/// let mut s = [Complex32::new(0.0, 0.0); 4];
-/// s[1] = Complex32::new(2.0, -1.0);
-/// // Rows 3 and 0 (wrapped), columns 5 and 6.
-/// spread_point(&mut grid, shape, 3, 5, &[0.5, 0.25], &[1.0, 0.5], &s).unwrap();
-/// let at = |row: usize, col: usize, g: usize| (row * 8 + col) * 4 + g;
-/// assert_eq!(grid[2 * at(0, 6, 1)], 2.0 * 0.25 * 0.5);
-/// assert_eq!(grid[2 * at(3, 5, 1) + 1], -0.5);
-/// ```
-pub fn spread_point(
-    grid: &mut [f32],
-    shape: GridShape,
-    row0: usize,
-    col0: usize,
-    row_weights: &[f32],
-    col_weights: &[f32],
-    strengths: &[Complex32],
-) -> Result<(), KernelError> {
-    if shape.group == 0 || shape.group % 4 != 0 {
-        return Err(KernelError::OutOfDomain {
-            parameter: "group",
-            requirement: "a positive multiple of 4",
-        });
-    }
-    if grid.len() != shape.len() {
-        return Err(KernelError::LengthMismatch {
-            expected: shape.len(),
-            actual: grid.len(),
-        });
-    }
-    if strengths.len() != shape.group {
-        return Err(KernelError::LengthMismatch {
-            expected: shape.group,
-            actual: strengths.len(),
-        });
-    }
-    if row0 >= shape.rows || row_weights.len() > shape.rows {
-        return Err(KernelError::OutOfRange { parameter: "row0" });
-    }
-    if col0 + col_weights.len() > shape.stride {
-        return Err(KernelError::OutOfRange { parameter: "col0" });
-    }
-    active::spread::spread_point(grid, shape, row0, col0, row_weights, col_weights, strengths);
-    Ok(())
-}
-
 /// Shape of a plane-major spreading grid: `rows × planes × stride` complex
 /// values as interleaved `f32`,
 /// `grid[((row·planes + plane)·stride + col)·2 + {0, 1}]`: each value `g` of
@@ -495,10 +407,9 @@ impl PlanarShape {
     }
 }
 
-/// [`spread_point`] on a [plane-major grid](PlanarShape): cell
+/// Adds one point to a [plane-major grid](PlanarShape): cell
 /// `(row₀ + u mod rows, col₀ + v)` of plane `g` gets
-/// `strengths[g]·row_weights[u]·col_weights[v]` (computed as `(s·w_u)·w_v`,
-/// the same operations as [`spread_point`], so the same values).
+/// `strengths[g]·row_weights[u]·col_weights[v]` (computed as `(s·w_u)·w_v`).
 ///
 /// # Errors
 /// [`KernelError::LengthMismatch`] when `grid` is not `shape.len()` or

@@ -4,9 +4,7 @@
 
 use beatsim_kernels::KernelError;
 use beatsim_kernels::backends::{portable, scalar};
-use beatsim_kernels::spread::{
-    GridShape, MAX_WIDTH, PlanarShape, SpreadKernel, spread_point, spread_point_planar,
-};
+use beatsim_kernels::spread::{MAX_WIDTH, PlanarShape, SpreadKernel, spread_point_planar};
 use num_complex::Complex32;
 
 fn lcg(state: &mut u64) -> f64 {
@@ -178,30 +176,37 @@ fn random_strengths(st: &mut u64, n: usize) -> Vec<Complex32> {
 #[test]
 fn simd_spread_is_bit_identical_to_scalar_and_matches_a_direct_sum() {
     let mut st = 7u64;
-    for (rows, stride, group) in [(4, 8, 4), (16, 40, 8), (9, 30, 12), (5, 20, 132), (1, 3, 4)] {
-        let shape = GridShape {
+    // Widths around the vector of four cells; groups of 1 to 132 values.
+    for (rows, stride, planes) in [
+        (4_usize, 8_usize, 4_usize),
+        (16, 40, 8),
+        (9, 30, 3),
+        (5, 20, 132),
+        (1, 3, 1),
+        (6, 21, 12),
+    ] {
+        let shape = PlanarShape {
             rows,
+            planes,
             stride,
-            group,
         };
         let mut a = vec![0.0_f32; shape.len()];
         let mut b = vec![0.0_f32; shape.len()];
         let mut want = vec![0.0_f64; shape.len()];
         for point in 0..40 {
             let nu = 1 + point % rows.min(6);
-            let nv = 1 + point % stride.min(7);
+            let nv = 1 + point % stride.min(9);
             let row0 = point * 7 % rows;
             let col0 = point * 3 % (stride - nv + 1);
             let rw: Vec<f32> = (0..nu).map(|_| lcg(&mut st) as f32).collect();
             let cw: Vec<f32> = (0..nv).map(|_| lcg(&mut st) as f32).collect();
-            let s = random_strengths(&mut st, group);
-            scalar::spread::spread_point(&mut a, shape, row0, col0, &rw, &cw, &s);
-            portable::spread::spread_point(&mut b, shape, row0, col0, &rw, &cw, &s);
+            let s = random_strengths(&mut st, planes);
+            scalar::spread::spread_point_planar(&mut a, shape, row0, col0, &rw, &cw, &s);
+            portable::spread::spread_point_planar(&mut b, shape, row0, col0, &rw, &cw, &s);
             for (u, wu) in rw.iter().enumerate() {
                 for (v, wv) in cw.iter().enumerate() {
-                    let cell = ((row0 + u) % rows) * stride + col0 + v;
                     for (g, sg) in s.iter().enumerate() {
-                        let i = 2 * (cell * group + g);
+                        let i = 2 * ((((row0 + u) % rows) * planes + g) * stride + col0 + v);
                         want[i] += sg.re as f64 * *wu as f64 * *wv as f64;
                         want[i + 1] += sg.im as f64 * *wu as f64 * *wv as f64;
                     }
@@ -216,140 +221,61 @@ fn simd_spread_is_bit_identical_to_scalar_and_matches_a_direct_sum() {
                 "{x} vs {y}"
             );
         }
+        // The public entry runs the active backend on the same points.
+        let mut c = vec![0.0_f32; shape.len()];
+        let mut st2 = 11u64;
+        let mut d = vec![0.0_f32; shape.len()];
+        for point in 0..10 {
+            let nv = 1 + point % stride.min(9);
+            let col0 = point % (stride - nv + 1);
+            let rw = [lcg(&mut st2) as f32];
+            let cw: Vec<f32> = (0..nv).map(|_| lcg(&mut st2) as f32).collect();
+            let s = random_strengths(&mut st2, planes);
+            spread_point_planar(&mut c, shape, point % rows, col0, &rw, &cw, &s).unwrap();
+            scalar::spread::spread_point_planar(&mut d, shape, point % rows, col0, &rw, &cw, &s);
+        }
+        assert!(c.iter().zip(&d).all(|(x, y)| x.to_bits() == y.to_bits()));
     }
 }
 
 #[test]
 fn bad_arguments_are_typed_errors() {
-    let shape = GridShape {
+    let shape = PlanarShape {
         rows: 4,
+        planes: 4,
         stride: 8,
-        group: 4,
     };
     let mut grid = vec![0.0_f32; shape.len()];
     let s = [Complex32::new(1.0, 0.0); 4];
     let w = [1.0_f32; 2];
-    let bad_group = GridShape { group: 6, ..shape };
-    assert!(matches!(
-        spread_point(
-            &mut vec![0.0; bad_group.len()],
-            bad_group,
-            0,
-            0,
-            &w,
-            &w,
-            &[s[0]; 6]
-        ),
-        Err(KernelError::OutOfDomain {
-            parameter: "group",
-            ..
-        })
-    ));
     assert_eq!(
-        spread_point(&mut grid[1..], shape, 0, 0, &w, &w, &s),
+        spread_point_planar(&mut grid[1..], shape, 0, 0, &w, &w, &s),
         Err(KernelError::LengthMismatch {
             expected: shape.len(),
             actual: shape.len() - 1
         })
     );
-    assert!(spread_point(&mut grid, shape, 0, 0, &w, &w, &s[..3]).is_err());
-    assert!(spread_point(&mut grid, shape, 4, 0, &w, &w, &s).is_err());
-    assert!(spread_point(&mut grid, shape, 0, 7, &w, &w, &s).is_err());
-    assert!(spread_point(&mut grid, shape, 0, 0, &[1.0; 5], &w, &s).is_err());
+    assert_eq!(
+        spread_point_planar(&mut grid, shape, 0, 0, &w, &w, &s[..3]),
+        Err(KernelError::LengthMismatch {
+            expected: 4,
+            actual: 3
+        })
+    );
+    assert_eq!(
+        spread_point_planar(&mut grid, shape, 4, 0, &w, &w, &s),
+        Err(KernelError::OutOfRange { parameter: "row0" })
+    );
+    assert_eq!(
+        spread_point_planar(&mut grid, shape, 0, 7, &w, &w, &s),
+        Err(KernelError::OutOfRange { parameter: "col0" })
+    );
+    assert!(spread_point_planar(&mut grid, shape, 0, 0, &[1.0; 5], &w, &s).is_err());
     assert!(grid.iter().all(|v| *v == 0.0), "failed calls write nothing");
-    assert!(spread_point(&mut grid, shape, 3, 6, &w, &w, &s).is_ok());
+    assert!(spread_point_planar(&mut grid, shape, 3, 6, &w, &w, &s).is_ok());
     assert!(SpreadKernel::exponential_semicircle(1, 2.0).is_err());
     assert!(SpreadKernel::exponential_semicircle(17, 2.0).is_err());
     assert!(SpreadKernel::exponential_semicircle(6, f64::NAN).is_err());
     assert!(SpreadKernel::exponential_semicircle(6, 0.0).is_err());
     assert_eq!(kernel(6).weights(f64::INFINITY), ([0.0; MAX_WIDTH], 0));
-}
-
-#[test]
-fn planar_spread_equals_the_interleaved_one_on_both_backends() {
-    let mut st = 41u64;
-    // Widths around the vector of four cells; groups of 1 to 12 values.
-    for (rows, stride, planes) in [
-        (4_usize, 12_usize, 4_usize),
-        (16, 40, 8),
-        (9, 30, 3),
-        (5, 21, 12),
-        (1, 7, 1),
-    ] {
-        let group = planes.next_multiple_of(4);
-        let interleaved = GridShape {
-            rows,
-            stride,
-            group,
-        };
-        let planar = PlanarShape {
-            rows,
-            planes,
-            stride,
-        };
-        let mut want = vec![0.0_f32; interleaved.len()];
-        let (mut a, mut b) = (vec![0.0_f32; planar.len()], vec![0.0_f32; planar.len()]);
-        for point in 0..60 {
-            let nu = 1 + point % rows.min(6);
-            let nv = 1 + point % stride.min(9);
-            let row0 = point * 5 % rows;
-            let col0 = point * 3 % (stride - nv + 1);
-            let rw: Vec<f32> = (0..nu).map(|_| lcg(&mut st) as f32).collect();
-            let cw: Vec<f32> = (0..nv).map(|_| lcg(&mut st) as f32).collect();
-            let s = random_strengths(&mut st, planes);
-            let mut padded = s.clone();
-            padded.resize(group, Complex32::new(0.0, 0.0));
-            spread_point(&mut want, interleaved, row0, col0, &rw, &cw, &padded).unwrap();
-            spread_point_planar(&mut a, planar, row0, col0, &rw, &cw, &s).unwrap();
-            portable::spread::spread_point_planar(&mut b, planar, row0, col0, &rw, &cw, &s);
-            let mut c = vec![0.0_f32; planar.len()];
-            scalar::spread::spread_point_planar(&mut c, planar, row0, col0, &rw, &cw, &s);
-            let mut d = vec![0.0_f32; planar.len()];
-            portable::spread::spread_point_planar(&mut d, planar, row0, col0, &rw, &cw, &s);
-            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&c), bits(&d), "one point, shape {planar:?}");
-        }
-        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&a), bits(&b), "{planar:?}");
-        for row in 0..rows {
-            for g in 0..planes {
-                for col in 0..stride {
-                    for part in 0..2 {
-                        let p = ((row * planes + g) * stride + col) * 2 + part;
-                        let i = ((row * stride + col) * group + g) * 2 + part;
-                        assert_eq!(a[p].to_bits(), want[i].to_bits(), "{planar:?}");
-                    }
-                }
-            }
-        }
-    }
-    let shape = PlanarShape {
-        rows: 2,
-        planes: 2,
-        stride: 4,
-    };
-    let mut grid = vec![0.0_f32; shape.len()];
-    let s = [Complex32::new(1.0, 0.0); 2];
-    assert_eq!(
-        spread_point_planar(&mut grid, shape, 0, 0, &[1.0], &[1.0], &s[..1]),
-        Err(KernelError::LengthMismatch {
-            expected: 2,
-            actual: 1
-        })
-    );
-    assert_eq!(
-        spread_point_planar(&mut grid, shape, 2, 0, &[1.0], &[1.0], &s),
-        Err(KernelError::OutOfRange { parameter: "row0" })
-    );
-    assert_eq!(
-        spread_point_planar(&mut grid, shape, 0, 2, &[1.0], &[1.0; 3], &s),
-        Err(KernelError::OutOfRange { parameter: "col0" })
-    );
-    assert_eq!(
-        spread_point_planar(&mut grid[1..], shape, 0, 0, &[1.0], &[1.0], &s),
-        Err(KernelError::LengthMismatch {
-            expected: 32,
-            actual: 31
-        })
-    );
 }

@@ -5,11 +5,7 @@
 use num_complex::Complex32;
 use wide::f32x8;
 
-use crate::spread::{GridShape, MAX_WIDTH, PlanarShape};
-
-/// Vectors of a group's strengths held at once, in registers (groups of up
-/// to 16 complex values in one pass; larger ones take several).
-const GROUP_VECS: usize = 4;
+use crate::spread::{MAX_WIDTH, PlanarShape};
 
 use super::load8 as load;
 
@@ -84,50 +80,6 @@ pub fn horner_batch(coefficients: &[[f32; MAX_WIDTH]], width: usize, out: &mut [
                 acc = acc * s + q[c];
             }
             out[c * n + i] = acc;
-        }
-    }
-}
-
-/// See [`crate::spread::spread_point`]; arguments already checked.
-pub fn spread_point(
-    grid: &mut [f32],
-    shape: GridShape,
-    row0: usize,
-    col0: usize,
-    row_weights: &[f32],
-    col_weights: &[f32],
-    strengths: &[Complex32],
-) {
-    let cell_len = 2 * shape.group;
-    let row_len = shape.stride * cell_len;
-    let floats: &[f32] = bytemuck::cast_slice(strengths);
-    for (block_index, block) in floats.chunks(8 * GROUP_VECS).enumerate() {
-        let offset = block_index * 8 * GROUP_VECS;
-        let vecs = block.len() / 8;
-        let mut s = [f32x8::ZERO; GROUP_VECS];
-        for (v, c) in s.iter_mut().zip(block.chunks_exact(8)) {
-            *v = load(c);
-        }
-        for (u, &wu) in row_weights.iter().enumerate() {
-            let mut row = row0 + u;
-            if row >= shape.rows {
-                row -= shape.rows;
-            }
-            let wu = f32x8::splat(wu);
-            let mut t = [f32x8::ZERO; GROUP_VECS];
-            for (t, s) in t.iter_mut().zip(&s).take(vecs) {
-                *t = *s * wu;
-            }
-            let base = row * row_len + col0 * cell_len;
-            let cells = &mut grid[base..base + col_weights.len() * cell_len];
-            for (cell, &wv) in cells.chunks_exact_mut(cell_len).zip(col_weights) {
-                let wv = f32x8::splat(wv);
-                let part = &mut cell[offset..offset + 8 * vecs];
-                for (c, t) in part.chunks_exact_mut(8).zip(&t) {
-                    let r = load(c) + *t * wv;
-                    c.copy_from_slice(&r.to_array());
-                }
-            }
         }
     }
 }

@@ -2,7 +2,7 @@
 
 use num_complex::Complex32;
 
-use crate::spread::{GridShape, MAX_WIDTH, PlanarShape};
+use crate::spread::{MAX_WIDTH, PlanarShape};
 
 /// Horner evaluation of the per-cell polynomials at `s` for the first
 /// `width` cells; see [`crate::spread::SpreadKernel::weights`].
@@ -48,34 +48,6 @@ pub fn horner_batch(coefficients: &[[f32; MAX_WIDTH]], width: usize, out: &mut [
                 acc = acc * s + q[c];
             }
             out[c * n + i] = acc;
-        }
-    }
-}
-
-/// See [`crate::spread::spread_point`]; arguments already checked.
-pub fn spread_point(
-    grid: &mut [f32],
-    shape: GridShape,
-    row0: usize,
-    col0: usize,
-    row_weights: &[f32],
-    col_weights: &[f32],
-    strengths: &[Complex32],
-) {
-    let cell_len = 2 * shape.group;
-    let row_len = shape.stride * cell_len;
-    for (u, &wu) in row_weights.iter().enumerate() {
-        let mut row = row0 + u;
-        if row >= shape.rows {
-            row -= shape.rows;
-        }
-        let base = row * row_len + col0 * cell_len;
-        let cells = &mut grid[base..base + col_weights.len() * cell_len];
-        for (cell, &wv) in cells.chunks_exact_mut(cell_len).zip(col_weights) {
-            for (c, s) in cell.chunks_exact_mut(2).zip(strengths) {
-                c[0] += (s.re * wu) * wv;
-                c[1] += (s.im * wu) * wv;
-            }
         }
     }
 }
