@@ -21,11 +21,13 @@ pub(crate) fn frac(x: f64) -> f64 {
 /// [`frac`] for `|x| < 2⁵¹` only, without the branch (vectorizes); larger
 /// or non-finite `x` gives a wrong value, so callers check the range.
 #[inline(always)]
+#[cfg_attr(not(feature = "std"), allow(dead_code))]
 pub(crate) fn frac_small(x: f64) -> f64 {
     x - ((x + ROUND_MAGIC) - ROUND_MAGIC)
 }
 
 /// Largest `|x|` for which [`frac_small`] equals [`frac`].
+#[cfg_attr(not(feature = "std"), allow(dead_code))]
 pub(crate) const FRAC_SMALL_LIMIT: f64 = 2_251_799_813_685_248.0;
 
 /// `(sin 2πx, cos 2πx)` in f64 to a few ulps for any finite `x` (turns):
