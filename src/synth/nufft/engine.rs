@@ -25,6 +25,15 @@
 //! The width `w = ⌈log₁₀(1/ε)⌉ + 1` and `β = 2.30·w` give a relative error
 //! of about `ε` (Barnett, Magland & af Klinteberg 2019); the f32 arithmetic
 //! adds ~10⁻⁷.
+//!
+//! Points with zero slow-time frequency (static paths) skip the 2-D grid:
+//! they are spread along fast time onto one line per value, summed in f32
+//! for kernels whose error estimate is at least 10⁻⁴ and in f64 otherwise,
+//! FFT'd once and added to every slow-time index. Points arrive in parts
+//! ([`Engine::begin`], [`Engine::add_shifted`], [`Engine::finish`]): static
+//! ones are spread as they come, moving ones kept and spread in the order
+//! of their first grid row into a plane-major ring of rows that are
+//! transformed along fast time in place as soon as they are complete.
 
 use std::sync::Arc;
 use std::vec::Vec;
