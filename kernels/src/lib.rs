@@ -93,6 +93,7 @@ pub mod fft;
 pub mod metrics;
 pub mod noise;
 pub mod oscillator;
+pub mod resonator;
 mod simd;
 pub mod spread;
 pub mod tone;

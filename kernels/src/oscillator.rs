@@ -217,7 +217,7 @@ pub fn tiled_to_rows(
     scale: f32,
     out: &mut [Complex32],
 ) -> Result<(), KernelError> {
-    let n = tiled_len(chain.steps, samples);
+    let n = crate::factored::tiles(samples) * (chain.steps * 8 + 16);
     for actual in [re.len(), im.len()] {
         if actual != n {
             return Err(KernelError::LengthMismatch {

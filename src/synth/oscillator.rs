@@ -50,7 +50,8 @@
 
 use beatsim_kernels::QuadraticTone;
 use beatsim_kernels::factored::{tiled_index, tiled_len, tones_to_tiled};
-use beatsim_kernels::oscillator::{Bank, Chain, RowUpdate, advance_sum, tiled_to_rows};
+use beatsim_kernels::oscillator::{Chain, RowUpdate, tiled_to_rows};
+use beatsim_kernels::resonator::{self, ResonatorBank, Successors};
 use num_complex::Complex32;
 
 use super::phase::PhaseConstants;
@@ -62,10 +63,21 @@ use crate::mimo::MimoScheme;
 use crate::path::Path;
 use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept, prepare};
 
-/// Relative error added by one step of the recurrence: the f32 phasor,
-/// rounded once from f64 (≤ `√2·2⁻²⁵` = 4.2·10⁻⁸), and the f32 complex
-/// product (≤ `√5·2⁻²⁴` = 1.33·10⁻⁷).
+/// Relative error of a seed's successor, the seed times its step phasor:
+/// the f32 phasor, rounded once from f64 (≤ `√2·2⁻²⁵` = 4.2·10⁻⁸), and the
+/// f32 complex product (≤ `√5·2⁻²⁴` = 1.33·10⁻⁷).
 pub const ROTATION_ERROR: f64 = 1.8e-7;
+
+/// Error of a resonator coefficient `2cos θ` or `2 sin θ`, rounded once
+/// from f64 (≤ 2⁻²⁴ below 2).
+pub const COEFFICIENT_ERROR: f64 = 5.97e-8;
+
+/// Phase error per step, radians, that a coefficient wrong by
+/// [`COEFFICIENT_ERROR`] gives a resonator, per unit of its amplification:
+/// `2cos θ̂ = 2cos θ + δc` runs at `θ̂ = θ − δc/(2 sin θ)`, so the phase
+/// slips by `|δc|/2 · 1/|sin θ|` per step (`1/|cos θ|` for the shifted
+/// form's `2 sin θ`).
+pub const COEFFICIENT_PHASE_ERROR: f64 = COEFFICIENT_ERROR / 2.0;
 
 /// Error of one value from the tone kernel (f32 sin/cos ≤ 7.4·10⁻⁸ per
 /// component, the amplitude product), relative to its amplitude.
@@ -79,6 +91,21 @@ pub const UNIT_ROUNDOFF: f64 = 5.960_464_477_539_063e-8;
 
 /// Moving paths whose vectors are held at once.
 pub const PATH_CHUNK: usize = 64;
+
+/// Planes of the bank scratch: the forward bank (vectors, successors),
+/// the backward bank, the step phasors and the resonator coefficients.
+const BANK_PLANES: usize = 11;
+
+/// The bank's planes of `set` values each, from the front of `bank` (which
+/// holds at least `BANK_PLANES·set`, as checked on entry).
+fn bank_planes(bank: &mut [f32], set: usize) -> [&mut [f32]; BANK_PLANES] {
+    let mut rest = bank;
+    core::array::from_fn(|_| {
+        let (plane, tail) = core::mem::take(&mut rest).split_at_mut(set);
+        rest = tail;
+        plane
+    })
+}
 
 /// Static tones summed by the tone kernel per chunk.
 pub const STATIC_CHUNK: usize = 16;
@@ -112,6 +139,41 @@ pub struct Analysis {
     /// the residual video phase's `−μ·(2δ/c)·(2v/c)` across the aperture
     /// (~10⁻¹¹ turn for the S1 radar).
     pub rate_spread: f64,
+    /// Largest change, turns, of a moving path's step phase across a
+    /// row's samples (range migration, `q₁Δ·(samples − 1)`): the
+    /// resonators' form is chosen at sample 0, so it bounds how far the
+    /// other samples' step phases stray towards the unstable 0 or π.
+    pub step_phase_drift: f64,
+    /// Largest factor by which a moving path's resonators amplify an error
+    /// (see [`Analysis::weighted_amplification`]); 1 without moving paths.
+    pub max_amplification: f64,
+    /// `Σ |a_p|·A_p / Σ |a_p|`: the moving paths' amplifications `A_p`
+    /// weighted by their amplitudes, over the amplitudes of all paths.
+    /// `A_p = 1/sin(μ − ε)`, worst over the transmitters: `μ ∈ [π/4, π/2]`
+    /// is the angular distance of the path's step phase at sample 0 from
+    /// the unstable points of the form run (0 and π for the plain form,
+    /// ±π/2 for the shifted one; the form is the one farther away), `ε`
+    /// how far the step phase moves across the samples
+    /// ([`Analysis::step_phase_drift`]) and across the frame (the
+    /// residual video phase's curvature); infinite when `ε ≥ μ`.
+    pub weighted_amplification: f64,
+    /// `Σ |a_p|·|r₂,p| / Σ |a_p|`, turns/s²: the chord's curvature
+    /// weighted alike (static paths count 0).
+    pub weighted_phase_curvature: f64,
+    /// `Σ |a_p|·spread_p / Σ |a_p|`, turns per step (see
+    /// [`Analysis::rate_spread`]).
+    pub weighted_rate_spread: f64,
+}
+
+/// `1/sin(μ − ε)` for an angular margin `μ` and a drift `ε` (radians),
+/// infinite when nothing is left of the margin.
+fn amplification(margin: f64, drift: f64) -> f64 {
+    let left = margin - drift;
+    if left > 0.0 {
+        1.0 / libm::sin(left)
+    } else {
+        f64::INFINITY
+    }
 }
 
 impl Analysis {
@@ -129,23 +191,57 @@ impl Analysis {
         let mut moving_paths = 0;
         let mut max_phase_curvature: f64 = 0.0;
         let mut rate_spread: f64 = 0.0;
+        let mut step_phase_drift: f64 = 0.0;
+        let mut max_amplification: f64 = 1.0;
+        let (mut amplified, mut curved, mut spread_sum, mut total) = (0.0, 0.0, 0.0, 0.0);
+        let span = config.raw_shape().samples.saturating_sub(1) as f64;
+        let tau = core::f64::consts::TAU;
         for p in paths {
-            if p.range_rate_mps != 0.0 {
-                moving_paths += 1;
-                let (_, _, _, phase) = constants.pair(p, 0, 0.0);
-                max_phase_curvature = max_phase_curvature.max(libm::fabs(phase.rest2));
-                for tx in 0..num_tx {
-                    let rest1 = |rx| {
-                        let delta = p.half_path_offset_m(array, tx, rx);
-                        constants.pair(p, tx, delta).3.rest1
-                    };
-                    let reference = rest1(0);
-                    for rx in 1..array.num_rx() {
-                        rate_spread = rate_spread.max(libm::fabs(rest1(rx) - reference) * step_s);
-                    }
-                }
+            let weight = p.amplitude_v.norm();
+            total += weight;
+            if p.range_rate_mps == 0.0 {
+                continue;
             }
+            moving_paths += 1;
+            let (_, q1, _, phase) = constants.pair(p, 0, 0.0);
+            let curvature = libm::fabs(phase.rest2);
+            max_phase_curvature = max_phase_curvature.max(curvature);
+            step_phase_drift = step_phase_drift.max(libm::fabs(q1) * step_s * span);
+            let (mut path_amplification, mut path_spread): (f64, f64) = (1.0, 0.0);
+            for tx in 0..num_tx {
+                let rest1 = |rx| {
+                    let delta = p.half_path_offset_m(array, tx, rx);
+                    constants.pair(p, tx, delta).3.rest1
+                };
+                let reference = rest1(0);
+                for rx in 1..array.num_rx() {
+                    path_spread = path_spread.max(libm::fabs(rest1(rx) - reference) * step_s);
+                }
+                // The step phase as `Frame::run` forms it (receiver 0's
+                // pair), here at t = 0; the seeds' times move it by
+                // `2r₂Δ·t`.
+                let chain = PairChain::new(config, effects, tx, 0);
+                let delta = p.half_path_offset_m(array, tx, 0);
+                let (_, q1, _, phase) = constants.pair(p, tx, delta);
+                let step = chain.step_s;
+                let d0 = (phase.carrier1 + phase.rest1) * step;
+                let quarter = libm::fabs(frac(4.0 * d0));
+                let margin = (1.0 - quarter) * core::f64::consts::FRAC_PI_2;
+                let last = chain.time(chain.steps.saturating_sub(1));
+                let latest = libm::fabs(chain.t0).max(libm::fabs(last));
+                let drift = tau
+                    * (libm::fabs(q1) * step * span
+                        + 2.0 * libm::fabs(phase.rest2) * step * latest);
+                path_amplification = path_amplification.max(amplification(margin, drift));
+            }
+            rate_spread = rate_spread.max(path_spread);
+            max_amplification = max_amplification.max(path_amplification);
+            amplified += weight * path_amplification;
+            curved += weight * curvature;
+            spread_sum += weight * path_spread;
         }
+        // Weights over all paths' amplitudes (none when they are all 0).
+        let share = |x: f64| if total > 0.0 { x / total } else { 0.0 };
         Analysis {
             moving_paths,
             static_paths: paths.len() - moving_paths,
@@ -154,6 +250,11 @@ impl Analysis {
             chain_steps,
             sources_per_row: if config.mimo().is_cdm() { num_tx } else { 1 },
             rate_spread,
+            step_phase_drift,
+            max_amplification,
+            weighted_amplification: share(amplified),
+            weighted_phase_curvature: share(curved),
+            weighted_rate_spread: share(spread_sum),
         }
     }
 
@@ -188,13 +289,15 @@ impl Analysis {
     }
 
     /// Bound of the tangent approximation up to `distance` steps from a
-    /// seed: step phasors with the phase slope at the seed leave the
-    /// curvature `r₂(t − t_seed)²`, between 0 and `r₂(Δ·distance)²`; the
-    /// seed's phase is offset by half of that, so `|error| ≤ |r₂|(Δ·d)²/2`
-    /// turns.
+    /// seed, relative to the sum of all paths' amplitudes: step phasors
+    /// with the phase slope at the seed leave the curvature
+    /// `r₂(t − t_seed)²`, between 0 and `r₂(Δ·distance)²`; the seed's phase
+    /// is offset by half of that, so a path is wrong by at most
+    /// `|r₂|(Δ·d)²/2` turns of its amplitude (weighted by
+    /// [`Analysis::weighted_phase_curvature`]).
     pub fn chord_bound(&self, distance: usize) -> f64 {
         let span = self.step_s * distance as f64;
-        core::f64::consts::TAU * self.max_phase_curvature * span * span / 2.0
+        core::f64::consts::TAU * self.weighted_phase_curvature * span * span / 2.0
     }
 }
 
@@ -225,14 +328,25 @@ impl Settings {
         Some((settings, settings.error_bound(analysis)))
     }
 
-    /// The relative error bound per path of these settings: segments of
-    /// `R` steps are seeded in their middle step, so no row is more than
-    /// `⌊R/2⌋` steps from its seed.
+    /// The error bound of these settings, relative to the sum of the
+    /// paths' amplitudes (the error of any output sample is at most the
+    /// bound times `Σ|a_p|`): segments of `R` steps are seeded in their
+    /// middle step, so no row is more than `d = ⌊R/2⌋` steps from its seed.
+    /// Each moving path adds its own errors, weighted by its amplitude: its
+    /// successor's ([`ROTATION_ERROR`]) and, per step, its coefficient's
+    /// ([`COEFFICIENT_PHASE_ERROR`]) and the kernel's rounding, all
+    /// amplified by its `A_p` ([`Analysis::weighted_amplification`]); its
+    /// chord ([`Analysis::chord_bound`]); the shared phasors' spread.
     pub fn error_bound(&self, analysis: &Analysis) -> f64 {
         let d = self.reseed_steps.max(1) / 2;
         let moving = if analysis.moving_paths > 0 {
-            let spread = core::f64::consts::TAU * analysis.rate_spread * d as f64;
-            d as f64 * ROTATION_ERROR + analysis.chord_bound(d) + spread
+            let per_step = COEFFICIENT_PHASE_ERROR + resonator::step_rounding(2.0);
+            let recurrence = (ROTATION_ERROR + d.saturating_sub(1) as f64 * per_step)
+                * analysis.weighted_amplification;
+            let spread = core::f64::consts::TAU
+                * analysis.weighted_rate_spread
+                * (d as f64 + analysis.max_amplification);
+            recurrence + analysis.chord_bound(d) + spread
         } else {
             0.0
         };
@@ -335,14 +449,40 @@ pub struct ScratchLengths {
 }
 
 impl Scratch<'_> {
-    /// The buffer lengths [`synthesize_with_scratch`] needs.
+    /// The buffer lengths [`synthesize_with_scratch`] needs for any set of
+    /// paths.
     pub fn lengths(config: &RadarConfig, settings: Settings) -> ScratchLengths {
+        Self::lengths_with_bank(config, settings, PATH_CHUNK)
+    }
+
+    /// The buffer lengths [`synthesize_with_scratch`] needs for `paths`:
+    /// the bank holds eleven planes of up to [`PATH_CHUNK`] moving paths'
+    /// vectors, so fewer moving paths need less of it (a bank of
+    /// [`Scratch::lengths`] fits any paths).
+    ///
+    /// # Examples
+    /// ```
+    /// use beatsim::bench::scenes::{firmware_paths, s1_chamber_radar};
+    /// use beatsim::synth::oscillator::{Scratch, Settings};
+    /// let config = s1_chamber_radar().unwrap();
+    /// let settings = Settings { reseed_steps: 64 };
+    /// let paths = firmware_paths().unwrap();
+    /// let some = Scratch::lengths_for(&config, settings, &paths);
+    /// let any = Scratch::lengths(&config, settings);
+    /// assert!(some.bank < any.bank && some.sums == any.sums);
+    /// ```
+    pub fn lengths_for(config: &RadarConfig, settings: Settings, paths: &[Path]) -> ScratchLengths {
+        let moving = paths.iter().filter(|p| p.range_rate_mps != 0.0).count();
+        Self::lengths_with_bank(config, settings, moving.min(PATH_CHUNK))
+    }
+
+    fn lengths_with_bank(config: &RadarConfig, settings: Settings, vectors: usize) -> ScratchLengths {
         let shape = config.raw_shape();
         let steps = settings.reseed_steps.clamp(1, shape.chirps.max(1));
         ScratchLengths {
-            bank: 7 * tiled_len(PATH_CHUNK, shape.samples),
+            bank: BANK_PLANES * tiled_len(vectors, shape.samples),
             sums: 4 * tiled_len(1, shape.samples) * config.array().virtual_channels()
-                + 2 * tiled_len(steps, shape.samples),
+                + 2 * (tiled_len(steps, shape.samples) + 16 * beatsim_kernels::factored::tiles(shape.samples)),
             codes: if config.mimo().is_cdm() { steps } else { 0 },
         }
     }
@@ -418,8 +558,14 @@ fn run(
             parameter: "reseed_steps",
         });
     }
-    let lengths = Scratch::lengths(config, settings);
-    buffer_len("oscillator bank scratch", lengths.bank, scratch.bank.len())?;
+    let lengths = Scratch::lengths_for(config, settings, paths);
+    if scratch.bank.len() < lengths.bank {
+        return Err(Error::BufferSize {
+            parameter: "oscillator bank scratch",
+            expected: lengths.bank,
+            actual: scratch.bank.len(),
+        });
+    }
     buffer_len("oscillator sums scratch", lengths.sums, scratch.sums.len())?;
     buffer_len(
         "oscillator code scratch",
@@ -463,7 +609,7 @@ pub fn synthesize(
     settings: Settings,
     out: &mut [Complex32],
 ) -> Result<SynthesisReport, Error> {
-    with_scratch(config, settings, |scratch| {
+    with_scratch(config, settings, paths, |scratch| {
         synthesize_with_scratch(config, paths, options, settings, out, scratch)
     })
 }
@@ -500,7 +646,7 @@ pub fn add(
     settings: Settings,
     out: &mut [Complex32],
 ) -> Result<SynthesisReport, Error> {
-    with_scratch(config, settings, |scratch| {
+    with_scratch(config, settings, paths, |scratch| {
         add_with_scratch(config, paths, options, settings, out, scratch)
     })
 }
@@ -510,9 +656,10 @@ pub fn add(
 fn with_scratch<R>(
     config: &RadarConfig,
     settings: Settings,
+    paths: &[Path],
     f: impl FnOnce(Scratch<'_>) -> R,
 ) -> R {
-    let len = Scratch::lengths(config, settings);
+    let len = Scratch::lengths_for(config, settings, paths);
     let mut bank = alloc::vec![0.0_f32; len.bank];
     let mut sums = alloc::vec![0.0_f32; len.sums];
     let mut codes = alloc::vec![Complex32::new(0.0, 0.0); len.codes];
@@ -524,16 +671,18 @@ fn with_scratch<R>(
 }
 
 /// Writes the step phasor `w[k] = e^{j2π(d0 + rate·k)}` of vector `v` of a
-/// tiled set of `count` into the planes: f64 rotation from an exact f64
-/// start (set-up work, once per vector and segment), each value rounded
-/// once to f32 (≤ 2⁻²⁵ per component).
+/// tiled set of `count` into the planes, and its resonator coefficient:
+/// `2 Re w` (plain) or `2 Im w` (`shifted`, see
+/// [`resonator`](beatsim_kernels::resonator)). f64 rotation from an exact
+/// f64 start (set-up work, once per vector and segment), each value rounded
+/// once to f32 (≤ 2⁻²⁵ per phasor component, ≤ 2⁻²⁴ per coefficient).
 fn step_phasors(
-    d0: f64,
-    rate: f64,
+    (d0, rate, shifted): (f64, f64, bool),
     (count, v): (usize, usize),
     samples: usize,
     re: &mut [f32],
     im: &mut [f32],
+    coefficient: &mut [f32],
 ) {
     let turn = |x: f64| {
         let (s, c) = libm::sincos(core::f64::consts::TAU * frac(x));
@@ -559,18 +708,17 @@ fn step_phasors(
         let at = tiled_index(count, v, 8 * t);
         let lanes = 8.min(samples - 8 * t);
         // Whole tiles through fixed-size arrays (vectorised, no masks).
-        let (mut tr, mut ti) = ([0.0_f32; 8], [0.0_f32; 8]);
+        let (mut tr, mut ti, mut tc) = ([0.0_f32; 8], [0.0_f32; 8], [0.0_f32; 8]);
         for i in 0..8 {
-            tr[i] = (base.re * pow_re[i] - base.im * pow_im[i]) as f32;
-            ti[i] = (base.re * pow_im[i] + base.im * pow_re[i]) as f32;
+            let w_re = base.re * pow_re[i] - base.im * pow_im[i];
+            let w_im = base.re * pow_im[i] + base.im * pow_re[i];
+            tr[i] = w_re as f32;
+            ti[i] = w_im as f32;
+            tc[i] = (2.0 * if shifted { w_im } else { w_re }) as f32;
         }
-        if lanes == 8 {
-            re[at..at + 8].copy_from_slice(&tr);
-            im[at..at + 8].copy_from_slice(&ti);
-        } else {
-            re[at..at + lanes].copy_from_slice(&tr[..lanes]);
-            im[at..at + lanes].copy_from_slice(&ti[..lanes]);
-        }
+        re[at..at + lanes].copy_from_slice(&tr[..lanes]);
+        im[at..at + lanes].copy_from_slice(&ti[..lanes]);
+        coefficient[at..at + lanes].copy_from_slice(&tc[..lanes]);
         base *= tile_step;
     }
 }
@@ -590,16 +738,14 @@ const ZERO_TONE: QuadraticTone = QuadraticTone {
     amplitude: Complex32::new(0.0, 0.0),
 };
 
-/// One leg of a seeded segment in [`Frame::run`]: its phasors' imaginary
-/// plane (the conjugate's for the backward leg), codes, whether one step is
-/// taken unrecorded first, and its rows.
+/// One leg of a seeded segment in [`Frame::run`]: its direction in time
+/// (backwards: one step is taken unrecorded first, from the seed itself),
+/// codes, and its rows.
 struct Leg<'a> {
-    step_im: &'a [f32],
+    backwards: bool,
     codes: Option<&'a [Complex32]>,
-    skip: bool,
     steps: usize,
     first: usize,
-    descending: bool,
 }
 
 /// The per-frame constants.
@@ -659,14 +805,6 @@ impl Frame<'_> {
         let one = tiled_len(1, samples);
         let (bases, sums) = scratch.sums.split_at_mut(4 * one * num_tx * num_rx);
         let codes = scratch.codes;
-        let full = tiled_len(PATH_CHUNK, samples);
-        let (z, rest) = scratch.bank.split_at_mut(2 * full);
-        let (back, w) = rest.split_at_mut(2 * full);
-        let (z_re, z_im) = z.split_at_mut(full);
-        let (back_re, back_im) = back.split_at_mut(full);
-        let (w_re, rest) = w.split_at_mut(full);
-        let (w_im, rest) = rest.split_at_mut(full);
-        let w_conj_im = &mut rest[..full];
 
         // The static paths' sum per pair, the same at every step.
         let has_base = paths.clone().any(|p| p.range_rate_mps == 0.0);
@@ -681,6 +819,7 @@ impl Frame<'_> {
         let r = self.settings.reseed_steps.max(1);
         let mut moving = paths.filter(|p| p.range_rate_mps != 0.0);
         let mut first_chunk = true;
+        let mut shifted_from = 0;
         let mut chunk = [ZERO_TONE; PATH_CHUNK];
         let mut selected: [Option<&Path>; PATH_CHUNK] = [None; PATH_CHUNK];
         loop {
@@ -699,6 +838,23 @@ impl Frame<'_> {
             }
             let chosen = &selected[..count];
             let set = tiled_len(count, samples);
+            // Forward bank (vectors, successors), backward bank, phasors
+            // and coefficients: eleven planes of the chunk's size, next to
+            // each other (planes a power of two apart would share cache
+            // sets).
+            let [
+                z_re,
+                z_im,
+                zn_re,
+                zn_im,
+                back_re,
+                back_im,
+                backn_re,
+                backn_im,
+                w_re,
+                w_im,
+                coefficients,
+            ] = bank_planes(&mut *scratch.bank, set);
             for tx in 0..num_tx {
                 let chain = PairChain::new(config, self.effects, tx, 0);
                 let mut j0 = 0;
@@ -711,21 +867,38 @@ impl Frame<'_> {
                     let t_mid = chain.time(mid);
                     // Largest time from the seed (for the centring offset).
                     let span = chain.step_s * behind.max(ahead - 1) as f64;
-                    let (wr, wi) = (&mut w_re[..set], &mut w_im[..set]);
+                    let (wr, wi) = (&mut *w_re, &mut *w_im);
+                    let coefficient = &mut *coefficients;
                     // The step phasors of receiver 0's pair, shared by the
                     // transmitter's receivers (see `Analysis::rate_spread`),
-                    // with the phase slope at the seed.
-                    for (v, p) in chosen.iter().flatten().enumerate() {
+                    // with the phase slope at the seed; the paths whose step
+                    // phase lies nearer 0 or π than ±π/2 (at sample 0) run
+                    // shifted, after the others.
+                    let mut steps_of = [(0.0, 0.0, false); PATH_CHUNK];
+                    for (slot, p) in steps_of.iter_mut().zip(chosen.iter().flatten()) {
                         let delta = p.half_path_offset_m(array, tx, 0);
                         let (_, q1, _, phase) = constants.pair(p, tx, delta);
                         let step = chain.step_s;
                         let d0 = (phase.carrier1 + phase.rest1) * step
                             + phase.rest2 * step * (2.0 * t_mid);
-                        step_phasors(d0, q1 * step, (count, v), samples, wr, wi);
+                        let (sin, cos) = libm::sincos(core::f64::consts::TAU * frac(d0));
+                        *slot = (d0, q1 * step, libm::fabs(cos) > libm::fabs(sin));
                     }
-                    let wci = &mut w_conj_im[..set];
-                    for (o, x) in wci.iter_mut().zip(wi.iter()) {
-                        *o = -*x;
+                    let mut order = [0_usize; PATH_CHUNK];
+                    let mut plain = 0;
+                    for shifted in [false, true] {
+                        for (i, step) in steps_of[..count].iter().enumerate() {
+                            if step.2 == shifted {
+                                order[plain] = i;
+                                plain += 1;
+                            }
+                        }
+                        if !shifted {
+                            shifted_from = plain;
+                        }
+                    }
+                    for (v, &i) in order[..count].iter().enumerate() {
+                        step_phasors(steps_of[i], (count, v), samples, wr, wi, coefficient);
                     }
                     // Codes of the steps ahead (from the seed on), then of
                     // those behind (from the seed's predecessor down).
@@ -747,13 +920,14 @@ impl Frame<'_> {
                         (None, None)
                     };
                     for rx in 0..num_rx {
-                        let (zr, zi) = (&mut z_re[..set], &mut z_im[..set]);
-                        for (slot, p) in chunk.iter_mut().zip(chosen.iter().flatten()) {
+                        let (zr, zi) = (&mut *z_re, &mut *z_im);
+                        for (slot, &i) in chunk.iter_mut().zip(&order[..count]) {
+                            let p = chosen[i].expect("chosen path");
                             *slot = self.tone(&constants, p, (tx, rx), t_mid, span);
                         }
                         // Lengths match by construction.
                         let _ = tones_to_tiled(&chunk[..count], samples, zr, zi);
-                        let (br, bi) = (&mut back_re[..set], &mut back_im[..set]);
+                        let (br, bi) = (&mut *back_re, &mut *back_im);
                         br.copy_from_slice(zr);
                         bi.copy_from_slice(zi);
                         let pair = tx * num_rx + rx;
@@ -768,63 +942,80 @@ impl Frame<'_> {
                         let pair_chain = PairChain::new(config, self.effects, tx, rx);
                         let row = |j: usize| pair_chain.rows.0 + j * pair_chain.rows.1;
                         let multiplier = self.multiplier;
-                        // One leg of the segment: `skip` unrecorded steps,
-                        // then `steps` rows from `first` (down if descending).
-                        let mut leg = |re: &mut [f32], im: &mut [f32], leg: Leg<'_>| {
-                            let steps_len = tiled_len(leg.steps, samples);
+                        // One leg of the segment from the seed in `re`, `im`:
+                        // its successors one phasor step away (forwards or
+                        // backwards), a skipped step backwards (the seed
+                        // itself), then `steps` rows from `first`.
+                        let mut leg = |banks: [&mut [f32]; 4], leg: Leg<'_>| {
+                            let [re, im, next_re, next_im] = banks;
+                            let steps_len = beatsim_kernels::factored::tiles(samples) * (leg.steps * 8 + 16);
                             let (s_re, rest) = sums.split_at_mut(steps_len);
                             let s_im = &mut rest[..steps_len];
-                            let bank = Bank {
+                            let bank = ResonatorBank {
                                 re,
                                 im,
-                                step_re: &*wr,
-                                step_im: leg.step_im,
+                                next_re,
+                                next_im,
+                                coefficient: &*coefficient,
                                 count,
                                 samples,
+                                shifted_from,
                             };
-                            if leg.skip {
-                                let one_step = tiled_len(1, samples);
-                                let skipped = Bank {
+                            let seeded = Successors::Phasors { re: wr, im: wi };
+                            let successors = if leg.backwards {
+                                // The seed itself, unrecorded.
+                                let one_step = beatsim_kernels::factored::tiles(samples) * (8 + 16);
+                                let skipped = ResonatorBank {
                                     re: &mut *bank.re,
                                     im: &mut *bank.im,
+                                    next_re: &mut *bank.next_re,
+                                    next_im: &mut *bank.next_im,
                                     ..bank
                                 };
                                 let (r, i) = (&mut s_re[..one_step], &mut s_im[..one_step]);
-                                let _ = advance_sum(skipped, None, None, r, i);
-                            }
-                            let _ = advance_sum(bank, base, leg.codes, s_re, s_im);
+                                let _ = resonator::advance(skipped, true, seeded, None, None, r, i);
+                                Successors::Held
+                            } else {
+                                seeded
+                            };
+                            let _ = resonator::advance(
+                                bank,
+                                leg.backwards,
+                                successors,
+                                base,
+                                leg.codes,
+                                s_re,
+                                s_im,
+                            );
                             let rows = Chain {
                                 first: leg.first,
                                 stride: pair_chain.rows.1,
                                 steps: leg.steps,
-                                descending: leg.descending,
+                                descending: leg.backwards,
                             };
                             let _ =
                                 tiled_to_rows(s_re, s_im, samples, rows, update, multiplier, out);
                         };
                         // Forwards from the seed.
                         let forwards = Leg {
-                            step_im: &*wi,
+                            backwards: false,
                             codes: codes_ahead,
-                            skip: false,
                             steps: ahead,
                             first: row(mid),
-                            descending: false,
                         };
-                        leg(zr, zi, forwards);
-                        // Backwards from its copy: one conjugate step to the
-                        // seed's predecessor (its sums unused), then its rows
-                        // down.
+                        let (zn, zin) = (&mut *zn_re, &mut *zn_im);
+                        leg([zr, zi, zn, zin], forwards);
+                        // Backwards from its copy: the seed's predecessor
+                        // first, then the rows down.
                         if behind > 0 {
                             let backwards = Leg {
-                                step_im: &*wci,
+                                backwards: true,
                                 codes: codes_behind,
-                                skip: true,
                                 steps: behind,
                                 first: row(mid - 1),
-                                descending: true,
                             };
-                            leg(br, bi, backwards);
+                            let (bn, bin) = (&mut *backn_re, &mut *backn_im);
+                            leg([br, bi, bn, bin], backwards);
                         }
                     }
                     j0 += n;

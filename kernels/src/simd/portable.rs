@@ -29,6 +29,7 @@
 pub mod factored;
 pub mod noise;
 pub mod oscillator;
+pub mod resonator;
 pub mod spread;
 
 use bytemuck::cast;

@@ -10,6 +10,7 @@
 pub mod factored;
 pub mod noise;
 pub mod oscillator;
+pub mod resonator;
 pub mod spread;
 
 use num_complex::Complex32;

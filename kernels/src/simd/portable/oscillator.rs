@@ -145,7 +145,7 @@ pub fn tiles_to_row(
     let whole = out.len() / TILE;
     let mut tiles = out.chunks_exact_mut(TILE);
     for (t, tile) in (&mut tiles).enumerate() {
-        let at = (t * steps + j) * TILE;
+        let at = t * (steps * TILE + 16) + j * TILE;
         let r = (load(&re[at..]) * factor).to_array();
         let i = (load(&im[at..]) * factor).to_array();
         let tile: &mut [Complex32; TILE] = tile.try_into().expect("whole tile");
@@ -165,7 +165,7 @@ pub fn tiles_to_row(
     }
     let rest = tiles.into_remainder();
     if !rest.is_empty() {
-        let at = (whole * steps + j) * TILE;
+        let at = whole * (steps * TILE + 16) + j * TILE;
         super::super::scalar::oscillator::scale_tile(&re[at..], &im[at..], update, scale, rest);
     }
 }

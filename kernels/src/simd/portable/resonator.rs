@@ -1,0 +1,246 @@
+//! SIMD resonator bank on `wide` (8 lanes of `f32`, fused multiply-add
+//! where the target has it).
+//!
+//! Tile by tile (8 samples), groups of up to `G = 3` vectors of one form
+//! (plain or shifted) keep their current and next tiles in registers
+//! (twelve) through every step, two steps per loop turn so that the two
+//! tiles swap roles without moves: per step and vector the coefficient tile
+//! is loaded, the group's sum formed and the older tile replaced by the
+//! recurrence's new one (`c·newer − older`, or `older ± j·c·newer` in the
+//! shifted form). The first group of a tile writes the step's sums tile
+//! (with the base), the others add to it, and the weight is applied once
+//! the tile's groups are done. The form and the first-group case are
+//! compile-time parameters, so the step loop has no branches. Results
+//! agree with the scalar backend to f32 rounding (FMA rounds once; the sum
+//! over vectors is grouped differently).
+
+use num_complex::Complex32;
+use wide::f32x8;
+
+use crate::factored::{TILE, tiles};
+use crate::resonator::{ResonatorBank, Successors};
+
+use super::{load8 as load, store8 as store};
+
+/// Whether `f32x8`'s multiply-adds are fused on this target.
+pub const FUSED: bool = cfg!(all(target_feature = "avx", target_feature = "fma"));
+
+/// See [`crate::resonator::advance`]; lengths already checked.
+#[allow(clippy::too_many_arguments)] // the public kernel's arguments
+pub fn advance(
+    bank: ResonatorBank<'_>,
+    steps: usize,
+    backwards: bool,
+    successors: Successors<'_>,
+    base: Option<(&[f32], &[f32])>,
+    weights: Option<&[Complex32]>,
+    sums_re: &mut [f32],
+    sums_im: &mut [f32],
+) {
+    let count = bank.count;
+    let shifted_from = bank.shifted_from.min(count);
+    let chain = steps * TILE;
+    let stride = chain + 16;
+    let zero = [0.0_f32; TILE];
+    for t in 0..tiles(bank.samples) {
+        let (sr, si) = (
+            &mut sums_re[t * stride..t * stride + chain],
+            &mut sums_im[t * stride..t * stride + chain],
+        );
+        let base_tile = match base {
+            Some((br, bi)) => (&br[t * TILE..(t + 1) * TILE], &bi[t * TILE..(t + 1) * TILE]),
+            None => (&zero[..], &zero[..]),
+        };
+        if count == 0 {
+            let (b_re, b_im) = (load(base_tile.0), load(base_tile.1));
+            for (r, i) in sr.chunks_exact_mut(TILE).zip(si.chunks_exact_mut(TILE)) {
+                store(b_re, r);
+                store(b_im, i);
+            }
+        }
+        let mut v0 = 0;
+        while v0 < count {
+            let at = (t * count + v0) * TILE;
+            let planes = Planes {
+                re: &mut *bank.re,
+                im: &mut *bank.im,
+                next_re: &mut *bank.next_re,
+                next_im: &mut *bank.next_im,
+                coefficient: bank.coefficient,
+                phasors: match successors {
+                    Successors::Held => None,
+                    Successors::Phasors { re, im } => Some((re, im, backwards)),
+                },
+            };
+            // Groups of 3, but 4 as 2 + 2: a lone vector's two chains
+            // would leave the multiply-add pipes waiting on their latency.
+            let g = match count - v0 {
+                4 => 2,
+                left => left.min(3),
+            };
+            // The group's shifted vectors are its last ones.
+            let shifted = (v0 + g) - shifted_from.clamp(v0, v0 + g);
+            let out = (&mut *sr, &mut *si);
+            let first = v0 == 0;
+            macro_rules! dispatch {
+                ($($g:literal, $s:literal);*) => {
+                    match (g, shifted, backwards, first) {
+                        $(
+                            ($g, $s, false, true) => group::<$g, $s, false, true>(planes, at, base_tile, out),
+                            ($g, $s, false, false) => group::<$g, $s, false, false>(planes, at, base_tile, out),
+                            ($g, $s, true, true) => group::<$g, $s, true, true>(planes, at, base_tile, out),
+                            ($g, $s, true, false) => group::<$g, $s, true, false>(planes, at, base_tile, out),
+                        )*
+                        _ => unreachable!("groups of 1 to 3 vectors"),
+                    }
+                };
+            }
+            v0 += dispatch!(3, 0; 3, 1; 3, 2; 3, 3; 2, 0; 2, 1; 2, 2; 1, 0; 1, 1);
+        }
+        if let Some(w) = weights {
+            for ((r, i), w) in sr
+                .chunks_exact_mut(TILE)
+                .zip(si.chunks_exact_mut(TILE))
+                .zip(w)
+            {
+                let (a, b) = (load(r), load(i));
+                let (cr, ci) = (f32x8::splat(w.re), f32x8::splat(w.im));
+                store(b.mul_neg_add(ci, a * cr), r);
+                store(b.mul_add(cr, a * ci), i);
+            }
+        }
+    }
+}
+
+struct Planes<'a> {
+    re: &'a mut [f32],
+    im: &'a mut [f32],
+    next_re: &'a mut [f32],
+    next_im: &'a mut [f32],
+    coefficient: &'a [f32],
+    /// Step phasors to set the successors from, and whether conjugated.
+    phasors: Option<(&'a [f32], &'a [f32], bool)>,
+}
+
+/// One recurrence step of a vector's tile: `(older, newer)` → the tile
+/// after `newer`, written over `older`: plain (`c·newer − older`) or, if
+/// `shifted`, `older ± j·c·newer` (`−` when `back`).
+#[inline(always)]
+fn step(
+    shifted: bool,
+    back: bool,
+    c: f32x8,
+    older: (&mut f32x8, &mut f32x8),
+    newer: (f32x8, f32x8),
+) {
+    let (or, oi) = older;
+    let (nr, ni) = newer;
+    match (shifted, back) {
+        (false, _) => {
+            *or = c.mul_sub(nr, *or);
+            *oi = c.mul_sub(ni, *oi);
+        }
+        (true, false) => {
+            *or = c.mul_neg_add(ni, *or);
+            *oi = c.mul_add(nr, *oi);
+        }
+        (true, true) => {
+            *or = c.mul_add(ni, *or);
+            *oi = c.mul_neg_add(nr, *oi);
+        }
+    }
+}
+
+/// Every step for `G` vectors of one form starting at plane index `at`;
+/// `FIRST`: the tile's first group, which writes `base + sum`, the others
+/// add their sum. Returns `G`.
+#[inline(always)]
+fn group<const G: usize, const S: usize, const BACK: bool, const FIRST: bool>(
+    planes: Planes<'_>,
+    at: usize,
+    (base_re, base_im): (&[f32], &[f32]),
+    (sums_re, sums_im): (&mut [f32], &mut [f32]),
+) -> usize {
+    let span = G * TILE;
+    let (re, im) = (&mut planes.re[at..at + span], &mut planes.im[at..at + span]);
+    let (nre, nim) = (
+        &mut planes.next_re[at..at + span],
+        &mut planes.next_im[at..at + span],
+    );
+    let c = &planes.coefficient[at..at + span];
+    // (a, b) = (u_m, u_{m+1}) at even steps, (u_{m+1}, u_m) at odd ones.
+    let mut ar = [f32x8::ZERO; G];
+    let mut ai = [f32x8::ZERO; G];
+    let mut br = [f32x8::ZERO; G];
+    let mut bi = [f32x8::ZERO; G];
+    for g in 0..G {
+        ar[g] = load(&re[g * TILE..]);
+        ai[g] = load(&im[g * TILE..]);
+        (br[g], bi[g]) = match planes.phasors {
+            // next = u·w (u·w̄ backwards), multiply then add as the scalar
+            // backend.
+            Some((wr, wi, conjugate)) => {
+                let c = load(&wr[at + g * TILE..]);
+                let d = load(&wi[at + g * TILE..]);
+                let d = if conjugate { -d } else { d };
+                (ar[g] * c - ai[g] * d, ar[g] * d + ai[g] * c)
+            }
+            None => (load(&nre[g * TILE..]), load(&nim[g * TILE..])),
+        };
+    }
+    let emit = |xr: &[f32x8; G], xi: &[f32x8; G], or: &mut [f32], oi: &mut [f32]| {
+        let (mut sr, mut si) = if FIRST {
+            (load(base_re), load(base_im))
+        } else {
+            (load(or), load(oi))
+        };
+        // A tree for three vectors: no chain longer than two additions.
+        if G == 3 {
+            sr = (sr + xr[2]) + (xr[0] + xr[1]);
+            si = (si + xi[2]) + (xi[0] + xi[1]);
+        } else {
+            for g in 0..G {
+                sr += xr[g];
+                si += xi[g];
+            }
+        }
+        store(sr, or);
+        store(si, oi);
+    };
+    let steps = sums_re.len() / TILE;
+    let mut out = sums_re
+        .chunks_exact_mut(TILE)
+        .zip(sums_im.chunks_exact_mut(TILE));
+    for _ in 0..steps / 2 {
+        let (or, oi) = out.next().expect("step tile");
+        emit(&ar, &ai, or, oi);
+        for g in 0..G {
+            let cg = load(&c[g * TILE..]);
+            step(g >= G - S, BACK, cg, (&mut ar[g], &mut ai[g]), (br[g], bi[g]));
+        }
+        let (or, oi) = out.next().expect("step tile");
+        emit(&br, &bi, or, oi);
+        for g in 0..G {
+            let cg = load(&c[g * TILE..]);
+            step(g >= G - S, BACK, cg, (&mut br[g], &mut bi[g]), (ar[g], ai[g]));
+        }
+    }
+    if steps % 2 == 1 {
+        let (or, oi) = out.next().expect("step tile");
+        emit(&ar, &ai, or, oi);
+        for g in 0..G {
+            let cg = load(&c[g * TILE..]);
+            step(g >= G - S, BACK, cg, (&mut ar[g], &mut ai[g]), (br[g], bi[g]));
+        }
+        // Now b holds u_{m+1} (current) and a holds u_{m+2} (next).
+        core::mem::swap(&mut ar, &mut br);
+        core::mem::swap(&mut ai, &mut bi);
+    }
+    for g in 0..G {
+        store(ar[g], &mut re[g * TILE..]);
+        store(ai[g], &mut im[g * TILE..]);
+        store(br[g], &mut nre[g * TILE..]);
+        store(bi[g], &mut nim[g * TILE..]);
+    }
+    G
+}
