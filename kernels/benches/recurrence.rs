@@ -20,6 +20,18 @@ const PLAIN: usize = 4;
 const SAMPLES: usize = 256;
 const STEPS: usize = 36;
 
+/// Tile forms: the first `PLAIN` vectors plain, the others shifted, in every
+/// tile (`shifted[t·PATHS + v]`).
+const SHIFTED: [bool; PATHS * SAMPLES / 8] = {
+    let mut s = [false; PATHS * SAMPLES / 8];
+    let mut i = 0;
+    while i < s.len() {
+        s[i] = i % PATHS >= PLAIN;
+        i += 1;
+    }
+    s
+};
+
 /// Unit-magnitude state, step phasors and coefficients of `PATHS` tones
 /// with step phases spread over the turn (the plain ones near ±π/2, the
 /// shifted ones near 0 or π), planes in the order re, im, next re, next im,
@@ -83,9 +95,18 @@ fn resonators(b: &mut Buffers) {
         coefficient: c,
         count: PATHS,
         samples: SAMPLES,
-        shifted_from: PLAIN,
+        shifted: &SHIFTED,
     };
-    resonator::advance(bank, false, resonator::Successors::Held, None, None, &mut b.sums_re, &mut b.sums_im).expect("lengths");
+    resonator::advance(
+        bank,
+        false,
+        resonator::Successors::Held,
+        None,
+        None,
+        &mut b.sums_re,
+        &mut b.sums_im,
+    )
+    .expect("lengths");
 }
 
 /// Median seconds per call from a short manual re-measurement.
@@ -106,7 +127,7 @@ fn main() {
         .sample_size(30)
         .measurement_time(Duration::from_secs(3))
         .configure_from_args();
-    let m = tiled_len(STEPS, SAMPLES);
+    let m = beatsim_kernels::oscillator::sums_len(STEPS, SAMPLES);
     let fresh = || Buffers {
         planes: inputs(),
         sums_re: vec![0.0; m],

@@ -47,8 +47,70 @@
 use num_complex::Complex32;
 
 use crate::error::KernelError;
-use crate::factored::tiled_len;
+use crate::factored::{TILE, tiled_len, tiles};
 use crate::simd::active;
+
+/// Unused values after each tile's steps in a plane of sums (one cache
+/// line): without them the tiles of one row would lie a power of two apart
+/// (`steps·32` bytes) and share a few cache sets, so that reading a row
+/// back ([`tiled_to_rows`]) kept evicting the lines it had just read.
+pub const SUMS_TILE_PAD: usize = 16;
+
+/// Values in each plane of the sums of `steps` steps of `samples` samples
+/// ([`advance_sum`], [`resonator::advance`](crate::resonator::advance)):
+/// tile after tile (8 samples), each tile's `steps` step tiles followed by
+/// [`SUMS_TILE_PAD`] unused values; 0 without steps.
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::oscillator::{SUMS_TILE_PAD, sums_len};
+/// assert_eq!(sums_len(3, 9), 2 * (3 * 8 + SUMS_TILE_PAD));
+/// assert_eq!(sums_len(0, 9), 0);
+/// ```
+pub const fn sums_len(steps: usize, samples: usize) -> usize {
+    if steps == 0 {
+        0
+    } else {
+        tiles(samples) * tile_stride(steps)
+    }
+}
+
+/// Index of step `j`, sample `k` in a plane of [`sums_len`]`(steps, _)`
+/// values.
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::oscillator::{SUMS_TILE_PAD, sums_index};
+/// assert_eq!(sums_index(3, 1, 2), 8 + 2);
+/// assert_eq!(sums_index(3, 0, 8), 3 * 8 + SUMS_TILE_PAD);
+/// ```
+pub const fn sums_index(steps: usize, j: usize, k: usize) -> usize {
+    (k / TILE) * tile_stride(steps) + j * TILE + k % TILE
+}
+
+/// Values from one tile's sums to the next.
+pub(crate) const fn tile_stride(steps: usize) -> usize {
+    steps * TILE + SUMS_TILE_PAD
+}
+
+/// The steps of a sums plane of `len` values for `samples ≥ 1` samples.
+///
+/// # Errors
+/// [`KernelError::LengthMismatch`] when `len` is no [`sums_len`].
+pub(crate) fn sums_steps(len: usize, samples: usize) -> Result<usize, KernelError> {
+    let per_tile = len / tiles(samples).max(1);
+    let steps = per_tile.saturating_sub(SUMS_TILE_PAD) / TILE;
+    let steps = if len == 0 { 0 } else { steps.max(1) };
+    let expected = sums_len(steps, samples);
+    if expected == len {
+        Ok(steps)
+    } else {
+        Err(KernelError::LengthMismatch {
+            expected,
+            actual: len,
+        })
+    }
+}
 
 /// A bank of rotating vectors and their step phasors (tiled planes of
 /// [`tiled_len`]`(count, samples)` values each).
@@ -72,10 +134,10 @@ pub struct Bank<'a> {
 /// the bank by its phasors after each (see the module docs); `b` is the
 /// optional `base`, one vector (planes of [`tiled_len`]`(1, samples)`
 /// values) added to every step — the sum of paths that do not change from
-/// step to step. The sums are a
-/// tiled set of `steps` vectors of [`Bank::samples`] values (planes
-/// `sums_re`, `sums_im` of [`tiled_len`]`(steps, samples)` values), so that
-/// each step's tile is written next to the previous one;
+/// step to step. The sums are `steps` vectors of [`Bank::samples`]
+/// values in planes `sums_re`, `sums_im` of [`sums_len`]`(steps, samples)`
+/// values (index [`sums_index`]): tile by tile, so that each step's tile
+/// is written next to the previous one;
 /// [`tiled_to_rows`] then puts them into the rows of a cube. `weights`,
 /// if given, holds one complex weight per step (a MIMO code); without it
 /// every weight is 1.
@@ -83,13 +145,13 @@ pub struct Bank<'a> {
 /// # Errors
 /// [`KernelError::LengthMismatch`] when a bank plane is not
 /// [`tiled_len`]`(count, samples)`, a sums plane not
-/// [`tiled_len`]`(steps, samples)`, a base plane not
-/// [`tiled_len`]`(1, samples)` or `weights` not `steps` long.
+/// [`sums_len`]`(steps, samples)` for some `steps ≥ 1` (or the two planes
+/// differ), a base plane not [`tiled_len`]`(1, samples)` or `weights` not
+/// `steps` long.
 ///
 /// # Examples
 /// ```
-/// use beatsim_kernels::factored::tiled_index;
-/// use beatsim_kernels::oscillator::{Bank, advance_sum};
+/// use beatsim_kernels::oscillator::{Bank, advance_sum, sums_index, sums_len};
 /// use num_complex::Complex32;
 /// // One vector of one sample, z = 1, rotating by j per step; two steps.
 /// let (mut re, mut im) = ([0.0_f32; 8], [0.0_f32; 8]);
@@ -97,9 +159,9 @@ pub struct Bank<'a> {
 /// let (wr, mut wi) = ([0.0_f32; 8], [0.0_f32; 8]);
 /// wi[0] = 1.0;
 /// let bank = Bank { re: &mut re, im: &mut im, step_re: &wr, step_im: &wi, count: 1, samples: 1 };
-/// let (mut sr, mut si) = ([0.0_f32; 16], [0.0_f32; 16]);
+/// let (mut sr, mut si) = ([0.0_f32; sums_len(2, 1)], [0.0_f32; sums_len(2, 1)]);
 /// advance_sum(bank, None, None, &mut sr, &mut si).unwrap();
-/// let step1 = tiled_index(2, 1, 0);
+/// let step1 = sums_index(2, 1, 0);
 /// assert_eq!((sr[0], si[0]), (1.0, 0.0));
 /// assert_eq!((sr[step1], si[step1]), (0.0, 1.0));
 /// assert_eq!((re[0], im[0]), (-1.0, 0.0)); // advanced by two steps
@@ -128,15 +190,13 @@ pub fn advance_sum(
     if bank.samples == 0 {
         return Ok(());
     }
-    let steps = sums_re.len() / tiled_len(1, bank.samples);
-    let m = tiled_len(steps, bank.samples);
-    for actual in [sums_re.len(), sums_im.len()] {
-        if actual != m {
-            return Err(KernelError::LengthMismatch {
-                expected: m,
-                actual,
-            });
-        }
+    let steps = sums_steps(sums_re.len(), bank.samples)?;
+    sums_steps(sums_im.len(), bank.samples)?;
+    if sums_im.len() != sums_re.len() {
+        return Err(KernelError::LengthMismatch {
+            expected: sums_re.len(),
+            actual: sums_im.len(),
+        });
     }
     if let Some(w) = weights {
         if w.len() != steps {
@@ -186,12 +246,13 @@ pub enum RowUpdate {
 }
 
 /// `out[first + j·stride][k] = / += scale·v_j[k]` ([`RowUpdate`]) for the
-/// tiled set `v` of `chain.steps` vectors of `samples` values; `out` holds
-/// rows of `samples` interleaved complex values.
+/// sums `v` of `chain.steps` vectors of `samples` values (planes of
+/// [`sums_len`]`(chain.steps, samples)` values, as [`advance_sum`] writes
+/// them); `out` holds rows of `samples` interleaved complex values.
 ///
 /// # Errors
 /// [`KernelError::LengthMismatch`] when a plane is not
-/// [`tiled_len`]`(steps, samples)`, `out` is not a whole number of rows, or
+/// [`sums_len`]`(steps, samples)`, `out` is not a whole number of rows, or
 /// the chain's last row lies beyond `out` (reported as the length `out`
 /// would need); [`KernelError::OutOfDomain`] for a zero stride with more
 /// than one step or a descending chain that would pass below row 0.
@@ -200,7 +261,8 @@ pub enum RowUpdate {
 /// ```
 /// use beatsim_kernels::oscillator::{Chain, RowUpdate, tiled_to_rows};
 /// use num_complex::Complex32;
-/// let (mut re, im) = ([0.0_f32; 16], [0.0_f32; 16]);
+/// use beatsim_kernels::oscillator::sums_len;
+/// let (mut re, im) = ([0.0_f32; sums_len(2, 1)], [0.0_f32; sums_len(2, 1)]);
 /// re[0] = 1.0; // step 0, sample 0
 /// re[8] = 2.0; // step 1, sample 0
 /// let mut out = [Complex32::new(5.0, 0.0); 3];
@@ -217,7 +279,7 @@ pub fn tiled_to_rows(
     scale: f32,
     out: &mut [Complex32],
 ) -> Result<(), KernelError> {
-    let n = crate::factored::tiles(samples) * (chain.steps * 8 + 16);
+    let n = sums_len(chain.steps, samples);
     for actual in [re.len(), im.len()] {
         if actual != n {
             return Err(KernelError::LengthMismatch {

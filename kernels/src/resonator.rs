@@ -22,36 +22,41 @@
 //! # Stability and the shifted form
 //! An error `δ` made at one step of `u_{m+1} = c·u_m − u_{m−1}` reaches
 //! later steps as `δ·sin(nθ)/sin θ`: the recurrence amplifies it by up to
-//! `1/|sin θ|`, without bound as `θ` nears 0 or π. The vectors
-//! `shifted_from..count` of a bank ([`ResonatorBank::shifted_from`]) are
-//! therefore run in the *shifted* form
+//! `1/|sin θ|`, without bound as `θ` nears 0 or π. The tiles (8 samples)
+//! of a vector marked in [`ResonatorBank::shifted`] are therefore run in
+//! the *shifted* form
 //! `u_{m+1} = ±j·c·u_m + u_{m−1}` with `c = 2 sin θ` (`+` forwards, `−` for
 //! a bank run backwards in time, whose sequence is `e^{−jθm}`): the
 //! recurrence of `u_m·j^{∓m}`, whose step phase is `θ ∓ π/2`, written for
 //! `u` itself (the factors `j^m` are exact), so its errors are amplified by
-//! `1/|cos θ|`. A caller that runs a vector plainly when `|cos θ| ≤ 1/√2`
+//! `1/|cos θ|`. A caller that runs a tile plainly when `|cos θ| ≤ 1/√2`
 //! and shifted otherwise bounds the amplification by `√2` (plus the drift
-//! of `θ` across samples).
+//! of `θ` across the tile's samples): the form is chosen tile by tile, so
+//! that a step phase that moves across a row (range migration) never
+//! nears the unstable points of the form it runs in.
 //!
 //! # Error
 //! Per step, the kernel's arithmetic adds at most [`step_rounding`] of the
 //! vector's amplitude (one rounding with fused multiply-add, two without);
-//! the caller's rounding of `c` adds `|δc|` (≤ 2⁻²⁴ for `|c| < 2`); both
-//! reach the output amplified as above, and add up at worst linearly in
-//! the steps since the state was exact. An error in the starting pair
-//! `(u₀, u₁)` is likewise amplified and does not grow.
+//! the caller's rounding of `c` by `δc` (≤ 2⁻²⁴ for `|c| < 2`) runs the
+//! recurrence at the step phase `θ̂` with `2cos θ̂ = c + δc`, which slips
+//! from `θ` by `|δc|/(2|sin θ|)` radians per step (`1/|cos θ|` in the
+//! shifted form). Both reach the output amplified as above, and add up at
+//! worst linearly in the steps since the state was exact. An error in the
+//! starting pair `(u₀, u₁)` is likewise amplified and does not grow.
 //!
 //! # Backends
 //! The SIMD version keeps the tiles of up to three vectors and their
 //! successors in registers across all steps (twelve registers), so per
 //! vector and 8 samples a step is one load (the coefficients), two fused
-//! multiply-adds and two additions: the multiply and add pipes are equally
-//! loaded. It agrees with the scalar version to f32 rounding.
+//! multiply-adds and two additions. Each group's forms are a compile-time
+//! mask, so the step loop has no branches. It agrees with the scalar
+//! version to f32 rounding.
 
 use num_complex::Complex32;
 
 use crate::error::KernelError;
-use crate::factored::tiled_len;
+use crate::factored::{tiled_len, tiles};
 use crate::simd::active;
 
 /// A bank of resonators: vectors `y`, their successors and coefficients
@@ -73,10 +78,11 @@ pub struct ResonatorBank<'a> {
     pub count: usize,
     /// Samples per vector (and per output row).
     pub samples: usize,
-    /// Vectors `shifted_from..count` run in the shifted form (see the
-    /// module docs; their coefficients are `2 sin θ`); `count` or more for
-    /// none.
-    pub shifted_from: usize,
+    /// The form of every tile of every vector, `shifted[t·count + v]` for
+    /// tile `t` (samples `8t..8t + 8`) of vector `v`: `true` runs it in the
+    /// shifted form (see the module docs; its coefficients are `2 sin θ`),
+    /// `false` plainly (`2cos θ`). [`tiles`]`(samples)·count` values.
+    pub shifted: &'a [bool],
 }
 
 /// Relative error the active backend's arithmetic adds to a vector per
@@ -127,7 +133,7 @@ impl ResonatorBank<'_> {
         ] {
             check_len(n, actual)?;
         }
-        Ok(())
+        check_len(self.count * tiles(self.samples), self.shifted.len())
     }
 }
 
@@ -144,22 +150,24 @@ fn check_len(expected: usize, actual: usize) -> Result<(), KernelError> {
 /// `backwards` selects the sign of the shifted form), the successors first
 /// set as `successors` says; `b` is the optional
 /// `base`, one vector (planes of [`tiled_len`]`(1, samples)` values) added
-/// to every step. The sums are a tiled set of `steps` vectors (planes
-/// `sums_re`, `sums_im` of [`tiled_len`]`(steps, samples)` values), for
-/// [`tiled_to_rows`](crate::oscillator::tiled_to_rows); `weights`, if
+/// to every step. The sums are `steps` vectors in planes `sums_re`,
+/// `sums_im` of [`sums_len`](crate::oscillator::sums_len)`(steps, samples)`
+/// values, as for [`tiled_to_rows`](crate::oscillator::tiled_to_rows);
+/// `weights`, if
 /// given, holds one complex weight per step (a MIMO code), otherwise every
 /// weight is 1. The bank is left advanced by `steps`.
 ///
 /// # Errors
 /// [`KernelError::LengthMismatch`] when a bank plane is not
 /// [`tiled_len`]`(count, samples)`, a sums plane not
-/// [`tiled_len`]`(steps, samples)`, a base plane not
+/// [`sums_len`](crate::oscillator::sums_len)`(steps, samples)` for some
+/// `steps ≥ 1` (or the planes differ), a base plane not
 /// [`tiled_len`]`(1, samples)`, `weights` not `steps` long, or a phasor
 /// plane not [`tiled_len`]`(count, samples)`.
 ///
 /// # Examples
 /// ```
-/// use beatsim_kernels::factored::tiled_index;
+/// use beatsim_kernels::oscillator::{sums_index, sums_len};
 /// use beatsim_kernels::resonator::{ResonatorBank, Successors, advance};
 /// // u_m = j^m (θ = π/2), plain (c = 0) and shifted (c = 2): both give
 /// // 1, j, −1, …
@@ -172,12 +180,12 @@ fn check_len(expected: usize, actual: usize) -> Result<(), KernelError> {
 /// coefficient[8] = 2.0;
 /// let bank = ResonatorBank {
 ///     re: &mut re, im: &mut im, next_re: &mut nr, next_im: &mut ni,
-///     coefficient: &coefficient, count: 2, samples: 1, shifted_from: 1,
+///     coefficient: &coefficient, count: 2, samples: 1, shifted: &[false, true],
 /// };
-/// let (mut sr, mut si) = ([0.0_f32; 24], [0.0_f32; 24]);
+/// let (mut sr, mut si) = ([0.0_f32; sums_len(3, 1)], [0.0_f32; sums_len(3, 1)]);
 /// let successors = Successors::Phasors { re: &wr, im: &wi };
 /// advance(bank, false, successors, None, None, &mut sr, &mut si).unwrap();
-/// let at = |m| tiled_index(3, m, 0);
+/// let at = |m| sums_index(3, m, 0);
 /// assert_eq!((sr[at(1)], si[at(1)]), (0.0, 2.0));
 /// assert_eq!((sr[at(2)], si[at(2)]), (-2.0, 0.0));
 /// assert_eq!((re[0], im[0], re[8], im[8]), (0.0, -1.0, 0.0, -1.0)); // u₃
@@ -199,11 +207,8 @@ pub fn advance(
     if bank.samples == 0 {
         return Ok(());
     }
-    let tl = crate::factored::tiles(bank.samples);
-    let steps = (sums_re.len() / tl - 16) / 8;
-    let m = tl * (steps * 8 + 16);
-    check_len(m, sums_re.len())?;
-    check_len(m, sums_im.len())?;
+    let steps = crate::oscillator::sums_steps(sums_re.len(), bank.samples)?;
+    check_len(sums_re.len(), sums_im.len())?;
     if let Some(w) = weights {
         check_len(steps, w.len())?;
     }

@@ -4,7 +4,9 @@
 
 use beatsim_kernels::backends::{portable, scalar};
 use beatsim_kernels::factored::{tiled_index, tiled_len, tones_to_tiled};
-use beatsim_kernels::oscillator::{Bank, Chain, RowUpdate, advance_sum, tiled_to_rows};
+use beatsim_kernels::oscillator::{
+    Bank, Chain, RowUpdate, advance_sum, sums_index, sums_len, tiled_to_rows,
+};
 use beatsim_kernels::{KernelError, QuadraticTone};
 use num_complex::{Complex32, Complex64};
 
@@ -14,6 +16,12 @@ use common::SplitMix64 as Rng;
 
 fn get(re: &[f32], im: &[f32], count: usize, v: usize, k: usize) -> Complex64 {
     let i = tiled_index(count, v, k);
+    Complex64::new(re[i] as f64, im[i] as f64)
+}
+
+/// Step `j`, sample `k` of a sums plane pair of `steps` steps.
+fn get_sum(re: &[f32], im: &[f32], steps: usize, j: usize, k: usize) -> Complex64 {
+    let i = sums_index(steps, j, k);
     Complex64::new(re[i] as f64, im[i] as f64)
 }
 
@@ -78,7 +86,7 @@ fn advance_sum_backends_match_the_f64_reference() {
             let mut results = Vec::new();
             for (name, kernel) in kernels {
                 let (mut re, mut im) = (inputs[0].clone(), inputs[1].clone());
-                let m = tiled_len(steps, samples);
+                let m = sums_len(steps, samples);
                 let (mut sr, mut si) = (vec![f32::NAN; m], vec![f32::NAN; m]);
                 let bank = Bank {
                     re: &mut re,
@@ -109,7 +117,7 @@ fn advance_sum_backends_match_the_f64_reference() {
                             let c = weights[j];
                             want *= Complex64::new(c.re as f64, c.im as f64);
                         }
-                        let got = get(&sr, &si, steps, j, k);
+                        let got = get_sum(&sr, &si, steps, j, k);
                         worst = worst.max((got - want).norm());
                     }
                     // The bank is left advanced by `steps`.
@@ -135,8 +143,8 @@ fn advance_sum_backends_match_the_f64_reference() {
             // Padding lanes aside, the backends agree to f32 rounding.
             for k in 0..samples {
                 for j in 0..steps {
-                    let a = get(&results[0].0, &results[0].1, steps, j, k);
-                    let b = get(&results[1].0, &results[1].1, steps, j, k);
+                    let a = get_sum(&results[0].0, &results[0].1, steps, j, k);
+                    let b = get_sum(&results[1].0, &results[1].1, steps, j, k);
                     assert!((a - b).norm() <= (count as f64 + 1.0) * 3e-7 * steps as f64 + 1e-6);
                 }
             }
@@ -149,7 +157,7 @@ fn rows_are_written_or_added_scaled_at_the_chain_positions() {
     for (samples, steps, stride, first) in
         [(1, 1, 1, 0), (13, 4, 3, 2), (256, 10, 8, 5), (7, 3, 1, 0)]
     {
-        let n = tiled_len(steps, samples);
+        let n = sums_len(steps, samples);
         let re: Vec<f32> = (0..n).map(|i| i as f32).collect();
         let im: Vec<f32> = (0..n).map(|i| -(i as f32) * 0.5).collect();
         let rows = first + (steps - 1) * stride + 2;
@@ -178,7 +186,7 @@ fn rows_are_written_or_added_scaled_at_the_chain_positions() {
                     let want = if on_chain {
                         let up = (row - first) / stride;
                         let j = if descending { steps - 1 - up } else { up };
-                        let i = tiled_index(steps, j, k);
+                        let i = sums_index(steps, j, k);
                         let v = Complex32::new(0.25 * re[i], 0.25 * im[i]);
                         match update {
                             RowUpdate::Write => v,
@@ -198,7 +206,7 @@ fn rows_are_written_or_added_scaled_at_the_chain_positions() {
 fn row_writes_are_bit_identical_across_backends() {
     let mut rng = Rng(11);
     for (samples, steps) in [(1, 1), (7, 3), (8, 2), (13, 5), (256, 64), (300, 9)] {
-        let n = tiled_len(steps, samples);
+        let n = sums_len(steps, samples);
         let re: Vec<f32> = (0..n).map(|_| (rng.unit() - 0.5) as f32 * 1e3).collect();
         let im: Vec<f32> = (0..n).map(|_| (rng.unit() - 0.5) as f32 * 1e-3).collect();
         let start: Vec<Complex32> = (0..samples)
@@ -269,7 +277,9 @@ fn tiled_tones_are_bit_identical_across_backends() {
 fn bad_lengths_and_chains_are_errors() {
     let (mut re, mut im) = ([0.0_f32; 8], [0.0_f32; 8]);
     let w = [0.0_f32; 8];
-    let (mut sr, mut si) = ([0.0_f32; 16], [0.0_f32; 16]);
+    // Sums of two steps of one sample.
+    let (mut sr, mut si) = ([0.0_f32; 32], [0.0_f32; 32]);
+    assert_eq!(sums_len(2, 1), 32);
     let b = Bank {
         re: &mut re,
         im: &mut im,
@@ -324,10 +334,10 @@ fn bad_lengths_and_chains_are_errors() {
         samples: 1,
     };
     assert_eq!(
-        advance_sum(b, None, None, &mut sr[..12], &mut si[..12]),
+        advance_sum(b, None, None, &mut sr[..20], &mut si[..20]),
         Err(KernelError::LengthMismatch {
-            expected: 8,
-            actual: 12
+            expected: 24,
+            actual: 20
         })
     );
     let mut out = [Complex32::new(0.0, 0.0); 3];
@@ -344,7 +354,7 @@ fn bad_lengths_and_chains_are_errors() {
         steps: 3,
         descending: true,
     };
-    let (dr, di) = ([0.0_f32; 24], [0.0_f32; 24]);
+    let (dr, di) = ([0.0_f32; 40], [0.0_f32; 40]);
     assert!(matches!(
         tiled_to_rows(&dr, &di, 1, down, RowUpdate::Add, 1.0, &mut out),
         Err(KernelError::OutOfDomain { .. })
@@ -379,15 +389,15 @@ fn bad_lengths_and_chains_are_errors() {
             &mut out
         ),
         Err(KernelError::LengthMismatch {
-            expected: 16,
+            expected: 32,
             actual: 8
         })
     );
     assert_eq!(
         tiled_to_rows(&sr, &si, 2, chain(0, 1, 1), RowUpdate::Add, 1.0, &mut out),
         Err(KernelError::LengthMismatch {
-            expected: 8,
-            actual: 16
+            expected: 24,
+            actual: 32
         })
     );
     // A usize overflow in the chain's last row is an error, not a panic.

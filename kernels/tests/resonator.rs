@@ -5,7 +5,8 @@
 
 use beatsim_kernels::KernelError;
 use beatsim_kernels::backends::{portable, scalar};
-use beatsim_kernels::factored::{tiled_index, tiled_len};
+use beatsim_kernels::factored::{tiled_index, tiled_len, tiles};
+use beatsim_kernels::oscillator::{sums_index, sums_len};
 use beatsim_kernels::resonator::{ResonatorBank, Successors, advance, step_rounding};
 use num_complex::{Complex32, Complex64};
 
@@ -18,18 +19,27 @@ fn get(re: &[f32], im: &[f32], count: usize, v: usize, k: usize) -> Complex64 {
     Complex64::new(re[i] as f64, im[i] as f64)
 }
 
-/// (vectors, shifted from, samples, steps): one of each, tails, every group
-/// width (3, 2, 1) on both sides of the shift, odd and even step counts.
-const SHAPES: [(usize, usize, usize, usize); 9] = [
-    (1, 1, 1, 1),
-    (0, 0, 9, 3),
-    (3, 0, 13, 5),
-    (16, 9, 256, 40),
-    (7, 2, 31, 17),
-    (9, 9, 64, 2),
-    (2, 1, 7, 100),
-    (5, 3, 8, 1),
-    (4, 20, 16, 6),
+/// Step `j`, sample `k` of a sums plane pair of `steps` steps.
+fn get_sum(re: &[f32], im: &[f32], steps: usize, j: usize, k: usize) -> Complex64 {
+    let i = sums_index(steps, j, k);
+    Complex64::new(re[i] as f64, im[i] as f64)
+}
+
+/// (vectors, shifted share, samples, steps): one of each, tails, every
+/// group width (3, 2, 1) and, over the tiles, every mix of forms in a
+/// group (each tile of each vector is shifted with the given probability),
+/// odd and even step counts.
+const SHAPES: [(usize, f64, usize, usize); 10] = [
+    (1, 0.0, 1, 1),
+    (0, 0.0, 9, 3),
+    (3, 0.5, 13, 5),
+    (16, 0.4, 256, 40),
+    (7, 0.7, 31, 17),
+    (9, 1.0, 64, 2),
+    (2, 0.5, 7, 100),
+    (5, 0.3, 8, 1),
+    (4, 0.0, 16, 6),
+    (11, 0.6, 256, 64),
 ];
 
 type Kernel = fn(
@@ -121,11 +131,17 @@ fn advance_backends_match_the_f64_reference() {
         ("scalar", scalar::resonator::advance),
         ("portable", portable::resonator::advance),
     ];
-    for &(count, shifted_from, samples, steps) in &SHAPES {
+    for &(count, share, samples, steps) in &SHAPES {
         for case in 0..4 {
             let (use_base, use_weights, backwards) = (case != 1, case >= 2, case % 2 == 1);
+            let shifted: Vec<bool> = (0..count * tiles(samples))
+                .map(|_| rng.unit() < share)
+                .collect();
             let tones: Vec<Tone> = (0..count * samples)
-                .map(|i| random_tone(&mut rng, i / samples >= shifted_from, backwards))
+                .map(|i| {
+                    let (v, k) = (i / samples, i % samples);
+                    random_tone(&mut rng, shifted[(k / 8) * count + v], backwards)
+                })
                 .collect();
             let inputs = planes(&tones, count, samples);
             let one = tiled_len(1, samples);
@@ -152,7 +168,7 @@ fn advance_backends_match_the_f64_reference() {
                 } else {
                     Successors::Held
                 };
-                let m = tiled_len(steps, samples);
+                let m = sums_len(steps, samples);
                 let (mut sr, mut si) = (vec![f32::NAN; m], vec![f32::NAN; m]);
                 let bank = ResonatorBank {
                     re: &mut re,
@@ -162,16 +178,16 @@ fn advance_backends_match_the_f64_reference() {
                     coefficient: &c,
                     count,
                     samples,
-                    shifted_from,
+                    shifted: &shifted,
                 };
                 let b = use_base.then_some((&base.0[..], &base.1[..]));
                 let w = use_weights.then_some(&weights[..]);
                 kernel(bank, steps, backwards, successors, b, w, &mut sr, &mut si);
                 // Documented bound per vector: the start pair (2u, amplified
                 // by ≤ √2 with |sin θ| or |cos θ| ≥ 1/√2 by form), then per
-                // step δc ≤ u plus the backend's rounding (|c| ≤ √2),
-                // amplified alike.
-                let per_step = U + step_rounding(std::f64::consts::SQRT_2);
+                // step the coefficient's phase slip (δc/2 ≤ u/2) plus the
+                // backend's rounding (|c| ≤ √2), amplified alike.
+                let per_step = U / 2.0 + step_rounding(std::f64::consts::SQRT_2);
                 let vector_bound =
                     |j: usize| std::f64::consts::SQRT_2 * (4.0 * U + j as f64 * per_step);
                 let mut worst: f64 = 0.0;
@@ -193,7 +209,7 @@ fn advance_backends_match_the_f64_reference() {
                             let c = weights[j];
                             want *= Complex64::new(c.re as f64, c.im as f64);
                         }
-                        let got = get(&sr, &si, steps, j, k);
+                        let got = get_sum(&sr, &si, steps, j, k);
                         // Vector errors plus an f32 sum of ≤ count + 1 terms
                         // and the weight's product.
                         let bound =
@@ -218,15 +234,15 @@ fn advance_backends_match_the_f64_reference() {
                 }
                 assert!(
                     worst <= worst_bound,
-                    "{name} {count}/{shifted_from}×{samples}×{steps} backwards {backwards}: {worst:e} > {worst_bound:e}"
+                    "{name} {count}/{share}×{samples}×{steps} backwards {backwards}: {worst:e} > {worst_bound:e}"
                 );
                 results.push((sr, si));
             }
             // Padding lanes aside, the backends agree to f32 rounding.
             for k in 0..samples {
                 for j in 0..steps {
-                    let a = get(&results[0].0, &results[0].1, steps, j, k);
-                    let b = get(&results[1].0, &results[1].1, steps, j, k);
+                    let a = get_sum(&results[0].0, &results[0].1, steps, j, k);
+                    let b = get_sum(&results[1].0, &results[1].1, steps, j, k);
                     let tol = (count as f64 + 1.0) * (3.0 * U * j as f64 + 8.0 * U);
                     assert!(
                         (a - b).norm() <= tol,
@@ -259,14 +275,14 @@ fn a_shifted_bank_reproduces_a_near_dc_tone_without_amplification() {
         coefficient: &coefficient,
         count: 1,
         samples: 1,
-        shifted_from: 0,
+        shifted: &[true],
     };
-    let m = tiled_len(steps, 1);
+    let m = sums_len(steps, 1);
     let (mut sr, mut si) = (vec![0.0; m], vec![0.0; m]);
     advance(bank, false, Successors::Held, None, None, &mut sr, &mut si).unwrap();
-    let per_step = U + step_rounding(2.0);
+    let per_step = U / 2.0 + step_rounding(2.0);
     for j in 0..steps {
-        let got = get(&sr, &si, steps, j, 0);
+        let got = get_sum(&sr, &si, steps, j, 0);
         let bound = (4.0 * U + j as f64 * per_step) / theta.cos() + U;
         let err = (got - x(j as f64)).norm();
         assert!(err <= bound, "step {j}: {err:e} > {bound:e}");
@@ -285,7 +301,7 @@ fn a_million_steps_stay_within_the_documented_bound() {
     let coefficient = [c; 8];
     let chunk = 1000;
     let mut worst_ratio: f64 = 0.0;
-    let per_step = U + step_rounding(2.0 * theta.cos());
+    let per_step = U / 2.0 + step_rounding(2.0 * theta.cos());
     for block in 0..steps / chunk {
         let (mut re, mut im, mut nr, mut ni) =
             ([0.0_f32; 8], [0.0_f32; 8], [0.0_f32; 8], [0.0_f32; 8]);
@@ -298,15 +314,15 @@ fn a_million_steps_stay_within_the_documented_bound() {
             coefficient: &coefficient,
             count: 1,
             samples: 1,
-            shifted_from: 1,
+            shifted: &[false],
         };
-        let m = tiled_len(chunk, 1);
+        let m = sums_len(chunk, 1);
         let (mut sr, mut si) = (vec![0.0; m], vec![0.0; m]);
         advance(bank, false, Successors::Held, None, None, &mut sr, &mut si).unwrap();
         state = [re[0], im[0], nr[0], ni[0]];
         for i in (0..chunk).step_by(97) {
             let j = block * chunk + i;
-            let got = get(&sr, &si, chunk, i, 0);
+            let got = get_sum(&sr, &si, chunk, i, 0);
             let bound = (4.0 * U + j as f64 * per_step) / theta.sin();
             worst_ratio = worst_ratio.max((got - x(j as f64)).norm() / bound);
         }
@@ -326,9 +342,10 @@ fn mismatched_lengths_are_typed_errors() {
         coefficient: &c,
         count: 1,
         samples: 1,
-        shifted_from: 1,
+        shifted: &[false],
     };
-    let (mut sr, mut si) = ([0.0_f32; 8], [0.0_f32; 8]);
+    // Sums of one step of one sample.
+    let (mut sr, mut si) = ([0.0_f32; 24], [0.0_f32; 24]);
     assert_eq!(
         advance(bank, false, Successors::Held, None, None, &mut sr, &mut si),
         Err(KernelError::LengthMismatch {
@@ -346,10 +363,10 @@ fn mismatched_lengths_are_typed_errors() {
         coefficient: &c,
         count: 1,
         samples: 1,
-        shifted_from: 1,
+        shifted: &[false],
     };
     let w = [Complex32::new(1.0, 0.0); 2];
-    assert!(
+    assert_eq!(
         advance(
             bank,
             false,
@@ -358,7 +375,35 @@ fn mismatched_lengths_are_typed_errors() {
             Some(&w),
             &mut sr,
             &mut si
-        )
-        .is_err()
+        ),
+        Err(KernelError::LengthMismatch {
+            expected: 1,
+            actual: 2
+        })
+    );
+    let bank = ResonatorBank {
+        re: &mut re,
+        im: &mut im,
+        next_re: &mut nr,
+        next_im: &mut ni,
+        coefficient: &c,
+        count: 1,
+        samples: 1,
+        shifted: &[false],
+    };
+    assert_eq!(
+        advance(
+            bank,
+            false,
+            Successors::Held,
+            None,
+            None,
+            &mut sr[..20],
+            &mut si[..20]
+        ),
+        Err(KernelError::LengthMismatch {
+            expected: 24,
+            actual: 20
+        })
     );
 }

@@ -49,8 +49,8 @@
 //! carry the evaluation error.
 
 use beatsim_kernels::QuadraticTone;
-use beatsim_kernels::factored::{tiled_index, tiled_len, tones_to_tiled};
-use beatsim_kernels::oscillator::{Chain, RowUpdate, tiled_to_rows};
+use beatsim_kernels::factored::{tiled_index, tiled_len, tiles, tones_to_tiled};
+use beatsim_kernels::oscillator::{Chain, RowUpdate, sums_len, tiled_to_rows};
 use beatsim_kernels::resonator::{self, ResonatorBank, Successors};
 use num_complex::Complex32;
 
@@ -140,22 +140,21 @@ pub struct Analysis {
     /// (~10⁻¹¹ turn for the S1 radar).
     pub rate_spread: f64,
     /// Largest change, turns, of a moving path's step phase across a
-    /// row's samples (range migration, `q₁Δ·(samples − 1)`): the
-    /// resonators' form is chosen at sample 0, so it bounds how far the
-    /// other samples' step phases stray towards the unstable 0 or π.
+    /// row's samples (range migration, `q₁Δ·(samples − 1)`).
     pub step_phase_drift: f64,
     /// Largest factor by which a moving path's resonators amplify an error
     /// (see [`Analysis::weighted_amplification`]); 1 without moving paths.
     pub max_amplification: f64,
     /// `Σ |a_p|·A_p / Σ |a_p|`: the moving paths' amplifications `A_p`
     /// weighted by their amplitudes, over the amplitudes of all paths.
-    /// `A_p = 1/sin(μ − ε)`, worst over the transmitters: `μ ∈ [π/4, π/2]`
-    /// is the angular distance of the path's step phase at sample 0 from
-    /// the unstable points of the form run (0 and π for the plain form,
-    /// ±π/2 for the shifted one; the form is the one farther away), `ε`
-    /// how far the step phase moves across the samples
-    /// ([`Analysis::step_phase_drift`]) and across the frame (the
-    /// residual video phase's curvature); infinite when `ε ≥ μ`.
+    /// `A_p = 1/sin(μ − ε)`, worst over the transmitters: each tile of 8
+    /// samples runs in the form whose unstable points (0 and π for the
+    /// plain form, ±π/2 for the shifted one) lie farther from its first
+    /// sample's step phase, at an angular distance `μ ≥ π/4` — at least
+    /// what is left of sample 0's distance after the step phase's moves
+    /// across the row ([`Analysis::step_phase_drift`]) and the frame (the
+    /// residual video phase's curvature); `ε` is its move across the
+    /// tile's 8 samples; infinite when `ε ≥ μ`.
     pub weighted_amplification: f64,
     /// `Σ |a_p|·|r₂,p| / Σ |a_p|`, turns/s²: the chord's curvature
     /// weighted alike (static paths count 0).
@@ -229,10 +228,16 @@ impl Analysis {
                 let margin = (1.0 - quarter) * core::f64::consts::FRAC_PI_2;
                 let last = chain.time(chain.steps.saturating_sub(1));
                 let latest = libm::fabs(chain.t0).max(libm::fabs(last));
-                let drift = tau
-                    * (libm::fabs(q1) * step * span
-                        + 2.0 * libm::fabs(phase.rest2) * step * latest);
-                path_amplification = path_amplification.max(amplification(margin, drift));
+                // Radians the step phase moves per sample (migration) and
+                // at the seeds' times (the residual video phase).
+                let per_sample = tau * libm::fabs(q1) * step;
+                let timing = tau * 2.0 * libm::fabs(phase.rest2) * step * latest;
+                // Each tile takes its form at its first sample, so its
+                // margin there is at least π/4, and at least what is left
+                // of sample 0's; its other samples move it further.
+                let start = (margin - timing - per_sample * span).max(core::f64::consts::FRAC_PI_4);
+                let within = per_sample * (beatsim_kernels::factored::TILE - 1) as f64;
+                path_amplification = path_amplification.max(amplification(start, within));
             }
             rate_spread = rate_spread.max(path_spread);
             max_amplification = max_amplification.max(path_amplification);
@@ -339,13 +344,18 @@ impl Settings {
     /// chord ([`Analysis::chord_bound`]); the shared phasors' spread.
     pub fn error_bound(&self, analysis: &Analysis) -> f64 {
         let d = self.reseed_steps.max(1) / 2;
-        let moving = if analysis.moving_paths > 0 {
+        // With d = 0 every row is a seed: nothing comes from a recurrence.
+        let moving = if analysis.moving_paths > 0 && d > 0 {
             let per_step = COEFFICIENT_PHASE_ERROR + resonator::step_rounding(2.0);
             let recurrence = (ROTATION_ERROR + d.saturating_sub(1) as f64 * per_step)
                 * analysis.weighted_amplification;
-            let spread = core::f64::consts::TAU
-                * analysis.weighted_rate_spread
-                * (d as f64 + analysis.max_amplification);
+            let spread = if analysis.weighted_rate_spread > 0.0 {
+                core::f64::consts::TAU
+                    * analysis.weighted_rate_spread
+                    * (d as f64 + analysis.max_amplification)
+            } else {
+                0.0
+            };
             recurrence + analysis.chord_bound(d) + spread
         } else {
             0.0
@@ -424,14 +434,18 @@ impl PairChain {
 /// [`Scratch::lengths`]).
 #[derive(Debug)]
 pub struct Scratch<'a> {
-    /// The bank: vectors, their backward copy, phasors and the conjugate
-    /// phasors' imaginary plane, seven tiled planes of
-    /// [`tiled_len`]`(PATH_CHUNK, samples)`.
+    /// The bank: the resonators' vectors and successors, their backward
+    /// copies, the step phasors and the coefficients, eleven tiled planes
+    /// of [`tiled_len`]`(V, samples)` for up to `V` ≤ [`PATH_CHUNK`] moving
+    /// paths at once (see [`Scratch::lengths_for`]).
     pub bank: &'a mut [f32],
     /// Per pair, the static paths' sum and its compensation (four planes of
     /// [`tiled_len`]`(1, samples)`); then the step sums (two planes of
-    /// [`tiled_len`]`(R, samples)`).
+    /// [`sums_len`]`(R, samples)`).
     pub sums: &'a mut [f32],
+    /// The resonators' form of every tile of the `V` vectors (see
+    /// [`ResonatorBank::shifted`]).
+    pub forms: &'a mut [bool],
     /// The MIMO code of each step of a segment (CDM only; may be empty
     /// otherwise).
     pub codes: &'a mut [Complex32],
@@ -444,6 +458,8 @@ pub struct ScratchLengths {
     pub bank: usize,
     /// `f32` values of [`Scratch::sums`].
     pub sums: usize,
+    /// Values of [`Scratch::forms`].
+    pub forms: usize,
     /// Complex values of [`Scratch::codes`].
     pub codes: usize,
 }
@@ -476,13 +492,18 @@ impl Scratch<'_> {
         Self::lengths_with_bank(config, settings, moving.min(PATH_CHUNK))
     }
 
-    fn lengths_with_bank(config: &RadarConfig, settings: Settings, vectors: usize) -> ScratchLengths {
+    fn lengths_with_bank(
+        config: &RadarConfig,
+        settings: Settings,
+        vectors: usize,
+    ) -> ScratchLengths {
         let shape = config.raw_shape();
         let steps = settings.reseed_steps.clamp(1, shape.chirps.max(1));
         ScratchLengths {
             bank: BANK_PLANES * tiled_len(vectors, shape.samples),
+            forms: vectors * tiles(shape.samples),
             sums: 4 * tiled_len(1, shape.samples) * config.array().virtual_channels()
-                + 2 * (tiled_len(steps, shape.samples) + 16 * beatsim_kernels::factored::tiles(shape.samples)),
+                + 2 * sums_len(steps, shape.samples),
             codes: if config.mimo().is_cdm() { steps } else { 0 },
         }
     }
@@ -559,12 +580,21 @@ fn run(
         });
     }
     let lengths = Scratch::lengths_for(config, settings, paths);
-    if scratch.bank.len() < lengths.bank {
-        return Err(Error::BufferSize {
-            parameter: "oscillator bank scratch",
-            expected: lengths.bank,
-            actual: scratch.bank.len(),
-        });
+    for (parameter, needed, actual) in [
+        ("oscillator bank scratch", lengths.bank, scratch.bank.len()),
+        (
+            "oscillator form scratch",
+            lengths.forms,
+            scratch.forms.len(),
+        ),
+    ] {
+        if actual < needed {
+            return Err(Error::BufferSize {
+                parameter,
+                expected: needed,
+                actual,
+            });
+        }
     }
     buffer_len("oscillator sums scratch", lengths.sums, scratch.sums.len())?;
     buffer_len(
@@ -663,26 +693,28 @@ fn with_scratch<R>(
     let mut bank = alloc::vec![0.0_f32; len.bank];
     let mut sums = alloc::vec![0.0_f32; len.sums];
     let mut codes = alloc::vec![Complex32::new(0.0, 0.0); len.codes];
+    let mut forms = alloc::vec![false; len.forms];
     f(Scratch {
         bank: &mut bank,
         sums: &mut sums,
+        forms: &mut forms,
         codes: &mut codes,
     })
 }
 
 /// Writes the step phasor `w[k] = e^{j2π(d0 + rate·k)}` of vector `v` of a
-/// tiled set of `count` into the planes, and its resonator coefficient:
-/// `2 Re w` (plain) or `2 Im w` (`shifted`, see
-/// [`resonator`](beatsim_kernels::resonator)). f64 rotation from an exact
-/// f64 start (set-up work, once per vector and segment), each value rounded
-/// once to f32 (≤ 2⁻²⁵ per phasor component, ≤ 2⁻²⁴ per coefficient).
+/// tiled set of `count` into the planes, each tile's form and its resonator
+/// coefficients (see [`resonator`](beatsim_kernels::resonator)): a tile
+/// whose first step phase lies nearer 0 or π than ±π/2 (`|Re w| > |Im w|`)
+/// runs shifted, with `2 Im w`, the others plainly with `2 Re w`. f64
+/// rotation from an exact f64 start (set-up work, once per vector and
+/// segment), each value rounded once to f32 (≤ 2⁻²⁵ per phasor component,
+/// ≤ 2⁻²⁴ per coefficient).
 fn step_phasors(
-    (d0, rate, shifted): (f64, f64, bool),
+    (d0, rate): (f64, f64),
     (count, v): (usize, usize),
     samples: usize,
-    re: &mut [f32],
-    im: &mut [f32],
-    coefficient: &mut [f32],
+    (re, im, coefficient, forms): (&mut [f32], &mut [f32], &mut [f32], &mut [bool]),
 ) {
     let turn = |x: f64| {
         let (s, c) = libm::sincos(core::f64::consts::TAU * frac(x));
@@ -707,6 +739,8 @@ fn step_phasors(
         }
         let at = tiled_index(count, v, 8 * t);
         let lanes = 8.min(samples - 8 * t);
+        let shifted = libm::fabs(base.re) > libm::fabs(base.im);
+        forms[t * count + v] = shifted;
         // Whole tiles through fixed-size arrays (vectorised, no masks).
         let (mut tr, mut ti, mut tc) = ([0.0_f32; 8], [0.0_f32; 8], [0.0_f32; 8]);
         for i in 0..8 {
@@ -819,7 +853,6 @@ impl Frame<'_> {
         let r = self.settings.reseed_steps.max(1);
         let mut moving = paths.filter(|p| p.range_rate_mps != 0.0);
         let mut first_chunk = true;
-        let mut shifted_from = 0;
         let mut chunk = [ZERO_TONE; PATH_CHUNK];
         let mut selected: [Option<&Path>; PATH_CHUNK] = [None; PATH_CHUNK];
         loop {
@@ -855,6 +888,7 @@ impl Frame<'_> {
                 w_im,
                 coefficients,
             ] = bank_planes(&mut *scratch.bank, set);
+            let forms = &mut scratch.forms[..count * tiles(samples)];
             for tx in 0..num_tx {
                 let chain = PairChain::new(config, self.effects, tx, 0);
                 let mut j0 = 0;
@@ -871,34 +905,16 @@ impl Frame<'_> {
                     let coefficient = &mut *coefficients;
                     // The step phasors of receiver 0's pair, shared by the
                     // transmitter's receivers (see `Analysis::rate_spread`),
-                    // with the phase slope at the seed; the paths whose step
-                    // phase lies nearer 0 or π than ±π/2 (at sample 0) run
-                    // shifted, after the others.
-                    let mut steps_of = [(0.0, 0.0, false); PATH_CHUNK];
-                    for (slot, p) in steps_of.iter_mut().zip(chosen.iter().flatten()) {
+                    // with the phase slope at the seed, their coefficients
+                    // and the form of each tile.
+                    for (v, p) in chosen.iter().flatten().enumerate() {
                         let delta = p.half_path_offset_m(array, tx, 0);
                         let (_, q1, _, phase) = constants.pair(p, tx, delta);
                         let step = chain.step_s;
                         let d0 = (phase.carrier1 + phase.rest1) * step
                             + phase.rest2 * step * (2.0 * t_mid);
-                        let (sin, cos) = libm::sincos(core::f64::consts::TAU * frac(d0));
-                        *slot = (d0, q1 * step, libm::fabs(cos) > libm::fabs(sin));
-                    }
-                    let mut order = [0_usize; PATH_CHUNK];
-                    let mut plain = 0;
-                    for shifted in [false, true] {
-                        for (i, step) in steps_of[..count].iter().enumerate() {
-                            if step.2 == shifted {
-                                order[plain] = i;
-                                plain += 1;
-                            }
-                        }
-                        if !shifted {
-                            shifted_from = plain;
-                        }
-                    }
-                    for (v, &i) in order[..count].iter().enumerate() {
-                        step_phasors(steps_of[i], (count, v), samples, wr, wi, coefficient);
+                        let planes = (&mut *wr, &mut *wi, &mut *coefficient, &mut *forms);
+                        step_phasors((d0, q1 * step), (count, v), samples, planes);
                     }
                     // Codes of the steps ahead (from the seed on), then of
                     // those behind (from the seed's predecessor down).
@@ -921,8 +937,7 @@ impl Frame<'_> {
                     };
                     for rx in 0..num_rx {
                         let (zr, zi) = (&mut *z_re, &mut *z_im);
-                        for (slot, &i) in chunk.iter_mut().zip(&order[..count]) {
-                            let p = chosen[i].expect("chosen path");
+                        for (slot, p) in chunk.iter_mut().zip(chosen.iter().flatten()) {
                             *slot = self.tone(&constants, p, (tx, rx), t_mid, span);
                         }
                         // Lengths match by construction.
@@ -948,7 +963,7 @@ impl Frame<'_> {
                         // itself), then `steps` rows from `first`.
                         let mut leg = |banks: [&mut [f32]; 4], leg: Leg<'_>| {
                             let [re, im, next_re, next_im] = banks;
-                            let steps_len = beatsim_kernels::factored::tiles(samples) * (leg.steps * 8 + 16);
+                            let steps_len = sums_len(leg.steps, samples);
                             let (s_re, rest) = sums.split_at_mut(steps_len);
                             let s_im = &mut rest[..steps_len];
                             let bank = ResonatorBank {
@@ -959,12 +974,12 @@ impl Frame<'_> {
                                 coefficient: &*coefficient,
                                 count,
                                 samples,
-                                shifted_from,
+                                shifted: &*forms,
                             };
                             let seeded = Successors::Phasors { re: wr, im: wi };
                             let successors = if leg.backwards {
                                 // The seed itself, unrecorded.
-                                let one_step = beatsim_kernels::factored::tiles(samples) * (8 + 16);
+                                let one_step = sums_len(1, samples);
                                 let skipped = ResonatorBank {
                                     re: &mut *bank.re,
                                     im: &mut *bank.im,

@@ -15,7 +15,7 @@ use num_complex::Complex32;
 use wide::f32x8;
 
 use crate::factored::{TILE, tiles};
-use crate::oscillator::{Bank, RowUpdate};
+use crate::oscillator::{Bank, RowUpdate, tile_stride};
 
 use super::{load8 as load, store8 as store};
 
@@ -30,10 +30,11 @@ pub fn advance_sum(
 ) {
     let count = bank.count;
     let chain = steps * TILE;
+    let stride = tile_stride(steps);
     for t in 0..tiles(bank.samples) {
         let (sr, si) = (
-            &mut sums_re[t * chain..(t + 1) * chain],
-            &mut sums_im[t * chain..(t + 1) * chain],
+            &mut sums_re[t * stride..t * stride + chain],
+            &mut sums_im[t * stride..t * stride + chain],
         );
         // The base tile starts every step's sum (zero without one).
         let (b_re, b_im) = match base {
@@ -145,7 +146,7 @@ pub fn tiles_to_row(
     let whole = out.len() / TILE;
     let mut tiles = out.chunks_exact_mut(TILE);
     for (t, tile) in (&mut tiles).enumerate() {
-        let at = t * (steps * TILE + 16) + j * TILE;
+        let at = t * tile_stride(steps) + j * TILE;
         let r = (load(&re[at..]) * factor).to_array();
         let i = (load(&im[at..]) * factor).to_array();
         let tile: &mut [Complex32; TILE] = tile.try_into().expect("whole tile");
@@ -165,7 +166,7 @@ pub fn tiles_to_row(
     }
     let rest = tiles.into_remainder();
     if !rest.is_empty() {
-        let at = whole * (steps * TILE + 16) + j * TILE;
+        let at = whole * tile_stride(steps) + j * TILE;
         super::super::scalar::oscillator::scale_tile(&re[at..], &im[at..], update, scale, rest);
     }
 }

@@ -1,15 +1,17 @@
 //! SIMD resonator bank on `wide` (8 lanes of `f32`, fused multiply-add
 //! where the target has it).
 //!
-//! Tile by tile (8 samples), groups of up to `G = 3` vectors of one form
-//! (plain or shifted) keep their current and next tiles in registers
+//! Tile by tile (8 samples), groups of up to `G = 3` vectors (4 as 2 + 2:
+//! a lone vector's two chains would leave the multiply-add pipes waiting
+//! on their latency) keep their current and next tiles in registers
 //! (twelve) through every step, two steps per loop turn so that the two
 //! tiles swap roles without moves: per step and vector the coefficient tile
-//! is loaded, the group's sum formed and the older tile replaced by the
-//! recurrence's new one (`c·newer − older`, or `older ± j·c·newer` in the
-//! shifted form). The first group of a tile writes the step's sums tile
-//! (with the base), the others add to it, and the weight is applied once
-//! the tile's groups are done. The form and the first-group case are
+//! is loaded, the group's sum formed (a tree for three vectors) and the
+//! older tile replaced by the recurrence's new one (`c·newer − older`, or
+//! `older ± j·c·newer` in the shifted form). The first group of a tile
+//! writes the step's sums tile (with the base), the others add to it, and
+//! the weight is applied once the tile's groups are done. The group's
+//! forms (a mask, bit `i` for its vector `i`) and the first-group case are
 //! compile-time parameters, so the step loop has no branches. Results
 //! agree with the scalar backend to f32 rounding (FMA rounds once; the sum
 //! over vectors is grouped differently).
@@ -18,6 +20,7 @@ use num_complex::Complex32;
 use wide::f32x8;
 
 use crate::factored::{TILE, tiles};
+use crate::oscillator::tile_stride;
 use crate::resonator::{ResonatorBank, Successors};
 
 use super::{load8 as load, store8 as store};
@@ -38,9 +41,8 @@ pub fn advance(
     sums_im: &mut [f32],
 ) {
     let count = bank.count;
-    let shifted_from = bank.shifted_from.min(count);
     let chain = steps * TILE;
-    let stride = chain + 16;
+    let stride = tile_stride(steps);
     let zero = [0.0_f32; TILE];
     for t in 0..tiles(bank.samples) {
         let (sr, si) = (
@@ -78,24 +80,32 @@ pub fn advance(
                 4 => 2,
                 left => left.min(3),
             };
-            // The group's shifted vectors are its last ones.
-            let shifted = (v0 + g) - shifted_from.clamp(v0, v0 + g);
+            // The group's forms, bit i for vector v0 + i.
+            let forms = &bank.shifted[t * count + v0..t * count + v0 + g];
+            let mask = forms
+                .iter()
+                .enumerate()
+                .fold(0_u8, |m, (i, &s)| m | (u8::from(s) << i));
             let out = (&mut *sr, &mut *si);
             let first = v0 == 0;
             macro_rules! dispatch {
-                ($($g:literal, $s:literal);*) => {
-                    match (g, shifted, backwards, first) {
+                ($($g:literal, $m:literal);*) => {
+                    match (g, mask, backwards, first) {
                         $(
-                            ($g, $s, false, true) => group::<$g, $s, false, true>(planes, at, base_tile, out),
-                            ($g, $s, false, false) => group::<$g, $s, false, false>(planes, at, base_tile, out),
-                            ($g, $s, true, true) => group::<$g, $s, true, true>(planes, at, base_tile, out),
-                            ($g, $s, true, false) => group::<$g, $s, true, false>(planes, at, base_tile, out),
+                            ($g, $m, false, true) => group::<$g, $m, false, true>(planes, at, base_tile, out),
+                            ($g, $m, false, false) => group::<$g, $m, false, false>(planes, at, base_tile, out),
+                            ($g, $m, true, true) => group::<$g, $m, true, true>(planes, at, base_tile, out),
+                            ($g, $m, true, false) => group::<$g, $m, true, false>(planes, at, base_tile, out),
                         )*
                         _ => unreachable!("groups of 1 to 3 vectors"),
                     }
                 };
             }
-            v0 += dispatch!(3, 0; 3, 1; 3, 2; 3, 3; 2, 0; 2, 1; 2, 2; 1, 0; 1, 1);
+            v0 += dispatch!(
+                3, 0; 3, 1; 3, 2; 3, 3; 3, 4; 3, 5; 3, 6; 3, 7;
+                2, 0; 2, 1; 2, 2; 2, 3;
+                1, 0; 1, 1
+            );
         }
         if let Some(w) = weights {
             for ((r, i), w) in sr
@@ -155,7 +165,7 @@ fn step(
 /// `FIRST`: the tile's first group, which writes `base + sum`, the others
 /// add their sum. Returns `G`.
 #[inline(always)]
-fn group<const G: usize, const S: usize, const BACK: bool, const FIRST: bool>(
+fn group<const G: usize, const MASK: u8, const BACK: bool, const FIRST: bool>(
     planes: Planes<'_>,
     at: usize,
     (base_re, base_im): (&[f32], &[f32]),
@@ -216,13 +226,25 @@ fn group<const G: usize, const S: usize, const BACK: bool, const FIRST: bool>(
         emit(&ar, &ai, or, oi);
         for g in 0..G {
             let cg = load(&c[g * TILE..]);
-            step(g >= G - S, BACK, cg, (&mut ar[g], &mut ai[g]), (br[g], bi[g]));
+            step(
+                MASK >> g & 1 == 1,
+                BACK,
+                cg,
+                (&mut ar[g], &mut ai[g]),
+                (br[g], bi[g]),
+            );
         }
         let (or, oi) = out.next().expect("step tile");
         emit(&br, &bi, or, oi);
         for g in 0..G {
             let cg = load(&c[g * TILE..]);
-            step(g >= G - S, BACK, cg, (&mut br[g], &mut bi[g]), (ar[g], ai[g]));
+            step(
+                MASK >> g & 1 == 1,
+                BACK,
+                cg,
+                (&mut br[g], &mut bi[g]),
+                (ar[g], ai[g]),
+            );
         }
     }
     if steps % 2 == 1 {
@@ -230,7 +252,13 @@ fn group<const G: usize, const S: usize, const BACK: bool, const FIRST: bool>(
         emit(&ar, &ai, or, oi);
         for g in 0..G {
             let cg = load(&c[g * TILE..]);
-            step(g >= G - S, BACK, cg, (&mut ar[g], &mut ai[g]), (br[g], bi[g]));
+            step(
+                MASK >> g & 1 == 1,
+                BACK,
+                cg,
+                (&mut ar[g], &mut ai[g]),
+                (br[g], bi[g]),
+            );
         }
         // Now b holds u_{m+1} (current) and a holds u_{m+2} (next).
         core::mem::swap(&mut ar, &mut br);

@@ -6,7 +6,7 @@ use num_complex::Complex32;
 
 use crate::factored::TILE;
 use crate::factored::tiled_index;
-use crate::oscillator::{Bank, RowUpdate};
+use crate::oscillator::{Bank, RowUpdate, sums_index, tile_stride};
 
 /// See [`crate::oscillator::advance_sum`]; lengths already checked.
 pub fn advance_sum(
@@ -36,14 +36,14 @@ pub fn advance_sum(
             if let Some(w) = weights {
                 sum *= w[j];
             }
-            let at = tiled_index(steps, j, k);
+            let at = sums_index(steps, j, k);
             sums_re[at] = sum.re;
             sums_im[at] = sum.im;
         }
     }
 }
 
-/// Step `j` of the tiled set `re`, `im` (`steps` vectors of `out.len()`
+/// Step `j` of the sums `re`, `im` (`steps` vectors of `out.len()`
 /// samples) into the interleaved row `out`, scaled (see
 /// [`crate::oscillator::tiled_to_rows`]); lengths already checked.
 pub fn tiles_to_row(
@@ -56,7 +56,7 @@ pub fn tiles_to_row(
     out: &mut [Complex32],
 ) {
     for (t, tile) in out.chunks_mut(TILE).enumerate() {
-        let at = (t * steps + j) * TILE;
+        let at = t * tile_stride(steps) + j * TILE;
         scale_tile(&re[at..], &im[at..], update, scale, tile);
     }
 }

@@ -4,7 +4,8 @@
 
 use num_complex::Complex32;
 
-use crate::factored::tiled_index;
+use crate::factored::{TILE, tiled_index};
+use crate::oscillator::sums_index;
 use crate::resonator::{ResonatorBank, Successors};
 
 /// This backend rounds the product and the sum separately.
@@ -50,7 +51,7 @@ pub fn advance(
                 sum.im += b;
                 bank.re[i] = an;
                 bank.im[i] = bn;
-                if v < bank.shifted_from {
+                if !bank.shifted[(k / TILE) * count + v] {
                     bank.next_re[i] = c * an - a;
                     bank.next_im[i] = c * bn - b;
                 } else {
@@ -62,7 +63,7 @@ pub fn advance(
             if let Some(w) = weights {
                 sum *= w[m];
             }
-            let at = tiled_index(steps, m, k);
+            let at = sums_index(steps, m, k);
             sums_re[at] = sum.re;
             sums_im[at] = sum.im;
         }
