@@ -738,7 +738,6 @@ fn step_phasors(
             base = turn(d0 + rate * (8 * t) as f64);
         }
         let at = tiled_index(count, v, 8 * t);
-        let lanes = 8.min(samples - 8 * t);
         let shifted = libm::fabs(base.re) > libm::fabs(base.im);
         forms[t * count + v] = shifted;
         // Whole tiles through fixed-size arrays (vectorised, no masks).
@@ -750,9 +749,11 @@ fn step_phasors(
             ti[i] = w_im as f32;
             tc[i] = (2.0 * if shifted { w_im } else { w_re }) as f32;
         }
-        re[at..at + lanes].copy_from_slice(&tr[..lanes]);
-        im[at..at + lanes].copy_from_slice(&ti[..lanes]);
-        coefficient[at..at + lanes].copy_from_slice(&tc[..lanes]);
+        // Whole tiles, the padding lanes too (with the phasor's values past
+        // the row), so that no lane of a reused scratch keeps stale values.
+        re[at..at + 8].copy_from_slice(&tr);
+        im[at..at + 8].copy_from_slice(&ti);
+        coefficient[at..at + 8].copy_from_slice(&tc);
         base *= tile_step;
     }
 }

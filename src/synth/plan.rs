@@ -460,6 +460,11 @@ pub fn run(
     match plan.choice.method {
         Method::Direct => super::direct::synthesize_raw_f32(config, paths, options, out),
         Method::Factored(settings) => factored::synthesize(config, paths, options, settings, out),
+        #[cfg(feature = "std")]
+        Method::Oscillator(settings) => with_oscillator_scratch(config, settings, paths, |s| {
+            oscillator::synthesize_with_scratch(config, paths, options, settings, out, s)
+        }),
+        #[cfg(not(feature = "std"))]
         Method::Oscillator(settings) => {
             oscillator::synthesize(config, paths, options, settings, out)
         }
@@ -500,7 +505,11 @@ pub fn run(
             options,
             (kernel, terms),
             out,
-            |moving, out| oscillator::add(config, moving, options, settings, out),
+            |moving, out| {
+                with_oscillator_scratch(config, settings, moving, |s| {
+                    oscillator::add_with_scratch(config, moving, options, settings, out, s)
+                })
+            },
         ),
     }
 }
@@ -562,8 +571,68 @@ fn with_nufft_plan<R>(
     result
 }
 
-/// Frees the NUFFT plan [`run`] keeps for this thread (it is rebuilt on
-/// the next NUFFT run).
+/// This thread's oscillator scratch (see [`with_oscillator_scratch`]).
+#[cfg(feature = "std")]
+#[derive(Default)]
+struct OscillatorBuffers {
+    bank: std::vec::Vec<f32>,
+    sums: std::vec::Vec<f32>,
+    forms: std::vec::Vec<bool>,
+    codes: std::vec::Vec<num_complex::Complex32>,
+}
+
+#[cfg(feature = "std")]
+std::thread_local! {
+    /// The oscillator method's scratch of this thread's last run.
+    static OSCILLATOR_SCRATCH: core::cell::RefCell<OscillatorBuffers> =
+        core::cell::RefCell::new(OscillatorBuffers::default());
+}
+
+/// Runs `f` on this thread's oscillator scratch, grown to what `paths`
+/// need: its buffers (about 0.4 MB for the firmware scene) are allocated
+/// and zeroed once for a run of frames instead of every frame. The method
+/// writes every value it reads before reading it, so the output does not
+/// depend on what ran before (bit for bit, tested). [`clear_plan_cache`]
+/// frees it.
+#[cfg(feature = "std")]
+fn with_oscillator_scratch<R>(
+    config: &RadarConfig,
+    settings: oscillator::Settings,
+    paths: &[Path],
+    f: impl FnOnce(oscillator::Scratch<'_>) -> R,
+) -> R {
+    let len = oscillator::Scratch::lengths_for(config, settings, paths);
+    OSCILLATOR_SCRATCH.with(|cell| {
+        let mut buffers = cell.borrow_mut();
+        let OscillatorBuffers {
+            bank,
+            sums,
+            forms,
+            codes,
+        } = &mut *buffers;
+        if bank.len() < len.bank {
+            bank.resize(len.bank, 0.0);
+        }
+        if sums.len() < len.sums {
+            sums.resize(len.sums, 0.0);
+        }
+        if forms.len() < len.forms {
+            forms.resize(len.forms, false);
+        }
+        if codes.len() < len.codes {
+            codes.resize(len.codes, num_complex::Complex32::new(0.0, 0.0));
+        }
+        f(oscillator::Scratch {
+            bank: &mut bank[..len.bank],
+            sums: &mut sums[..len.sums],
+            forms: &mut forms[..len.forms],
+            codes: &mut codes[..len.codes],
+        })
+    })
+}
+
+/// Frees the NUFFT plan and the oscillator scratch [`run`] keeps for this
+/// thread (they are rebuilt on the next run that needs them).
 ///
 /// # Examples
 /// ```
@@ -572,4 +641,5 @@ fn with_nufft_plan<R>(
 #[cfg(feature = "std")]
 pub fn clear_plan_cache() {
     NUFFT_PLAN.with(|c| *c.borrow_mut() = None);
+    OSCILLATOR_SCRATCH.with(|c| *c.borrow_mut() = OscillatorBuffers::default());
 }
