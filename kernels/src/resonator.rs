@@ -104,6 +104,29 @@ pub fn step_rounding(max_coefficient: f64) -> f64 {
     }
 }
 
+/// Roundings a vector's value passes through in the active backend's sum
+/// over a bank of `count` vectors in [`advance`]: `count` for the scalar
+/// backend, which adds vector after vector; twice the number of groups for
+/// the SIMD one, which sums each group of up to three vectors and the
+/// partial sum as a tree of depth two. Both add the base last, so that it
+/// passes through at most [`BASE_SUM_DEPTH`] roundings. A sum whose terms
+/// pass through at most `d` roundings is wrong by at most
+/// `d·2⁻²⁴·Σ|term|`.
+///
+/// # Examples
+/// ```
+/// let d = beatsim_kernels::resonator::sum_depth(11);
+/// assert!(d == 11 || d == 8); // scalar, or SIMD groups of 3 + 3 + 3 + 2
+/// assert_eq!(beatsim_kernels::resonator::sum_depth(0), 0);
+/// ```
+pub fn sum_depth(count: usize) -> usize {
+    active::resonator::sum_depth(count)
+}
+
+/// Roundings the base passes through in [`advance`]'s sums (see
+/// [`sum_depth`]).
+pub const BASE_SUM_DEPTH: usize = 2;
+
 /// Where the successors `next` of a call to [`advance`] come from.
 #[derive(Clone, Copy, Debug)]
 pub enum Successors<'a> {

@@ -268,18 +268,20 @@ impl Analysis {
     /// kernel ([`SEED_ERROR`]), a CDM code multiplication, and the f32
     /// summation. A sum whose terms pass through at most `d` roundings is
     /// wrong by at most `d·2⁻²⁴·Σ|term|`: a static tone passes through the
-    /// kernel's sum of its chunk ([`STATIC_CHUNK`]), the compensated chunk
-    /// sum (2) and the base's addition (1); a moving vector through its
-    /// group of 4 (3), the groups of its chunk ([`PATH_CHUNK`]` / 4`) and
-    /// one addition into the rows per chunk.
+    /// tone kernel's sum of its chunk ([`STATIC_CHUNK`]), the compensated
+    /// chunk sum (2), then, as the base, the resonator kernel's sum
+    /// ([`resonator::BASE_SUM_DEPTH`]) and the scaling into the rows (1); a
+    /// moving vector through the kernel's sum ([`resonator::sum_depth`] of
+    /// a chunk) and one scaling or addition into the rows per chunk of
+    /// [`PATH_CHUNK`].
     pub fn evaluation_bound(&self) -> f64 {
         let statics = if self.static_paths > 0 {
-            self.static_paths.min(STATIC_CHUNK) + 3
+            self.static_paths.min(STATIC_CHUNK) + 3 + resonator::BASE_SUM_DEPTH
         } else {
             0
         };
         let moving = if self.moving_paths > 0 {
-            3 + self.moving_paths.min(PATH_CHUNK).div_ceil(4)
+            resonator::sum_depth(self.moving_paths.min(PATH_CHUNK))
                 + self.moving_paths.div_ceil(PATH_CHUNK)
         } else {
             0

@@ -41,11 +41,11 @@ const FACTORED_PER_OUTPUT: f64 = 1.7e-9;
 /// factored method.
 const FACTORED_PER_SEED_SAMPLE: f64 = 3.9e-9;
 /// Seconds per moving path-sample of the oscillator method.
-const OSCILLATOR_PER_PATH_SAMPLE: f64 = 0.2e-9;
+const OSCILLATOR_PER_PATH_SAMPLE: f64 = 0.19e-9;
 /// Seconds per seeded sample (vector or phasor) of the oscillator method.
-const OSCILLATOR_PER_SEED_SAMPLE: f64 = 1.9e-9;
+const OSCILLATOR_PER_SEED_SAMPLE: f64 = 5.0e-9;
 /// Seconds per output sample (sums into rows) of the oscillator method.
-const OSCILLATOR_PER_OUTPUT: f64 = 0.74e-9;
+const OSCILLATOR_PER_OUTPUT: f64 = 0.45e-9;
 /// Seconds per spread cell (kernel width² × channels × terms) of the NUFFT.
 #[cfg(feature = "std")]
 const NUFFT_PER_SPREAD_CELL: f64 = 0.5e-9;

@@ -28,6 +28,27 @@ use super::{load8 as load, store8 as store};
 /// Whether `f32x8`'s multiply-adds are fused on this target.
 pub const FUSED: bool = cfg!(all(target_feature = "avx", target_feature = "fma"));
 
+/// The group of up to three vectors that starts at vector `v0` of `count`:
+/// 3, but 4 as 2 + 2 (a lone vector's two chains would leave the
+/// multiply-add pipes waiting on their latency).
+const fn group_size(count: usize, v0: usize) -> usize {
+    match count - v0 {
+        4 => 2,
+        left if left < 3 => left,
+        _ => 3,
+    }
+}
+
+/// See [`crate::resonator::sum_depth`]: two roundings per group.
+pub fn sum_depth(count: usize) -> usize {
+    let (mut v0, mut groups) = (0, 0);
+    while v0 < count {
+        v0 += group_size(count, v0);
+        groups += 1;
+    }
+    2 * groups
+}
+
 /// See [`crate::resonator::advance`]; lengths already checked.
 #[allow(clippy::too_many_arguments)] // the public kernel's arguments
 pub fn advance(
@@ -43,18 +64,16 @@ pub fn advance(
     let count = bank.count;
     let chain = steps * TILE;
     let stride = tile_stride(steps);
-    let zero = [0.0_f32; TILE];
     for t in 0..tiles(bank.samples) {
         let (sr, si) = (
             &mut sums_re[t * stride..t * stride + chain],
             &mut sums_im[t * stride..t * stride + chain],
         );
-        let base_tile = match base {
-            Some((br, bi)) => (&br[t * TILE..(t + 1) * TILE], &bi[t * TILE..(t + 1) * TILE]),
-            None => (&zero[..], &zero[..]),
-        };
+        let base_tile =
+            base.map(|(br, bi)| (&br[t * TILE..(t + 1) * TILE], &bi[t * TILE..(t + 1) * TILE]));
         if count == 0 {
-            let (b_re, b_im) = (load(base_tile.0), load(base_tile.1));
+            let (b_re, b_im) =
+                base_tile.map_or((f32x8::ZERO, f32x8::ZERO), |(br, bi)| (load(br), load(bi)));
             for (r, i) in sr.chunks_exact_mut(TILE).zip(si.chunks_exact_mut(TILE)) {
                 store(b_re, r);
                 store(b_im, i);
@@ -74,12 +93,7 @@ pub fn advance(
                     Successors::Phasors { re, im } => Some((re, im, backwards)),
                 },
             };
-            // Groups of 3, but 4 as 2 + 2: a lone vector's two chains
-            // would leave the multiply-add pipes waiting on their latency.
-            let g = match count - v0 {
-                4 => 2,
-                left => left.min(3),
-            };
+            let g = group_size(count, v0);
             // The group's forms, bit i for vector v0 + i.
             let forms = &bank.shifted[t * count + v0..t * count + v0 + g];
             let mask = forms
@@ -88,14 +102,22 @@ pub fn advance(
                 .fold(0_u8, |m, (i, &s)| m | (u8::from(s) << i));
             let out = (&mut *sr, &mut *si);
             let first = v0 == 0;
+            // The base (zeros without one) goes into the tile's last group.
+            let last = v0 + g == count;
+            let zeros = [0.0_f32; TILE];
+            let base = base_tile.unwrap_or((&zeros, &zeros));
             macro_rules! dispatch {
                 ($($g:literal, $m:literal);*) => {
-                    match (g, mask, backwards, first) {
+                    match (g, mask, backwards, first, last) {
                         $(
-                            ($g, $m, false, true) => group::<$g, $m, false, true>(planes, at, base_tile, out),
-                            ($g, $m, false, false) => group::<$g, $m, false, false>(planes, at, base_tile, out),
-                            ($g, $m, true, true) => group::<$g, $m, true, true>(planes, at, base_tile, out),
-                            ($g, $m, true, false) => group::<$g, $m, true, false>(planes, at, base_tile, out),
+                            ($g, $m, false, true, true) => group::<$g, $m, false, true, true>(planes, at, base, out),
+                            ($g, $m, false, true, false) => group::<$g, $m, false, true, false>(planes, at, base, out),
+                            ($g, $m, false, false, true) => group::<$g, $m, false, false, true>(planes, at, base, out),
+                            ($g, $m, false, false, false) => group::<$g, $m, false, false, false>(planes, at, base, out),
+                            ($g, $m, true, true, true) => group::<$g, $m, true, true, true>(planes, at, base, out),
+                            ($g, $m, true, true, false) => group::<$g, $m, true, true, false>(planes, at, base, out),
+                            ($g, $m, true, false, true) => group::<$g, $m, true, false, true>(planes, at, base, out),
+                            ($g, $m, true, false, false) => group::<$g, $m, true, false, false>(planes, at, base, out),
                         )*
                         _ => unreachable!("groups of 1 to 3 vectors"),
                     }
@@ -161,11 +183,48 @@ fn step(
     }
 }
 
-/// Every step for `G` vectors of one form starting at plane index `at`;
-/// `FIRST`: the tile's first group, which writes `base + sum`, the others
-/// add their sum. Returns `G`.
+/// `Σ x + p + b` (the partial sum `p` and base `b` where given) as a tree of
+/// depth two: every term passes through at most two roundings, except the
+/// first two of three vectors with both `p` and `b` (three).
 #[inline(always)]
-fn group<const G: usize, const MASK: u8, const BACK: bool, const FIRST: bool>(
+fn tree<const G: usize>(x: &[f32x8; G], p: Option<f32x8>, b: Option<f32x8>) -> f32x8 {
+    match G {
+        1 => match (p, b) {
+            (None, None) => x[0],
+            (Some(p), None) => p + x[0],
+            (None, Some(b)) => x[0] + b,
+            (Some(p), Some(b)) => (p + x[0]) + b,
+        },
+        2 => match (p, b) {
+            (None, None) => x[0] + x[1],
+            (Some(p), None) => (p + x[0]) + x[1],
+            (None, Some(b)) => (x[0] + x[1]) + b,
+            (Some(p), Some(b)) => (p + x[0]) + (x[1] + b),
+        },
+        _ => {
+            let pair = x[0] + x[1];
+            match (p, b) {
+                (None, None) => pair + x[2],
+                (Some(p), None) => (p + x[2]) + pair,
+                (None, Some(b)) => pair + (x[2] + b),
+                (Some(p), Some(b)) => (p + x[2]) + (pair + b),
+            }
+        }
+    }
+}
+
+/// Every step for `G` vectors starting at plane index `at`, of the forms
+/// in `MASK` (bit `g` set: vector `g` shifted), running backwards in time
+/// if `BACK`; `FIRST`: the tile's first group, which writes its sum, the
+/// others add theirs to the sums tile; `LAST`: the tile's last group, which
+/// adds the base tile too. Returns `G`.
+///
+/// Each step's sum is a tree of depth two over the group's vectors, the
+/// partial sum and the base, so a vector's value passes through at most
+/// two roundings in its group and two in each later one, the base through
+/// at most two ([`sum_depth`]).
+#[inline(always)]
+fn group<const G: usize, const MASK: u8, const BACK: bool, const FIRST: bool, const LAST: bool>(
     planes: Planes<'_>,
     at: usize,
     (base_re, base_im): (&[f32], &[f32]),
@@ -199,23 +258,18 @@ fn group<const G: usize, const MASK: u8, const BACK: bool, const FIRST: bool>(
         };
     }
     let emit = |xr: &[f32x8; G], xi: &[f32x8; G], or: &mut [f32], oi: &mut [f32]| {
-        let (mut sr, mut si) = if FIRST {
-            (load(base_re), load(base_im))
+        let (pr, pi) = if FIRST {
+            (None, None)
         } else {
-            (load(or), load(oi))
+            (Some(load(or)), Some(load(oi)))
         };
-        // A tree for three vectors: no chain longer than two additions.
-        if G == 3 {
-            sr = (sr + xr[2]) + (xr[0] + xr[1]);
-            si = (si + xi[2]) + (xi[0] + xi[1]);
+        let (br, bi) = if LAST {
+            (Some(load(base_re)), Some(load(base_im)))
         } else {
-            for g in 0..G {
-                sr += xr[g];
-                si += xi[g];
-            }
-        }
-        store(sr, or);
-        store(si, oi);
+            (None, None)
+        };
+        store(tree(xr, pr, br), or);
+        store(tree(xi, pi, bi), oi);
     };
     let steps = sums_re.len() / TILE;
     let mut out = sums_re

@@ -11,6 +11,11 @@ use crate::resonator::{ResonatorBank, Successors};
 /// This backend rounds the product and the sum separately.
 pub const FUSED: bool = false;
 
+/// See [`crate::resonator::sum_depth`]: one vector after another.
+pub fn sum_depth(count: usize) -> usize {
+    count
+}
+
 /// See [`crate::resonator::advance`]; lengths already checked.
 #[allow(clippy::too_many_arguments)] // the public kernel's arguments
 pub fn advance(
@@ -38,10 +43,9 @@ pub fn advance(
     let turn = if backwards { -1.0 } else { 1.0 };
     for m in 0..steps {
         for k in 0..samples {
-            let mut sum = match base {
-                Some((br, bi)) => Complex32::new(br[k], bi[k]),
-                None => Complex32::new(0.0, 0.0),
-            };
+            // The vectors, then the base (as the SIMD backend, which adds
+            // the base last).
+            let mut sum = Complex32::new(0.0, 0.0);
             for v in 0..count {
                 let i = tiled_index(count, v, k);
                 let (a, b) = (bank.re[i], bank.im[i]);
@@ -59,6 +63,10 @@ pub fn advance(
                     bank.next_re[i] = a - tc * bn;
                     bank.next_im[i] = b + tc * an;
                 }
+            }
+            if let Some((br, bi)) = base {
+                sum.re += br[k];
+                sum.im += bi[k];
             }
             if let Some(w) = weights {
                 sum *= w[m];
