@@ -414,6 +414,163 @@ mod oscillator_method {
         }
     }
 
+    /// The long-frame radar of the chord test at 60 m/s: range migration
+    /// moves a path's step phase by more than an eighth of a turn across a
+    /// row, so no single resonator form is stable for all its samples; each
+    /// 8-sample tile takes its own form, the amplification stays bounded,
+    /// and segments longer than one step meet their bound.
+    #[test]
+    fn tile_forms_follow_a_step_phase_that_migrates_across_the_row() {
+        let spec = WaveformSpec {
+            start_frequency_hz: 77e9,
+            sweep: Sweep::Slope { hz_per_s: 100e12 },
+            chirp_duration_s: 30e-6,
+            chirp_interval_s: 1e-3,
+            adc_start_delay_s: 4e-6,
+            sample_rate_hz: 10e6,
+            samples_per_chirp: 64,
+            chirps_per_frame: 64,
+            frame_period_s: 0.1,
+            wave_speed_mps: SPEED_OF_LIGHT_MPS,
+        };
+        let w = Waveform::new(spec).unwrap();
+        let a = AntennaArray::ula(2, 2, w.wavelength_m()).unwrap();
+        let cfg = RadarConfig::new(
+            w,
+            a,
+            MimoScheme::Tdm,
+            FrontEnd::new(FrontEndSpec::default()).unwrap(),
+        )
+        .unwrap();
+        let paths: Vec<Path> = [(5.0, 60.0, 1.0), (9.0, -55.0, 0.5), (4.0, 0.0, 0.2)]
+            .iter()
+            .map(|&(r, v, a)| Path::far_field(r, v, Complex::new(1e-3 * a, 0.0), Vec3::X).unwrap())
+            .collect();
+        let (effects, _) = Fidelity::Exact.resolve(&cfg, &paths).unwrap();
+        let analysis = Analysis::new(&cfg, effects, &paths);
+        assert!(analysis.step_phase_drift > 0.125, "{analysis:?}");
+        assert!(
+            analysis.max_amplification.is_finite() && analysis.max_amplification < 4.0,
+            "{analysis:?}"
+        );
+        let total: f64 = paths.iter().map(|p| p.amplitude_v.norm()).sum();
+        // At 1e-5 the chord of the curvature already needs a seed per row.
+        for tolerance in [1e-3, 3e-4, 1e-5] {
+            let (settings, bound) = Settings::for_tolerance(&analysis, tolerance).unwrap();
+            assert!(
+                settings.reseed_steps > 1 || tolerance < 1e-4,
+                "{tolerance}: {settings:?}"
+            );
+            let (a, b) = run(&cfg, &paths, Fidelity::Exact, settings);
+            let (rel, max) = errors(&a, &b);
+            assert!(
+                max <= bound * total && rel <= tolerance,
+                "{settings:?}: max {max}, bound {bound}·{total}, rel {rel}"
+            );
+        }
+    }
+
+    /// A moving path's amplification follows its step phase (about 1 at a
+    /// quarter turn per step, about √2 at an eighth, where both forms are
+    /// equally far from their unstable points), and enters the bound
+    /// weighted by its share of the amplitudes.
+    #[test]
+    fn amplification_follows_the_step_phase_and_is_weighted_by_amplitude() {
+        let cfg = small_radar(64, 32, 2, 1, MimoScheme::Tdm);
+        // TDM with 2 Tx: a step is 2 chirps (80 µs); v = q·λ/(2Δ) gives a
+        // Doppler step phase of q turns.
+        let step_s = 80e-6;
+        let lambda = SPEED_OF_LIGHT_MPS / 77e9;
+        let amplification = |turns: f64, static_amplitude: f64| {
+            let v = turns * lambda / (2.0 * step_s);
+            let mut paths =
+                vec![Path::far_field(3.0, v, Complex::new(1e-3, 0.0), Vec3::X).unwrap()];
+            if static_amplitude > 0.0 {
+                let a = Complex::new(1e-3 * static_amplitude, 0.0);
+                paths.push(Path::far_field(5.0, 0.0, a, Vec3::X).unwrap());
+            }
+            let (effects, _) = Fidelity::Exact.resolve(&cfg, &paths).unwrap();
+            let analysis = Analysis::new(&cfg, effects, &paths);
+            (analysis.weighted_amplification, analysis.max_amplification)
+        };
+        let (quarter, _) = amplification(0.25, 0.0);
+        assert!((1.0..1.01).contains(&quarter), "{quarter}");
+        let (eighth, max) = amplification(0.125, 0.0);
+        assert!((1.414..1.45).contains(&eighth), "{eighth}");
+        assert_eq!(eighth, max);
+        // A static path three times as strong: a quarter of the weight.
+        let (weighted, max) = amplification(0.125, 3.0);
+        assert!(
+            (weighted - eighth / 4.0).abs() < 1e-12,
+            "{weighted} vs {eighth}/4"
+        );
+        assert_eq!(max, eighth);
+    }
+
+    /// The planner's per-thread oscillator scratch is reused across
+    /// frames: every run gives the bits of a fresh scratch, whatever ran
+    /// before (more or fewer moving paths, a tail tile of 5 samples).
+    #[test]
+    fn cached_scratch_gives_the_bits_of_fresh_scratch() {
+        use beatsim::synth::plan::{self, Candidate, Method};
+        let cfg = small_radar(13, 16, 2, 2, MimoScheme::Tdm);
+        let scene = |n: usize, phase: f64| -> Vec<Path> {
+            (0..n)
+                .map(|i| {
+                    let v = if i % 4 == 0 {
+                        0.0
+                    } else {
+                        -9.0 + 0.23 * i as f64
+                    };
+                    Path::far_field(
+                        0.8 + 0.13 * i as f64,
+                        v,
+                        Complex::from_polar(1e-3, phase + 0.41 * i as f64),
+                        Vec3::from_az_el(-0.9 + 0.02 * i as f64, 0.1),
+                    )
+                    .unwrap()
+                })
+                .collect()
+        };
+        let (a, b) = (scene(90, 0.0), scene(7, 1.0));
+        let settings = Settings { reseed_steps: 5 };
+        let opts = SynthesisOptions {
+            fidelity: Fidelity::Exact,
+            out_of_band: OutOfBand::Reject,
+        };
+        let bits = |out: &[Complex32]| {
+            out.iter()
+                .map(|z| (z.re.to_bits(), z.im.to_bits()))
+                .collect::<Vec<_>>()
+        };
+        let (effects, _) = Fidelity::Exact.resolve(&cfg, &a).unwrap();
+        let cached = |paths: &[Path]| {
+            let p = plan::Plan {
+                effects,
+                model_error_bound: 0.0,
+                choice: Candidate {
+                    method: Method::Oscillator(settings),
+                    error_bound: 0.0,
+                    predicted_s: 0.0,
+                },
+            };
+            let mut out = vec![Complex32::new(9.0, 9.0); cfg.raw_shape().len()];
+            plan::run(&cfg, paths, p, OutOfBand::Reject, &mut out).unwrap();
+            bits(&out)
+        };
+        let fresh = |paths: &[Path]| {
+            let mut out = vec![Complex32::new(0.0, 0.0); cfg.raw_shape().len()];
+            oscillator::synthesize(&cfg, paths, opts, settings, &mut out).unwrap();
+            bits(&out)
+        };
+        let (want_a, want_b) = (fresh(&a), fresh(&b));
+        plan::clear_plan_cache();
+        assert_eq!(cached(&b), want_b, "new scratch");
+        assert_eq!(cached(&a), want_a, "grown scratch");
+        assert_eq!(cached(&b), want_b, "larger scratch than needed");
+        assert_eq!(cached(&a), want_a, "again");
+    }
+
     /// No paths: zeros; a wrong scratch length or zero re-seed interval: a
     /// typed error, the output untouched.
     #[test]

@@ -1096,3 +1096,36 @@ impl Frame<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use alloc::vec;
+
+    /// Each tile takes the form farther from its first sample's unstable
+    /// points, and the coefficients of that form; whole tiles are written,
+    /// the padding lanes included.
+    #[test]
+    fn step_phasors_choose_each_tiles_form_at_its_first_sample() {
+        // Phases 0.1 + 0.02k turns: the tiles start at 0.10, 0.26, 0.42,
+        // 0.58 and 0.74 turn (36°, 94°, 151°, 209°, 266°).
+        let (d0, rate, samples) = (0.1, 0.02, 36);
+        let n = tiled_len(1, samples);
+        let (mut re, mut im, mut c) = (vec![f32::NAN; n], vec![f32::NAN; n], vec![f32::NAN; n]);
+        let mut forms = vec![false; tiles(samples)];
+        step_phasors(
+            (d0, rate),
+            (1, 0),
+            samples,
+            (&mut re, &mut im, &mut c, &mut forms),
+        );
+        assert_eq!(forms, [true, false, true, true, false]);
+        for k in 0..n {
+            let (s, cos) = libm::sincos(core::f64::consts::TAU * (d0 + rate * k as f64));
+            let want = if forms[k / 8] { 2.0 * s } else { 2.0 * cos };
+            assert!((re[k] as f64 - cos).abs() < 1e-7, "re at {k}");
+            assert!((im[k] as f64 - s).abs() < 1e-7, "im at {k}");
+            assert!((c[k] as f64 - want).abs() < 2e-7, "coefficient at {k}");
+        }
+    }
+}
