@@ -66,6 +66,9 @@ fn inputs() -> [Vec<f32>; 7] {
     out
 }
 
+/// One of the kernels on the buffers.
+type Kernel = fn(&mut Buffers);
+
 struct Buffers {
     planes: [Vec<f32>; 7],
     sums_re: Vec<f32>,
@@ -133,8 +136,7 @@ fn main() {
         sums_re: vec![0.0; m],
         sums_im: vec![0.0; m],
     };
-    let kernels: [(&str, fn(&mut Buffers)); 2] =
-        [("rotation", rotation), ("resonator", resonators)];
+    let kernels: [(&str, Kernel); 2] = [("rotation", rotation), ("resonator", resonators)];
     {
         let mut group = c.benchmark_group("recurrence_11x256x36");
         group.throughput(Throughput::Elements((PATHS * SAMPLES * STEPS) as u64));

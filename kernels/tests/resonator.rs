@@ -406,4 +406,24 @@ fn mismatched_lengths_are_typed_errors() {
             actual: 20
         })
     );
+    // One form per tile and vector.
+    for shifted in [&[false, true][..], &[][..]] {
+        let bank = ResonatorBank {
+            re: &mut re,
+            im: &mut im,
+            next_re: &mut nr,
+            next_im: &mut ni,
+            coefficient: &c,
+            count: 1,
+            samples: 1,
+            shifted,
+        };
+        assert_eq!(
+            advance(bank, false, Successors::Held, None, None, &mut sr, &mut si),
+            Err(KernelError::LengthMismatch {
+                expected: 1,
+                actual: shifted.len()
+            })
+        );
+    }
 }

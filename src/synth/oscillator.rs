@@ -1,6 +1,7 @@
 //! The oscillator method: per Tx–Rx pair and path, one fast-time vector
-//! carried from chirp to chirp by a fixed per-sample phasor, with periodic
-//! exact re-seeding; paths that do not move cost nothing per chirp.
+//! carried from chirp to chirp by a second-order resonator (the recurrence
+//! of a fixed per-sample phasor), with periodic exact re-seeding; paths
+//! that do not move cost nothing per chirp.
 //!
 //! # Decomposition
 //! Pair `(m, n)` is active in a chain of raw chirps `l_j = l₀ + j·s` (TDM:
@@ -22,31 +23,43 @@
 //! error is at most `|r₂|(Δd)²/2` turns either way.
 //!
 //! Each segment seeds the bank exactly from the fixed-point tone kernel
-//! ([`tones_to_tiled`]) at its middle step; [`advance_sum`] forms every
-//! step's sum over paths with one complex multiplication per path and
-//! sample, forwards with the step phasors from the seed to the segment's
-//! end and, from a copy of the seed, backwards with their conjugates to its
-//! start, so no row is more than `⌊n/2⌋` steps from a seed (half the
-//! drift of seeding at the start, or one seed where two were needed), and
-//! [`tiled_to_rows`] writes the sums into the chain's rows (ascending,
-//! then descending; scaled back to volts). A path with zero range rate
-//! has no time dependence at all: its contributions to a pair, summed over
-//! the static paths once, are the same in every step (the kernel's base
-//! vector).
+//! ([`tones_to_tiled`]) at its middle step. Since `z_j[k] = z_s[k]·w[k]^{j−s}`
+//! is a geometric sequence at every sample, it satisfies the real
+//! three-term recurrence `z_{j+1} = 2cos θ·z_j − z_{j−1}` (`θ = arg w[k]`):
+//! [`resonator::advance`] forms every step's sum over paths with one fused
+//! multiply-subtract per path, component and sample (half the
+//! multiplications of rotating by `w`), forwards from the seed and its
+//! successor `z_s·w` to the segment's end and, from a copy of the seed,
+//! backwards (successor `z_s·w̄`) to its start, so no row is more than
+//! `⌊n/2⌋` steps from a seed (half the drift of seeding at the start, or
+//! one seed where two were needed), and [`tiled_to_rows`] writes the sums
+//! into the chain's rows (ascending, then descending; scaled back to
+//! volts). The recurrence amplifies rounding by `1/|sin θ|`; each tile of 8
+//! samples whose step phase lies nearer 0 or π than ±π/2 runs in the
+//! shifted form instead (`z_{j+1} = z_{j−1} ± j·2 sin θ·z_j`, amplification
+//! `1/|cos θ|`), chosen at the tile's first sample, so a step phase that
+//! migrates across a row never nears the unstable points of its form. A
+//! path with zero range rate has no time dependence at all: its
+//! contributions to a pair, summed over the static paths once, are the
+//! same in every step (the kernel's base vector).
 //!
-//! # Error bound (relative to each path's amplitude)
-//! With `d = ⌊R/2⌋` for segments of `R` steps:
-//! - recurrence drift: `d·`[`ROTATION_ERROR`];
-//! - the tangent: `2π·|r₂|max·(Δd)²/2`;
+//! # Error bound (relative to the sum of the paths' amplitudes)
+//! Every output sample is wrong by at most the bound times `Σ_p |a_p|`.
+//! With `d = ⌊R/2⌋` for segments of `R` steps, each moving path `p`
+//! contributes, weighted by `|a_p|`:
+//! - its successor ([`ROTATION_ERROR`]) and per step its coefficient's
+//!   phase slip ([`COEFFICIENT_PHASE_ERROR`]) and the kernel's rounding
+//!   ([`resonator::step_rounding`]), all amplified by the path's `A_p`
+//!   ([`Analysis::weighted_amplification`]);
+//! - the tangent: `2π·|r₂,p|·(Δd)²/2`;
 //! - shared phasors: a transmitter's receivers share the step phasors of
 //!   its receiver 0; their step phases differ by the residual video
 //!   phase's `r₁` across the aperture, [`Analysis::rate_spread`] turns per
-//!   step, so `2π·spread·d`;
-//! - f32 evaluation: [`Analysis::evaluation_bound`] (seeds, codes, and the
-//!   summation, which grows with the number of terms summed);
+//!   step, so `2π·spread·(d + A)`;
 //!
-//! times the transmitters meeting in one raw row (CDM). Static paths only
-//! carry the evaluation error.
+//! and every path the f32 evaluation ([`Analysis::evaluation_bound`]:
+//! seeds, codes, and the summation, which grows with the number of terms
+//! summed); all times the transmitters meeting in one raw row (CDM).
 
 use beatsim_kernels::QuadraticTone;
 use beatsim_kernels::factored::{tiled_index, tiled_len, tiles, tones_to_tiled};
@@ -63,7 +76,8 @@ use crate::mimo::MimoScheme;
 use crate::path::Path;
 use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept, prepare};
 
-/// Relative error of a seed's successor, the seed times its step phasor:
+/// Relative error of a seed's successor, the seed times its step phasor
+/// (the resonator's second starting value):
 /// the f32 phasor, rounded once from f64 (≤ `√2·2⁻²⁵` = 4.2·10⁻⁸), and the
 /// f32 complex product (≤ `√5·2⁻²⁴` = 1.33·10⁻⁷).
 pub const ROTATION_ERROR: f64 = 1.8e-7;
