@@ -369,11 +369,8 @@ mod oscillator_method {
         }
     }
 
-    /// A long frame (1 ms chirps) with fast movers: the residual video
-    /// phase of the migrating delay, `−½μ(2vt/c)²`, bends the row constant
-    /// by ~0.03 turn over the frame, which the segment chord must follow.
-    #[test]
-    fn the_chord_follows_the_residual_video_phase_curvature() {
+    /// 100 MHz/µs chirps every 1 ms, 64 samples, 64 chirps, 2 Tx × 2 Rx TDM.
+    fn long_frame_radar() -> RadarConfig {
         let spec = WaveformSpec {
             start_frequency_hz: 77e9,
             sweep: Sweep::Slope { hz_per_s: 100e12 },
@@ -388,13 +385,21 @@ mod oscillator_method {
         };
         let w = Waveform::new(spec).unwrap();
         let a = AntennaArray::ula(2, 2, w.wavelength_m()).unwrap();
-        let cfg = RadarConfig::new(
+        RadarConfig::new(
             w,
             a,
             MimoScheme::Tdm,
             FrontEnd::new(FrontEndSpec::default()).unwrap(),
         )
-        .unwrap();
+        .unwrap()
+    }
+
+    /// A long frame (1 ms chirps) with fast movers: the residual video
+    /// phase of the migrating delay, `−½μ(2vt/c)²`, bends the row constant
+    /// by ~0.03 turn over the frame, which the segment chord must follow.
+    #[test]
+    fn the_chord_follows_the_residual_video_phase_curvature() {
+        let cfg = long_frame_radar();
         let paths: Vec<Path> = [(5.0, 60.0), (9.0, -55.0), (4.0, 0.0)]
             .iter()
             .map(|&(r, v)| Path::far_field(r, v, Complex::new(1e-3, 0.0), Vec3::X).unwrap())
@@ -421,27 +426,7 @@ mod oscillator_method {
     /// and segments longer than one step meet their bound.
     #[test]
     fn tile_forms_follow_a_step_phase_that_migrates_across_the_row() {
-        let spec = WaveformSpec {
-            start_frequency_hz: 77e9,
-            sweep: Sweep::Slope { hz_per_s: 100e12 },
-            chirp_duration_s: 30e-6,
-            chirp_interval_s: 1e-3,
-            adc_start_delay_s: 4e-6,
-            sample_rate_hz: 10e6,
-            samples_per_chirp: 64,
-            chirps_per_frame: 64,
-            frame_period_s: 0.1,
-            wave_speed_mps: SPEED_OF_LIGHT_MPS,
-        };
-        let w = Waveform::new(spec).unwrap();
-        let a = AntennaArray::ula(2, 2, w.wavelength_m()).unwrap();
-        let cfg = RadarConfig::new(
-            w,
-            a,
-            MimoScheme::Tdm,
-            FrontEnd::new(FrontEndSpec::default()).unwrap(),
-        )
-        .unwrap();
+        let cfg = long_frame_radar();
         let paths: Vec<Path> = [(5.0, 60.0, 1.0), (9.0, -55.0, 0.5), (4.0, 0.0, 0.2)]
             .iter()
             .map(|&(r, v, a)| Path::far_field(r, v, Complex::new(1e-3 * a, 0.0), Vec3::X).unwrap())
