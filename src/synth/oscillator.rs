@@ -196,10 +196,14 @@ impl Analysis {
         let array = config.array();
         let num_tx = array.num_tx();
         let (mut step_s, mut chain_steps) = (0.0_f64, 0);
-        for tx in 0..num_tx {
+        // Per transmitter: its chain's step and latest seed time, s.
+        let mut chains = [(0.0_f64, 0.0_f64); crate::array::MAX_TX];
+        for (tx, slot) in chains.iter_mut().enumerate().take(num_tx) {
             let c = PairChain::new(config, effects, tx, 0);
             step_s = step_s.max(c.step_s);
             chain_steps = chain_steps.max(c.steps);
+            let last = c.time(c.steps.saturating_sub(1));
+            *slot = (c.step_s, libm::fabs(c.t0).max(libm::fabs(last)));
         }
         let mut moving_paths = 0;
         let mut max_phase_curvature: f64 = 0.0;
@@ -221,7 +225,7 @@ impl Analysis {
             max_phase_curvature = max_phase_curvature.max(curvature);
             step_phase_drift = step_phase_drift.max(libm::fabs(q1) * step_s * span);
             let (mut path_amplification, mut path_spread): (f64, f64) = (1.0, 0.0);
-            for tx in 0..num_tx {
+            for (tx, &(step, latest)) in chains.iter().enumerate().take(num_tx) {
                 let rest1 = |rx| {
                     let delta = p.half_path_offset_m(array, tx, rx);
                     constants.pair(p, tx, delta).3.rest1
@@ -233,15 +237,11 @@ impl Analysis {
                 // The step phase as `Frame::run` forms it (receiver 0's
                 // pair), here at t = 0; the seeds' times move it by
                 // `2r₂Δ·t`.
-                let chain = PairChain::new(config, effects, tx, 0);
                 let delta = p.half_path_offset_m(array, tx, 0);
                 let (_, q1, _, phase) = constants.pair(p, tx, delta);
-                let step = chain.step_s;
                 let d0 = (phase.carrier1 + phase.rest1) * step;
                 let quarter = libm::fabs(frac(4.0 * d0));
                 let margin = (1.0 - quarter) * core::f64::consts::FRAC_PI_2;
-                let last = chain.time(chain.steps.saturating_sub(1));
-                let latest = libm::fabs(chain.t0).max(libm::fabs(last));
                 // Radians the step phase moves per sample (migration) and
                 // at the seeds' times (the residual video phase).
                 let per_sample = tau * libm::fabs(q1) * step;

@@ -610,18 +610,10 @@ fn with_oscillator_scratch<R>(
             forms,
             codes,
         } = &mut *buffers;
-        if bank.len() < len.bank {
-            bank.resize(len.bank, 0.0);
-        }
-        if sums.len() < len.sums {
-            sums.resize(len.sums, 0.0);
-        }
-        if forms.len() < len.forms {
-            forms.resize(len.forms, false);
-        }
-        if codes.len() < len.codes {
-            codes.resize(len.codes, num_complex::Complex32::new(0.0, 0.0));
-        }
+        grow(bank, len.bank, 0.0);
+        grow(sums, len.sums, 0.0);
+        grow(forms, len.forms, false);
+        grow(codes, len.codes, num_complex::Complex32::new(0.0, 0.0));
         f(oscillator::Scratch {
             bank: &mut bank[..len.bank],
             sums: &mut sums[..len.sums],
@@ -629,6 +621,14 @@ fn with_oscillator_scratch<R>(
             codes: &mut codes[..len.codes],
         })
     })
+}
+
+/// Grows `buffer` to at least `len` values (new ones `fill`), never shrinks.
+#[cfg(feature = "std")]
+fn grow<T: Clone>(buffer: &mut std::vec::Vec<T>, len: usize, fill: T) {
+    if buffer.len() < len {
+        buffer.resize(len, fill);
+    }
 }
 
 /// Frees the NUFFT plan and the oscillator scratch [`run`] keeps for this

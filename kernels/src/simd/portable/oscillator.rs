@@ -64,17 +64,25 @@ pub fn advance_sum(
             };
         }
         if let Some(w) = weights {
-            for ((r, i), w) in sr
-                .chunks_exact_mut(TILE)
-                .zip(si.chunks_exact_mut(TILE))
-                .zip(w)
-            {
-                let (a, b) = (load(r), load(i));
-                let (cr, ci) = (f32x8::splat(w.re), f32x8::splat(w.im));
-                store(b.mul_neg_add(ci, a * cr), r);
-                store(b.mul_add(cr, a * ci), i);
-            }
+            weigh_steps(sr, si, w);
         }
+    }
+}
+
+/// Multiplies each step's tile of one tile's sums (`sums_re`, `sums_im`,
+/// step after step) by its weight: the MIMO codes of [`advance_sum`] and
+/// of the resonator bank.
+#[inline(always)]
+pub(super) fn weigh_steps(sums_re: &mut [f32], sums_im: &mut [f32], weights: &[Complex32]) {
+    for ((r, i), w) in sums_re
+        .chunks_exact_mut(TILE)
+        .zip(sums_im.chunks_exact_mut(TILE))
+        .zip(weights)
+    {
+        let (a, b) = (load(r), load(i));
+        let (cr, ci) = (f32x8::splat(w.re), f32x8::splat(w.im));
+        store(b.mul_neg_add(ci, a * cr), r);
+        store(b.mul_add(cr, a * ci), i);
     }
 }
 

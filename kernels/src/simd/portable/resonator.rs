@@ -19,6 +19,7 @@
 use num_complex::Complex32;
 use wide::f32x8;
 
+use super::oscillator::weigh_steps;
 use crate::factored::{TILE, tiles};
 use crate::oscillator::tile_stride;
 use crate::resonator::{ResonatorBank, Successors};
@@ -90,7 +91,7 @@ pub fn advance(
                 coefficient: bank.coefficient,
                 phasors: match successors {
                     Successors::Held => None,
-                    Successors::Phasors { re, im } => Some((re, im, backwards)),
+                    Successors::Phasors { re, im } => Some((re, im)),
                 },
             };
             let g = group_size(count, v0);
@@ -130,16 +131,7 @@ pub fn advance(
             );
         }
         if let Some(w) = weights {
-            for ((r, i), w) in sr
-                .chunks_exact_mut(TILE)
-                .zip(si.chunks_exact_mut(TILE))
-                .zip(w)
-            {
-                let (a, b) = (load(r), load(i));
-                let (cr, ci) = (f32x8::splat(w.re), f32x8::splat(w.im));
-                store(b.mul_neg_add(ci, a * cr), r);
-                store(b.mul_add(cr, a * ci), i);
-            }
+            weigh_steps(sr, si, w);
         }
     }
 }
@@ -150,8 +142,8 @@ struct Planes<'a> {
     next_re: &'a mut [f32],
     next_im: &'a mut [f32],
     coefficient: &'a [f32],
-    /// Step phasors to set the successors from, and whether conjugated.
-    phasors: Option<(&'a [f32], &'a [f32], bool)>,
+    /// Step phasors to set the successors from (conjugated backwards).
+    phasors: Option<(&'a [f32], &'a [f32])>,
 }
 
 /// One recurrence step of a vector's tile: `(older, newer)` → the tile
@@ -248,10 +240,10 @@ fn group<const G: usize, const MASK: u8, const BACK: bool, const FIRST: bool, co
         (br[g], bi[g]) = match planes.phasors {
             // next = u·w (u·w̄ backwards), multiply then add as the scalar
             // backend.
-            Some((wr, wi, conjugate)) => {
+            Some((wr, wi)) => {
                 let c = load(&wr[at + g * TILE..]);
                 let d = load(&wi[at + g * TILE..]);
-                let d = if conjugate { -d } else { d };
+                let d = if BACK { -d } else { d };
                 (ar[g] * c - ai[g] * d, ar[g] * d + ai[g] * c)
             }
             None => (load(&nre[g * TILE..]), load(&nim[g * TILE..])),
