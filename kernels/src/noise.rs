@@ -2,14 +2,32 @@
 //! transform behind the thermal-noise generator.
 //!
 //! Two random 32-bit words make one circular complex Gaussian sample by the
-//! polar Box–Muller transform written in turns:
-//! `z = σ·√(−ln u)·e^{j2π·h/2³²}`, with `u = (⌊w₁/2⁹⌋ + ½)/2²³ ∈ (0, 1)`
-//! from the first word and the phase `h = w₂` taken as a 32-bit turn (its
-//! quadrant straight from the integer, as in the tone kernel). Then
-//! `|z|²/σ²` is exponential with mean 1 (so `E|z|² = σ²`, `E[Re²] = σ²/2`)
-//! and the phase is uniform; the 23-bit `u` (formed exactly in f32)
-//! truncates the tail at `|z|² = σ²·ln 2²⁴ = 16.6·σ²`, a missing
+//! polar Box–Muller transform, `z = σ·√(−ln u)·e^{jφ}`:
+//! - **radius**: `u = (⌊w₁/2⁸⌋ | 1)/2²⁴ ∈ (0, 1)` from the top 24 bits of
+//!   the first word (an odd 24-bit integer, exact in f32; the scale 2⁻²⁴
+//!   goes into the exponent of the logarithm);
+//! - **phase**: bits 7…29 of the second word give `x ∈ [−½, ½)` and
+//!   `φ₀ = π/4·(1 + 2x) ∈ [0, π/2)`; bit 31 flips the sign of `cos φ`,
+//!   bit 30 that of `sin φ`. A uniform `φ₀` reflected into a uniformly
+//!   chosen quadrant is uniform on the circle, and no quadrant logic or
+//!   swap is needed: with `θ = πx/2 ∈ [−π/4, π/4)`,
+//!   `cos φ₀ = (cos θ − sin θ)/√2` and `sin φ₀ = (cos θ + sin θ)/√2`, two
+//!   short polynomials with the `1/√2` folded into their coefficients.
+//!
+//! Then `|z|²/σ²` is exponential with mean 1 (so `E|z|² = σ²`,
+//! `E[Re²] = σ²/2`) and the phase is uniform (to 2⁻²⁵ turn); the 24-bit
+//! `u` truncates the tail at `|z|² = σ²·ln 2²⁴ = 16.6·σ²`, a missing
 //! probability of 2⁻²⁴ ≈ 6·10⁻⁸.
+//!
+//! **Accuracy** against the same transform in f64, per sample: at most
+//! 1.5·10⁻⁶·|z| (the largest over all 2²⁴ radius and 2²⁵ phase values is
+//! 1.11·10⁻⁶). `−ln u` uses the exponent bits and a degree-6 polynomial
+//! `−ln(1+f) ≈ f·Q(f)` on the mantissa folded onto `[√½, √2)` by an integer
+//! offset (relative error 1.1·10⁻⁶, halved by the square root; no division,
+//! no compare); `cos θ`, `sin θ` are degree-6 and degree-5 polynomials
+//! (absolute errors 2·10⁻⁸ and 4·10⁻⁷). Noise needs no more: these errors
+//! are 10⁻⁶ of one deviate, far below a 16-bit ADC's quantization, and
+//! shift tail probabilities by ~10⁻⁶ of themselves.
 //!
 //! `√` is IEEE; no FMA, so the SIMD backend is bit-identical to the scalar
 //! one.
@@ -21,19 +39,20 @@
 //! by the caller (the core seeds them from ChaCha8, `rand_chacha`). Both
 //! are deterministic and allocation-free. xoshiro128+ (Blackman and Vigna)
 //! is their generator for floating-point use: only its lowest bits are weak
-//! (linear), and the transform takes the radius from the top 23 bits and
-//! uses the low bits of the phase word only at 2⁻³² turn.
+//! (linear), and the transform uses the top 24 bits of the radius word and
+//! bits 7…31 of the phase word.
 //!
-//! `ln` uses the exponent bits and a degree-7 polynomial `ln(1+f) ≈ f·P(f)`
-//! on the mantissa reduced to `[√½, √2)` (relative error 2.7·10⁻⁷ in f32; no
-//! division).
+//! Within a block of 8 samples, sample position `i` takes the words of
+//! generator `[0, 1, 4, 5, 2, 3, 6, 7][i]`: the SIMD kernel interleaves real
+//! and imaginary parts inside the 128-bit halves of its vectors, without a
+//! cross-half shuffle.
 
 use num_complex::Complex32;
 
 use crate::error::KernelError;
 use crate::simd::active;
 
-/// `out[i] += σ·√(−ln u_i)·e^{j2πh_i}` from `bits[2i]` (radius) and
+/// `out[i] += σ·√(−ln u_i)·e^{jφ_i}` from `bits[2i]` (radius) and
 /// `bits[2i + 1]` (phase); see the [module docs](self).
 ///
 /// # Errors
@@ -44,11 +63,13 @@ use crate::simd::active;
 /// ```
 /// use beatsim_kernels::noise::add_complex_gaussian;
 /// use num_complex::Complex32;
-/// let bits = [0x8000_0000_u32, 0x4000_0000]; // u ≈ ½, phase a quarter turn
-/// let mut out = [Complex32::new(0.0, 0.0)];
+/// // u ≈ ½; phase bits 7…29 at ½ (φ₀ = π/4), then the cosine's sign flipped.
+/// let bits = [0x8000_0000_u32, 0x2000_0000, 0x8000_0000, 0xa000_0000];
+/// let mut out = [Complex32::new(0.0, 0.0); 2];
 /// add_complex_gaussian(&bits, 1.0, &mut out).unwrap();
-/// let r = (2.0_f32.ln()).sqrt(); // √(−ln ½)
-/// assert!(out[0].re.abs() < 1e-6 && (out[0].im - r).abs() < 1e-5);
+/// let a = (2.0_f32.ln()).sqrt() * core::f32::consts::FRAC_1_SQRT_2; // √(−ln ½)/√2
+/// assert!((out[0].re - a).abs() < 1e-5 && (out[0].im - a).abs() < 1e-5);
+/// assert!((out[1].re + a).abs() < 1e-5 && (out[1].im - a).abs() < 1e-5);
 /// ```
 pub fn add_complex_gaussian(
     bits: &[u32],
@@ -99,8 +120,10 @@ impl NoiseLanes {
     }
 
     /// The words of the next block of 8 samples, as
-    /// [`add_complex_gaussian_lanes`] would draw them: `[radius, phase]`,
-    /// lane `i` → sample `i` (for callers that split blocks across calls).
+    /// [`add_complex_gaussian_lanes`] would draw them: `[radius, phase]` in
+    /// sample order (element `i` for sample position `i`, already taken from
+    /// its generator as in the [module docs](self)), for callers that split
+    /// blocks across calls.
     ///
     /// # Examples
     /// ```
@@ -110,17 +133,15 @@ impl NoiseLanes {
     /// assert_ne!(radius, phase);
     /// ```
     pub fn next_block_words(&mut self) -> [[u32; 8]; 2] {
-        let radius = crate::simd::scalar::noise::xoshiro_step(&mut self.state);
-        let phase = crate::simd::scalar::noise::xoshiro_step(&mut self.state);
-        [radius, phase]
+        crate::simd::scalar::noise::block_words(&mut self.state)
     }
 }
 
-/// `out[i] += σ·√(−ln u_i)·e^{j2πh_i}` with the words drawn from `lanes`:
+/// `out[i] += σ·√(−ln u_i)·e^{jφ_i}` with the words drawn from `lanes`:
 /// per block of 8 samples one step of the eight generators gives the radius
-/// words (lane `i` → sample `i`), the next the phase words; a last partial
-/// block uses the first lanes of its two steps. See the
-/// [module docs](self).
+/// words, the next the phase words (sample position `i` takes generator
+/// `[0, 1, 4, 5, 2, 3, 6, 7][i]`); a last partial block uses the first
+/// positions of its two steps. See the [module docs](self).
 ///
 /// # Errors
 /// [`KernelError::NotFinite`] for a non-finite `sigma`.

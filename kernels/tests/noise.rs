@@ -50,20 +50,81 @@ fn simd_is_bit_identical_to_scalar_including_tails_and_extremes() {
     }
 }
 
+/// The transform in f64 from the words (the kernel's definition, see
+/// `beatsim_kernels::noise`): `u = (⌊w₀/2⁸⌋ | 1)/2²⁴`, phase bits 7…29 of
+/// `w₁` for `φ₀ ∈ [0, π/2)`, bits 31 and 30 the signs of cos and sin.
+fn reference_sample(w: [u32; 2]) -> (f64, f64, f64) {
+    let u = ((w[0] >> 8) | 1) as f64 / 16_777_216.0;
+    let r = (-u.ln()).sqrt();
+    let x = ((w[1] << 2) >> 9) as f64 / 8_388_608.0 - 0.5;
+    let phase = std::f64::consts::FRAC_PI_4 * (1.0 + 2.0 * x);
+    let re = if w[1] >> 31 == 1 {
+        -phase.cos()
+    } else {
+        phase.cos()
+    };
+    let im = if (w[1] >> 30) & 1 == 1 {
+        -phase.sin()
+    } else {
+        phase.sin()
+    };
+    (r, r * re, r * im)
+}
+
 #[test]
 fn every_sample_matches_the_f64_transform() {
-    // z = σ√(−ln u)·e^{j2πh/2³²} in f64 against the f32 kernel: the radius is
-    // exact to a few ulp, the phasor to the sincos bound (8e-8).
-    let bits = words(2 * 4096, 9);
-    let mut out = vec![Complex32::new(0.0, 0.0); 4096];
+    // The radius: −ln u to the polynomial's 1.1e-6 (relative) plus a few
+    // roundings, so √ halves it: 5.6e-7 + 4 ulp (2.4e-7) relative. The
+    // phasor: the polynomials' 4.0e-7 + 2e-8 plus 4 roundings of values
+    // ≤ 1 (2.4e-7). Together |δz| ≤ (8e-7 + 6.6e-7)·r; asserted 1.5e-6·r
+    // (the largest over all 2²⁴ radius and all 2²⁵ phase values, measured
+    // once: 1.11e-6·r).
+    let mut bits = words(2 * 65536, 9);
+    bits[..8].copy_from_slice(&[
+        0,
+        0,
+        u32::MAX,
+        u32::MAX,
+        0xff,
+        0x4000_0000,
+        0xffff_ff00,
+        0xc000_0000,
+    ]);
+    let n = bits.len() / 2;
+    let mut out = vec![Complex32::new(0.0, 0.0); n];
     add_complex_gaussian(&bits, 1.0, &mut out).unwrap();
+    let mut worst = 0.0_f64;
     for (z, w) in out.iter().zip(bits.chunks_exact(2)) {
-        let u = ((w[0] >> 9) as f64 + 0.5) / 8_388_608.0;
-        let r = (-u.ln()).sqrt();
-        let phase = std::f64::consts::TAU * w[1] as f64 / 4_294_967_296.0;
-        let (re, im) = (r * phase.cos(), r * phase.sin());
+        let (r, re, im) = reference_sample([w[0], w[1]]);
         let err = ((z.re as f64 - re).powi(2) + (z.im as f64 - im).powi(2)).sqrt();
-        assert!(err <= 4.2 * (1e-6 * r + 8e-8 * r), "{err} at r = {r}");
+        assert!(err <= 1.5e-6 * r, "{err} at r = {r}, words {w:x?}");
+        worst = worst.max(err / r);
+    }
+    // The bound is not loose by orders: the polynomials' error shows.
+    assert!(worst > 2e-7, "{worst}");
+}
+
+#[test]
+fn the_phase_is_uniform_over_the_circle() {
+    // 10⁶ samples in 16 sectors of arg z (each quadrant's sign bits and the
+    // two halves of φ₀ ∈ [0, π/2) in every one): each holds 1/16 within 5
+    // binomial σ.
+    const N: usize = 1_000_000;
+    let bits = words(2 * N, 77);
+    let mut z = vec![Complex32::new(0.0, 0.0); N];
+    add_complex_gaussian(&bits, 1.0, &mut z).unwrap();
+    let mut sectors = [0usize; 16];
+    for v in &z {
+        let turn = (v.im as f64).atan2(v.re as f64) / std::f64::consts::TAU;
+        sectors[((turn.rem_euclid(1.0) * 16.0) as usize).min(15)] += 1;
+    }
+    let (n, q) = (N as f64, 1.0 / 16.0);
+    for (i, &c) in sectors.iter().enumerate() {
+        let frac = c as f64 / n;
+        assert!(
+            (frac - q).abs() < 5.0 * (q * (1.0 - q) / n).sqrt(),
+            "sector {i}: {frac}"
+        );
     }
 }
 
@@ -123,9 +184,10 @@ fn xoshiro128plus(s: &mut [u32; 4]) -> u32 {
 fn lanes_draw_each_generator_in_order_and_backends_agree_bit_for_bit() {
     use beatsim_kernels::noise::{NoiseLanes, add_complex_gaussian_lanes};
     let seed: [u32; 32] = core::array::from_fn(|i| (i as u32 + 1).wrapping_mul(0x9e37_79b9));
-    // The sample of lane i in block b uses generator i's words 2b (radius)
-    // and 2b + 1 (phase): rebuild them with the reference generator and the
-    // word-based kernel.
+    // Sample position i of block b uses generator SAMPLE_LANE[i]'s words 2b
+    // (radius) and 2b + 1 (phase), SAMPLE_LANE = [0, 1, 4, 5, 2, 3, 6, 7]:
+    // rebuild them with the reference generator and the word-based kernel.
+    const SAMPLE_LANE: [usize; 8] = [0, 1, 4, 5, 2, 3, 6, 7];
     let n = 8 * 13 + 5;
     let mut gens: Vec<[u32; 4]> = (0..8)
         .map(|i| {
@@ -141,8 +203,8 @@ fn lanes_draw_each_generator_in_order_and_backends_agree_bit_for_bit() {
     for b in 0..n.div_ceil(8) {
         let radius: Vec<u32> = gens.iter_mut().map(xoshiro128plus).collect();
         let phase: Vec<u32> = gens.iter_mut().map(xoshiro128plus).collect();
-        for lane in 0..8 {
-            let i = 8 * b + lane;
+        for (position, &lane) in SAMPLE_LANE.iter().enumerate() {
+            let i = 8 * b + position;
             if i < n {
                 words[2 * i] = radius[lane];
                 words[2 * i + 1] = phase[lane];

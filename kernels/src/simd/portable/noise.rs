@@ -2,46 +2,69 @@
 
 use bytemuck::cast;
 use num_complex::Complex32;
-use wide::{CmpGt, f32x8, i32x8, u32x8};
+use wide::{f32x8, i32x8, u32x8};
 
-use super::sincos_turns_i32;
-use crate::simd::scalar::noise::LN_COEFFS;
+use crate::simd::scalar::noise::{
+    COS_COEFFS, LN_EXPONENT_BIAS, LN_OFFSET, NEG_LN_COEFFS, SAMPLE_LANE, SIN_COEFFS, SQRT_HALF_BITS,
+};
 
 const LANES: usize = 8;
 
+/// Lane-wise [`crate::simd::scalar::noise::neg_ln_unit`].
 #[inline(always)]
-fn ln_unit(u: f32x8) -> f32x8 {
-    let bits: i32x8 = cast(u);
-    let e = ((bits >> 23_u32) & i32x8::splat(0xff)) - i32x8::splat(127);
-    let m: f32x8 = cast((bits & i32x8::splat(0x007f_ffff)) | i32x8::splat(0x3f80_0000));
-    let big = m.cmp_gt(f32x8::splat(core::f32::consts::SQRT_2));
-    let m = big.blend(m * f32x8::splat(0.5), m);
-    let e = e + (cast::<f32x8, i32x8>(big) & i32x8::splat(1));
+fn neg_ln_unit(w: u32x8) -> f32x8 {
+    let v: i32x8 = cast((w >> 8_u32) | u32x8::splat(1));
+    let ix = cast::<f32x8, i32x8>(v.round_float()) + i32x8::splat(LN_OFFSET as i32);
+    let k = (ix >> 23_u32) - i32x8::splat(LN_EXPONENT_BIAS);
+    let m: f32x8 = cast((ix & i32x8::splat(0x007f_ffff)) + i32x8::splat(SQRT_HALF_BITS as i32));
     let f = m - f32x8::splat(1.0);
-    let c = LN_COEFFS.map(f32x8::splat);
-    let p = c[0]
-        + f * (c[1] + f * (c[2] + f * (c[3] + f * (c[4] + f * (c[5] + f * (c[6] + f * c[7]))))));
-    e.round_float() * f32x8::splat(core::f32::consts::LN_2) + f * p
+    let c = NEG_LN_COEFFS.map(f32x8::splat);
+    let q = c[0] + f * (c[1] + f * (c[2] + f * (c[3] + f * (c[4] + f * (c[5] + f * c[6])))));
+    k.round_float() * f32x8::splat(-core::f32::consts::LN_2) + f * q
 }
 
-/// `σ·√(−ln u)·e^{j2πh}` for 8 radius and phase words (lane-wise
-/// [`super::super::scalar::noise`]).
+/// Lane-wise [`crate::simd::scalar::noise::phasor`].
 #[inline(always)]
-fn transform(radius_words: i32x8, phase_words: i32x8, sigma: f32) -> (f32x8, f32x8) {
-    let mant = (radius_words >> 9_u32) & i32x8::splat(0x007f_ffff);
-    let u = (mant.round_float() + f32x8::splat(0.5)) * f32x8::splat(1.0 / 8_388_608.0);
-    let r = f32x8::splat(sigma) * (-ln_unit(u)).sqrt();
-    let (s, c) = sincos_turns_i32(phase_words);
-    (r * c, r * s)
+fn phasor(w: u32x8) -> (f32x8, f32x8) {
+    let x: f32x8 = cast(((w << 2_u32) >> 9_u32) | u32x8::splat(0x3f80_0000));
+    let x = x - f32x8::splat(1.5);
+    let x2 = x * x;
+    let [s0, s1, s2] = SIN_COEFFS.map(f32x8::splat);
+    let [c0, c1, c2, c3] = COS_COEFFS.map(f32x8::splat);
+    let s = x * (s0 + x2 * (s1 + x2 * s2));
+    let c = c0 + x2 * (c1 + x2 * (c2 + x2 * c3));
+    let sign = u32x8::splat(0x8000_0000);
+    let cos: f32x8 = cast(cast::<f32x8, u32x8>(c - s) ^ (w & sign));
+    let sin: f32x8 = cast(cast::<f32x8, u32x8>(c + s) ^ ((w << 1_u32) & sign));
+    (cos, sin)
 }
 
-/// Adds 8 lanes to 8 interleaved outputs (fixed length: vector shuffles).
+/// `σ·√(−ln u)·e^{jφ}` for 8 radius and phase words.
+#[inline(always)]
+fn transform(radius_words: u32x8, phase_words: u32x8, sigma: f32) -> (f32x8, f32x8) {
+    let r = f32x8::splat(sigma) * neg_ln_unit(radius_words).sqrt();
+    let (cos, sin) = phasor(phase_words);
+    (r * cos, r * sin)
+}
+
+/// The 16 interleaved floats of lanes `(re, im)` in sample order
+/// [`SAMPLE_LANE`]: the interleave stays inside 128-bit halves.
+#[inline(always)]
+fn interleave(re: f32x8, im: f32x8) -> [f32; 2 * LANES] {
+    let (re, im) = (re.to_array(), im.to_array());
+    core::array::from_fn(|i| {
+        let lane = SAMPLE_LANE[i / 2];
+        if i % 2 == 0 { re[lane] } else { im[lane] }
+    })
+}
+
+/// Adds 8 lanes to 8 outputs (fixed length: in-half unpacks).
 #[inline(always)]
 fn add_lanes(re: f32x8, im: f32x8, out: &mut [Complex32; LANES]) {
-    let (re, im) = (re.to_array(), im.to_array());
-    for lane in 0..LANES {
-        out[lane].re += re[lane];
-        out[lane].im += im[lane];
+    let add: &mut [f32; 2 * LANES] = bytemuck::cast_mut(out);
+    let v = interleave(re, im);
+    for (o, x) in add.iter_mut().zip(v) {
+        *o += x;
     }
 }
 
@@ -67,7 +90,7 @@ impl Lanes {
     }
 
     #[inline(always)]
-    fn step(&mut self) -> i32x8 {
+    fn step(&mut self) -> u32x8 {
         let [s0, s1, s2, s3] = self.0;
         let out = s0 + s3;
         let t = s1 << 9_u32;
@@ -78,7 +101,7 @@ impl Lanes {
         let s2 = s2 ^ t;
         let s3 = rotl::<11>(s3);
         self.0 = [s0, s1, s2, s3];
-        cast(out)
+        out
     }
 }
 
@@ -118,10 +141,10 @@ pub fn add_complex_gaussian_lanes(state: &mut [[u32; 8]; 4], sigma: f32, out: &m
         let radius = lanes.step();
         let phase = lanes.step();
         let (re, im) = transform(radius, phase, sigma);
-        let (re, im) = (re.to_array(), im.to_array());
-        for (lane, z) in tail.iter_mut().enumerate() {
-            z.re += re[lane];
-            z.im += im[lane];
+        let v = interleave(re, im);
+        for (z, x) in tail.iter_mut().zip(v.chunks_exact(2)) {
+            z.re += x[0];
+            z.im += x[1];
         }
     }
     lanes.store(state);
@@ -135,13 +158,12 @@ pub fn add_complex_gaussian(bits: &[u32], sigma: f32, out: &mut [Complex32]) {
         .chunks_exact_mut(LANES)
         .zip(bits.chunks_exact(2 * LANES))
     {
-        let radius_words: [i32; LANES] = core::array::from_fn(|i| w[2 * i] as i32);
-        let phase_words: [i32; LANES] = core::array::from_fn(|i| w[2 * i + 1] as i32);
-        let (re, im) = transform(i32x8::from(radius_words), i32x8::from(phase_words), sigma);
-        let (re, im) = (re.to_array(), im.to_array());
-        for (lane, z) in o.iter_mut().enumerate() {
-            z.re += re[lane];
-            z.im += im[lane];
+        // Lane `SAMPLE_LANE[i]` carries sample `i` (the map is an involution).
+        let radius: [u32; LANES] = core::array::from_fn(|l| w[2 * SAMPLE_LANE[l]]);
+        let phase: [u32; LANES] = core::array::from_fn(|l| w[2 * SAMPLE_LANE[l] + 1]);
+        let (re, im) = transform(u32x8::from(radius), u32x8::from(phase), sigma);
+        if let Ok(o) = <&mut [Complex32; LANES]>::try_from(o) {
+            add_lanes(re, im, o);
         }
     }
     super::super::scalar::noise::add_complex_gaussian(&bits[2 * whole..], sigma, tail);
