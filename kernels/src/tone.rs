@@ -55,9 +55,9 @@
 //! The scalar one streams each tone over `out` (two `u64` of state). The SIMD
 //! one tiles 16 samples × up to 16 tones, keeps the tile in registers while
 //! looping over the tones, and writes each output tile once per chunk of 16
-//! tones; its per-tone lane state lives in a 4 KiB on-stack array (on the
-//! Cortex-M4F, where `wide` falls back to plain arrays, the `scalar` feature
-//! needs only a few words of stack).
+//! tones; its per-tone lane state lives in a 4 KiB on-stack array. On the
+//! Cortex-M4F, where `wide` has no vector registers, the scalar backend is
+//! the one built (see `simd/mod.rs`), and it needs only a few words of stack.
 //!
 //! Throughput on the development machine (2-core AMD EPYC VM, ~3 GHz; 16
 //! tones × 256 samples × 1024 rows, `cargo bench -p beatsim-kernels --bench
