@@ -20,20 +20,28 @@ fn words(n: usize, seed: u64) -> Vec<u32> {
         .collect()
 }
 
+/// `(radius, phase)` word pairs at the edges: the smallest and largest `u`
+/// (`2⁻²⁴` and `1 − 2⁻²⁴`), the lowest radius bits alone, and phases at the
+/// ends of `φ₀ ∈ [0, π/2)` with each combination of the two sign bits.
+const EXTREME_WORDS: [u32; 12] = [
+    0,
+    0,
+    u32::MAX,
+    u32::MAX,
+    0xff,
+    0x4000_0000,
+    0xffff_ff00,
+    0xc000_0000,
+    0x8000_0000,
+    0x3fff_ffff,
+    1,
+    0xbfff_ff80,
+];
+
 #[test]
 fn simd_is_bit_identical_to_scalar_including_tails_and_extremes() {
     let mut bits = words(2 * 1003, 1);
-    // Extreme words: smallest and largest u, phases at quadrant boundaries.
-    bits[..8].copy_from_slice(&[
-        0,
-        0,
-        u32::MAX,
-        u32::MAX,
-        0xff,
-        0x4000_0000,
-        0xffff_ff00,
-        0xc000_0000,
-    ]);
+    bits[..EXTREME_WORDS.len()].copy_from_slice(&EXTREME_WORDS);
     for n in [0usize, 1, 7, 8, 9, 1003] {
         let (mut a, mut b) = (
             vec![Complex32::new(0.5, -0.5); n],
@@ -80,16 +88,7 @@ fn every_sample_matches_the_f64_transform() {
     // (the largest over all 2²⁴ radius and all 2²⁵ phase values, measured
     // once: 1.11e-6·r).
     let mut bits = words(2 * 65536, 9);
-    bits[..8].copy_from_slice(&[
-        0,
-        0,
-        u32::MAX,
-        u32::MAX,
-        0xff,
-        0x4000_0000,
-        0xffff_ff00,
-        0xc000_0000,
-    ]);
+    bits[..EXTREME_WORDS.len()].copy_from_slice(&EXTREME_WORDS);
     let n = bits.len() / 2;
     let mut out = vec![Complex32::new(0.0, 0.0); n];
     add_complex_gaussian(&bits, 1.0, &mut out).unwrap();
