@@ -5,7 +5,8 @@ use num_complex::Complex32;
 use wide::{f32x8, i32x8, u32x8};
 
 use crate::simd::scalar::noise::{
-    COS_COEFFS, LN_EXPONENT_BIAS, LN_OFFSET, NEG_LN_COEFFS, SAMPLE_LANE, SIN_COEFFS, SQRT_HALF_BITS,
+    COS_COEFFS, LN_EXPONENT_BIAS, LN_OFFSET, NEG_LN_2, NEG_LN_COEFFS, SAMPLE_LANE, SIGN,
+    SIN_COEFFS, SQRT_HALF_BITS,
 };
 
 const LANES: usize = 8;
@@ -20,7 +21,7 @@ fn neg_ln_unit(w: u32x8) -> f32x8 {
     let f = m - f32x8::splat(1.0);
     let c = NEG_LN_COEFFS.map(f32x8::splat);
     let q = c[0] + f * (c[1] + f * (c[2] + f * (c[3] + f * (c[4] + f * (c[5] + f * c[6])))));
-    k.round_float() * f32x8::splat(-core::f32::consts::LN_2) + f * q
+    k.round_float() * f32x8::splat(NEG_LN_2) + f * q
 }
 
 /// Lane-wise [`crate::simd::scalar::noise::phasor`].
@@ -33,7 +34,7 @@ fn phasor(w: u32x8) -> (f32x8, f32x8) {
     let [c0, c1, c2, c3] = COS_COEFFS.map(f32x8::splat);
     let s = x * (s0 + x2 * (s1 + x2 * s2));
     let c = c0 + x2 * (c1 + x2 * (c2 + x2 * c3));
-    let sign = u32x8::splat(0x8000_0000);
+    let sign = u32x8::splat(SIGN);
     let cos: f32x8 = cast(cast::<f32x8, u32x8>(c - s) ^ (w & sign));
     let sin: f32x8 = cast(cast::<f32x8, u32x8>(c + s) ^ ((w << 1_u32) & sign));
     (cos, sin)

@@ -3,7 +3,7 @@
 use num_complex::Complex32;
 
 /// `−ln 2` as f32.
-const NEG_LN_2: f32 = -core::f32::consts::LN_2;
+pub(crate) const NEG_LN_2: f32 = -core::f32::consts::LN_2;
 /// The bits of `√½` rounded down to f32: mantissas at or above
 /// `√2 − 1` carry into the exponent when this offset is added, which folds
 /// them onto `[√½, 1)` (the reduction without a compare).
@@ -37,7 +37,7 @@ pub(crate) const SIN_COEFFS: [f32; 3] = [1.110_715_2, -0.456_587_3, 0.054_919_13
 pub(crate) const COS_COEFFS: [f32; 4] = [0.707_106_77, -0.872_355_5, 0.179_321_32, -0.014_430_882];
 
 /// The sign bit of an f32.
-const SIGN: u32 = 0x8000_0000;
+pub(crate) const SIGN: u32 = 0x8000_0000;
 
 /// Sample position `i` of a block of 8 takes lane `SAMPLE_LANE[i]`'s words
 /// (the SIMD kernel interleaves real and imaginary parts within 128-bit
