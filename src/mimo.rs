@@ -26,8 +26,11 @@ use crate::error::{Error, buffer_len, positive};
 pub enum MimoScheme {
     /// Time division: in each block of M chirps, Tx `m` radiates in slot `m`.
     Tdm,
-    /// Doppler division: all Tx radiate every chirp, Tx `m` with the phase
-    /// code `exp(j2π·m·l/M)` on chirp `l` (S1 eq 26).
+    /// Doppler division: all Tx radiate every chirp; on chirp `l` the beat of
+    /// Tx `m` carries `exp(+j2π·m·l/M)` (S1 eq 26), so under the dechirp
+    /// convention `ref · conj(received)` Tx `m` radiates `exp(−j2π·m·l/M)`.
+    /// In the raw slow-time spectrum Tx `m` sits `m·L/M` bins above the
+    /// target's Doppler bin.
     Ddm,
     /// Binary phase: all Tx radiate every chirp, Tx `m` with sign
     /// `H[m][l mod M]` of the Sylvester–Hadamard matrix (S1 eqs 27–28);
@@ -114,9 +117,10 @@ impl MimoScheme {
         }
     }
 
-    /// Complex weight with which Tx `tx` radiates chirp `chirp` (M = `num_tx`):
-    /// TDM 1 in its slot and 0 elsewhere, DDM `exp(j2π·tx·chirp/M)`, BPM ±1,
-    /// FDM 1.
+    /// Complex weight of Tx `tx` on chirp `chirp` (M = `num_tx`) as it
+    /// appears in the dechirped beat: TDM 1 in its slot and 0 elsewhere, DDM
+    /// `exp(j2π·tx·chirp/M)` (the transmitter radiates its conjugate), BPM
+    /// ±1, FDM 1.
     pub fn code(&self, tx: usize, chirp: usize, num_tx: usize) -> Complex<f64> {
         let k = chirp % num_tx;
         match self {
