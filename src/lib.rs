@@ -38,7 +38,8 @@
 
 #[cfg(feature = "alloc")]
 extern crate alloc;
-#[cfg(feature = "std")]
+// Unit tests use `std` in every feature combination.
+#[cfg(any(feature = "std", test))]
 extern crate std;
 
 pub mod angle;

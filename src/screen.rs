@@ -305,7 +305,8 @@ pub(crate) fn prepare(
     }
 }
 
-#[cfg(test)]
+// The radar of these tests is the S1 chamber preset of `bench::scenes` (std).
+#[cfg(all(test, feature = "std"))]
 mod tests {
     use super::*;
     use crate::effects::Fidelity;

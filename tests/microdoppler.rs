@@ -222,7 +222,13 @@ fn constant_velocity_is_a_constant_line_in_doppler_time() {
     for (r0, v) in [(20.0, -5.0), (8.0, 7.0)] {
         let frames = constant_velocity(&cfg, n_frames, r0, v);
         let expected = apparent_velocity(&cfg, v);
-        for fft_len in [128, 125] {
+        // Lengths other than powers of two need `std`'s FFT plans.
+        let fft_lens: &[usize] = if cfg!(feature = "std") {
+            &[128, 125]
+        } else {
+            &[128]
+        };
+        for &fft_len in fft_lens {
             let opts = SpectrogramOptions {
                 window_len: Some(64),
                 hop: Some(16),

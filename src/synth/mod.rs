@@ -129,7 +129,7 @@ pub(crate) use crate::turns::frac;
 /// Rate `q₀` (turns/sample at the chirp-time origin), carrier phase
 /// `c₀ + c₁t` coefficients and the constant rest `r₀` of a pair's phase
 /// (see the factored method); for exports and tests.
-#[cfg_attr(not(feature = "alloc"), allow(dead_code))]
+#[cfg_attr(not(feature = "std"), allow(dead_code))]
 pub(crate) fn phase_terms(
     config: &RadarConfig,
     effects: Effects,

@@ -494,6 +494,7 @@ impl Scratch<'_> {
     ///
     /// # Examples
     /// ```
+    /// # #[cfg(feature = "std")] {
     /// use beatsim::bench::scenes::{firmware_paths, s1_chamber_radar};
     /// use beatsim::synth::oscillator::{Scratch, Settings};
     /// let config = s1_chamber_radar().unwrap();
@@ -502,6 +503,7 @@ impl Scratch<'_> {
     /// let some = Scratch::lengths_for(&config, settings, &paths);
     /// let any = Scratch::lengths(&config, settings);
     /// assert!(some.bank < any.bank && some.sums == any.sums);
+    /// # }
     /// ```
     pub fn lengths_for(config: &RadarConfig, settings: Settings, paths: &[Path]) -> ScratchLengths {
         let moving = paths.iter().filter(|p| p.range_rate_mps != 0.0).count();
@@ -667,6 +669,7 @@ pub fn synthesize(
 ///
 /// # Examples
 /// ```
+/// # #[cfg(feature = "std")] {
 /// use beatsim::bench::scenes::{firmware_paths, s1_chamber_radar};
 /// use beatsim::reference::SynthesisOptions;
 /// use beatsim::synth::oscillator::{self, Settings};
@@ -683,6 +686,7 @@ pub fn synthesize(
 /// oscillator::add(&config, &paths[8..], options, settings, &mut parts).unwrap();
 /// let worst = whole.iter().zip(&parts).map(|(a, b)| (a - b).norm()).fold(0.0, f32::max);
 /// assert!(worst < 1e-8, "{worst}");
+/// # }
 /// ```
 #[cfg(feature = "alloc")]
 pub fn add(
@@ -1114,7 +1118,7 @@ impl Frame<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use alloc::vec;
+    use std::vec;
 
     /// Each tile takes the form farther from its first sample's unstable
     /// points, and the coefficients of that form; whole tiles are written,

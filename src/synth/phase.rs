@@ -244,7 +244,7 @@ impl OffsetTerms {
 }
 
 /// [`PhaseConstants::pair`] with the constants computed on the spot.
-#[cfg_attr(not(feature = "alloc"), allow(dead_code))]
+#[cfg_attr(not(feature = "std"), allow(dead_code))]
 pub(crate) fn rate_terms(
     config: &RadarConfig,
     effects: Effects,
