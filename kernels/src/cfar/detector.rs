@@ -5,12 +5,13 @@ use super::detections::{Detection, Detections, is_local_peak};
 use super::engine::{Config, Engine, Levels, scratch_parts};
 use super::factors::{Counts, Rules, Scales, edge_table_len, solve_edge_table};
 use super::geometry::Axis;
-use super::threshold::check_probability;
+use super::threshold::{check_looks, check_probability};
 use super::{AxisWindow, CfarKind, EdgePolicy, InputLaw, MapShape};
 use crate::error::{KernelError, check_len};
 
 /// A 2-D CFAR detector: kind, window per axis, design false-alarm
-/// probability, input law, split axis (GO/SO) and optional peak grouping.
+/// probability, input law, looks per cell, split axis (GO/SO) and optional
+/// peak grouping.
 /// Construction solves the interior threshold factor once; `'t` is the
 /// lifetime of an optional table of edge-window factors
 /// ([`with_edge_factors`](Self::with_edge_factors); `'static` without one).
@@ -48,6 +49,7 @@ pub struct Cfar2d<'t> {
     windows: [AxisWindow; 2],
     probability: f64,
     law: InputLaw,
+    looks: usize,
     split_axis: usize,
     peak: Option<[usize; 2]>,
     cells: usize,
@@ -117,19 +119,15 @@ impl Cfar2d<'static> {
             kind,
             split_axis: 1,
             cells,
+            looks: 1,
         };
-        let full = rules.solve(
-            Counts {
-                all: cells,
-                before: cells / 2,
-            },
-            false_alarm_probability,
-        );
+        let full = rules.solve_full(false_alarm_probability);
         Ok(Self {
             kind,
             windows,
             probability: false_alarm_probability,
             law: InputLaw::SquareLaw,
+            looks: 1,
             split_axis: 1,
             peak: None,
             cells,
@@ -156,7 +154,8 @@ impl<'t> Cfar2d<'t> {
     /// scratch slice: a closed form per shape for CA, but `O(N)` Newton
     /// iterations for GO, SO and OS, which on small maps can cost more than
     /// the detection itself. Call this last: [`with_split_axis`](Self::with_split_axis)
-    /// drops the table (the input law and peak grouping keep it).
+    /// and [`with_looks`](Self::with_looks) drop the table (the input law
+    /// and peak grouping keep it).
     ///
     /// # Errors
     /// [`KernelError::BufferTooSmall`] if `table` is shorter than
@@ -196,6 +195,7 @@ impl<'t> Cfar2d<'t> {
             windows: self.windows,
             probability: self.probability,
             law: self.law,
+            looks: self.looks,
             split_axis: self.split_axis,
             peak: self.peak,
             cells: self.cells,
@@ -209,6 +209,7 @@ impl<'t> Cfar2d<'t> {
             kind: self.kind,
             split_axis: self.split_axis,
             cells: self.cells,
+            looks: self.looks,
         }
     }
 
@@ -234,6 +235,46 @@ impl<'t> Cfar2d<'t> {
     pub fn with_input_law(mut self, law: InputLaw) -> Self {
         self.law = law;
         self
+    }
+
+    /// The same detector for cells that each integrate `looks` looks:
+    /// powers summed over `looks` independent channels (or pulses) of the
+    /// same noise power, so that homogeneous noise cells are `Γ(looks)`
+    /// rather than exponential (a range–Doppler map summed over `K`
+    /// virtual channels has `K` looks). The factors are solved again for
+    /// the same `P_fa` ([`threshold_factor_with_looks`](super::threshold_factor_with_looks));
+    /// noise estimates are a cell's mean noise power (`looks` times the
+    /// per-look power). 1 look (the default) is the exponential model.
+    /// Drops an edge-factor table. With [`InputLaw::Linear`] the inputs
+    /// are the square roots of such sums (squared back internally); sums
+    /// of envelopes are a different statistic and not modelled.
+    ///
+    /// # Errors
+    /// [`KernelError::OutOfRange`] (`looks`) for 0 looks.
+    ///
+    /// # Examples
+    /// ```
+    /// use beatsim_kernels::cfar::{AxisWindow, Cfar2d, CfarKind, EdgePolicy};
+    ///
+    /// let w = [AxisWindow::new(1, 5, EdgePolicy::Cyclic), AxisWindow::new(1, 10, EdgePolicy::Truncated)];
+    /// let one = Cfar2d::new(CfarKind::CellAveraging, w, 1e-6)?;
+    /// let eight = one.with_looks(8)?;
+    /// // 10·log10 of the factor ratio: the one-look threshold is 5.9 dB too high
+    /// let db = 10.0 * (one.threshold_factor() / eight.threshold_factor()).log10();
+    /// assert!((db - 5.9).abs() < 0.05, "{db}");
+    /// # Ok::<(), beatsim_kernels::KernelError>(())
+    /// ```
+    pub fn with_looks(mut self, looks: usize) -> Result<Self, KernelError> {
+        check_looks(looks)?;
+        self.looks = looks;
+        self.full = self.rules().solve_full(self.probability);
+        self.edges = None;
+        Ok(self)
+    }
+
+    /// Looks integrated in every cell (1 by default).
+    pub fn looks(&self) -> usize {
+        self.looks
     }
 
     /// The same detector with GO/SO halves split along `axis` (0 or 1; 1 by

@@ -4,7 +4,7 @@
 //! table, or per run into scratch).
 
 use super::geometry::{Axis, Span};
-use super::threshold::{TrainingStatistic, mean_ratio, solve_factor};
+use super::threshold::{TrainingStatistic, mean_ratio_with_looks, solve_factor_with_looks};
 use super::{AxisWindow, CfarKind};
 
 /// Entries of [`Scales`] in a table.
@@ -45,13 +45,16 @@ impl Counts {
     }
 }
 
-/// What decides the statistic of a window: kind, split axis, full window.
+/// What decides the statistic of a window and its factor: kind, split
+/// axis, full window, looks per cell.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Rules {
     pub kind: CfarKind,
     pub split_axis: usize,
     /// Training cells of the full window.
     pub cells: usize,
+    /// Looks integrated in every cell (1: exponential cells).
+    pub looks: usize,
 }
 
 impl Rules {
@@ -116,11 +119,20 @@ impl Rules {
         }
     }
 
+    /// Solves the scales of the full (interior) window.
+    pub fn solve_full(&self, probability: f64) -> Scales {
+        let counts = Counts {
+            all: self.cells,
+            before: self.cells / 2,
+        };
+        self.solve(counts, probability)
+    }
+
     /// Solves the scales of a window with these counts.
     pub fn solve(&self, c: Counts, probability: f64) -> Scales {
         let statistic = self.statistic(c);
-        let factor = solve_factor(statistic, probability);
-        let bias = mean_ratio(statistic);
+        let factor = solve_factor_with_looks(statistic, self.looks, probability);
+        let bias = mean_ratio_with_looks(statistic, self.looks);
         let per_cell = |n: usize| if n == 0 { f64::NAN } else { factor / n as f64 };
         let (before, after) = match self.kind {
             CfarKind::CellAveraging => (factor / c.all as f64, factor / c.all as f64),

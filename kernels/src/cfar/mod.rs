@@ -112,7 +112,9 @@ mod detections;
 mod detector;
 mod engine;
 mod factors;
+mod gamma;
 mod geometry;
+mod integrated;
 mod order;
 mod profile;
 mod summed_area;
@@ -123,7 +125,8 @@ pub use detections::{AxisScale, Detection, Detections};
 pub use detector::Cfar2d;
 pub use profile::Cfar1d;
 pub use threshold::{
-    TrainingStatistic, false_alarm_probability, mean_noise_ratio, threshold_factor,
+    TrainingStatistic, false_alarm_probability, false_alarm_probability_with_looks,
+    mean_noise_ratio, mean_noise_ratio_with_looks, threshold_factor, threshold_factor_with_looks,
 };
 
 /// How the training cells become the noise statistic `Z`.

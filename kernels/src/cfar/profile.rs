@@ -88,6 +88,22 @@ impl<'t> Cfar1d<'t> {
         }
     }
 
+    /// The same detector for cells of `looks` looks each (see
+    /// [`Cfar2d::with_looks`]). Drops an edge-factor table.
+    ///
+    /// # Errors
+    /// [`KernelError::OutOfRange`] (`looks`) for 0 looks.
+    pub fn with_looks(self, looks: usize) -> Result<Self, KernelError> {
+        Ok(Self {
+            inner: self.inner.with_looks(looks)?,
+        })
+    }
+
+    /// Looks integrated in every cell.
+    pub fn looks(&self) -> usize {
+        self.inner.looks()
+    }
+
     /// The same detector keeping only detections that are the maximum of the
     /// input over `±half` cells (ties to the first cell); 0 turns grouping
     /// off.

@@ -29,6 +29,7 @@
 //! `Σ_{j≥b} C(a−1+j, j) (b/a)^j (1 + T/a + b/a)^(−(a+j)) + (a ↔ b)`, which
 //! has no cancellation.
 
+use super::integrated;
 use crate::error::KernelError;
 
 /// The statistic a CFAR detector forms from a concrete set of training
@@ -97,7 +98,7 @@ impl TrainingStatistic {
     }
 
     /// GO/SO with an empty half are the mean of the other half.
-    fn normalised(self) -> Self {
+    pub(crate) fn normalised(self) -> Self {
         match self {
             Self::GreatestOf { before, after } | Self::SmallestOf { before, after }
                 if before == 0 || after == 0 =>
@@ -178,6 +179,117 @@ pub fn threshold_factor(
     Ok(solve_factor(statistic, false_alarm_probability))
 }
 
+/// [`threshold_factor`] for cells that each integrate `looks` looks: sums
+/// of `looks` independent exponentials (`Γ(looks)` noise, e.g. a power map
+/// summed over `looks` channels), the cell under test included. `looks = 1`
+/// is [`threshold_factor`], bit for bit.
+///
+/// For more looks there is no closed form for any statistic (CA's `P_fa` is
+/// the regularized incomplete beta function `I_{N/(N+T)}(N·L, L)`, the
+/// others integrals of the gamma cdf and density; see
+/// [`false_alarm_probability_with_looks`]): `T` is found by Newton's
+/// method on `ln P_fa` safeguarded by bisection, from a bracket grown from
+/// the one-look CA factor, to within about 10⁻¹² relative for CA and
+/// 10⁻¹⁰ for GO, SO and OS (the accuracy of their quadrature).
+///
+/// # Errors
+/// As [`threshold_factor`], and [`KernelError::OutOfRange`] (`looks`) for
+/// 0 looks.
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::cfar::{TrainingStatistic, false_alarm_probability_with_looks, threshold_factor, threshold_factor_with_looks};
+///
+/// let ca = TrainingStatistic::Mean { cells: 290 };
+/// assert_eq!(threshold_factor_with_looks(ca, 1, 1e-6)?, threshold_factor(ca, 1e-6)?);
+/// // Eight looks average the noise: a lower factor for the same P_fa.
+/// let t8 = threshold_factor_with_looks(ca, 8, 1e-6)?;
+/// assert!(t8 < 0.3 * threshold_factor(ca, 1e-6)?);
+/// assert!((false_alarm_probability_with_looks(ca, 8, t8) / 1e-6 - 1.0).abs() < 1e-10);
+/// # Ok::<(), beatsim_kernels::KernelError>(())
+/// ```
+pub fn threshold_factor_with_looks(
+    statistic: TrainingStatistic,
+    looks: usize,
+    false_alarm_probability: f64,
+) -> Result<f64, KernelError> {
+    check_probability(false_alarm_probability)?;
+    check_looks(looks)?;
+    let statistic = statistic.check()?;
+    Ok(solve_factor_with_looks(
+        statistic,
+        looks,
+        false_alarm_probability,
+    ))
+}
+
+/// Checks a number of looks: at least 1.
+pub(crate) fn check_looks(looks: usize) -> Result<(), KernelError> {
+    if looks == 0 {
+        return Err(KernelError::OutOfRange { parameter: "looks" });
+    }
+    Ok(())
+}
+
+/// [`threshold_factor_with_looks`] for a statistic, a number of looks and
+/// a probability already checked.
+pub(crate) fn solve_factor_with_looks(statistic: TrainingStatistic, looks: usize, p: f64) -> f64 {
+    if looks == 1 {
+        return solve_factor(statistic, p);
+    }
+    let statistic = statistic.normalised();
+    let target = libm::log(p);
+    let g = |t: f64| {
+        let (ln_p, slope) = integrated::ln_pfa_and_slope(statistic, looks, t);
+        (ln_p - target, slope)
+    };
+    safeguarded_newton(g, solve_factor(statistic, p))
+}
+
+/// The root of a decreasing `g` with `g(0) > 0`, given `(g, g')`: Newton
+/// steps inside the bracket `(lo, hi)` that every evaluation narrows, a
+/// bisection where a step would leave it (or doubling while no upper end
+/// is known). Stops as [`newton`] does, or when the bracket is 4 ulps wide;
+/// a root beyond `f64::MAX` gives `f64::MAX`.
+fn safeguarded_newton(g: impl Fn(f64) -> (f64, f64), start: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0_f64, f64::INFINITY);
+    let mut t = start.clamp(f64::MIN_POSITIVE, f64::MAX);
+    let mut last_step = f64::INFINITY;
+    for _ in 0..200 {
+        let (value, slope) = g(t);
+        if value == 0.0 {
+            return t;
+        }
+        if value > 0.0 {
+            lo = t;
+        } else {
+            hi = t;
+        }
+        let newton = t - value / slope;
+        let next = if slope < 0.0 && newton > lo && newton < hi {
+            newton
+        } else if hi.is_finite() {
+            0.5 * (lo + hi)
+        } else {
+            2.0 * t
+        };
+        if !next.is_finite() || next >= f64::MAX {
+            return f64::MAX;
+        }
+        let step = (next - t).abs();
+        t = next;
+        let narrow = hi.is_finite() && hi - lo <= 4.0 * f64::EPSILON * hi;
+        if narrow
+            || step <= 4.0 * f64::EPSILON * t
+            || (step <= 1e-10 * t && step > 0.5 * last_step)
+        {
+            return t;
+        }
+        last_step = step;
+    }
+    t
+}
+
 /// [`threshold_factor`] for a statistic and probability already checked.
 ///
 /// `g(T) = ln P_fa(T) − ln P` is the cumulant-generating function of `−Z/σ²`
@@ -241,6 +353,48 @@ pub fn false_alarm_probability(statistic: TrainingStatistic, factor: f64) -> f64
     match statistic.check() {
         Ok(s) => libm::exp(ln_pfa_and_slope(s, factor.max(0.0)).0),
         Err(_) => f64::NAN,
+    }
+}
+
+/// [`false_alarm_probability`] for cells of `looks` looks each
+/// ([`threshold_factor_with_looks`]); `looks = 1` is
+/// [`false_alarm_probability`], bit for bit. With `L` looks the cells are
+/// `Γ(L)` in units of the per-look noise power and
+/// `P_fa(T) = E[Q(L, T·Z)]`, `Q` the regularized upper incomplete gamma
+/// function (the survival function of the CUT):
+///
+/// | statistic | `P_fa(T)` for `L` looks |
+/// |---|---|
+/// | CA, `N` cells | `I_{N/(N+T)}(NL, L) = (1 + T/N)^(−NL) Σ_{m<L} C(NL−1+m, m) (T/(N+T))^m` |
+/// | SO, GO, OS | `∫ f_Z(z) Q(L, T·z) dz`, `f_Z` from the gamma cdf, survival function and density (`docs/MODEL.md` §14) |
+///
+/// CA is exact (rounding only); GO, SO and OS are integrated numerically
+/// to about 10⁻¹⁰ relative.
+///
+/// Returns NaN for a statistic without cells, an invalid rank or 0 looks.
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::cfar::{TrainingStatistic, false_alarm_probability_with_looks};
+///
+/// // One training cell, two looks: P(C > T·S) for C, S ~ Γ(2) is
+/// // I_{1/(1+T)}(2, 2) = (1 + T)^(−2)·(1 + 2T/(1 + T)).
+/// let ca = TrainingStatistic::Mean { cells: 1 };
+/// let t = 3.0_f64;
+/// let want = (1.0 / (1.0 + t)).powi(2) * (1.0 + 2.0 * t / (1.0 + t));
+/// assert!((false_alarm_probability_with_looks(ca, 2, t) / want - 1.0).abs() < 1e-14);
+/// ```
+pub fn false_alarm_probability_with_looks(
+    statistic: TrainingStatistic,
+    looks: usize,
+    factor: f64,
+) -> f64 {
+    if looks == 1 {
+        return false_alarm_probability(statistic, factor);
+    }
+    match (statistic.check(), check_looks(looks)) {
+        (Ok(s), Ok(())) => libm::exp(integrated::ln_pfa_and_slope(s, looks, factor.max(0.0)).0),
+        _ => f64::NAN,
     }
 }
 
@@ -435,6 +589,39 @@ pub fn mean_noise_ratio(statistic: TrainingStatistic) -> f64 {
         Ok(s) => mean_ratio(s),
         Err(_) => f64::NAN,
     }
+}
+
+/// [`mean_noise_ratio`] for cells of `looks` looks each: `E[Z]` over the
+/// mean of a cell (`L·σ²` for `L` looks of power σ²), so that `Z` divided
+/// by it estimates a cell's mean noise power without bias. `looks = 1` is
+/// [`mean_noise_ratio`], bit for bit; CA gives 1 for any number of looks,
+/// GO, SO and OS `∫ z f_Z(z) dz/L` by quadrature (≈ 10⁻¹⁰ relative).
+///
+/// Returns NaN for a statistic without cells, an invalid rank or 0 looks.
+///
+/// # Examples
+/// ```
+/// use beatsim_kernels::cfar::{TrainingStatistic, mean_noise_ratio, mean_noise_ratio_with_looks};
+///
+/// // More looks concentrate both half means near the cell mean.
+/// let so = TrainingStatistic::SmallestOf { before: 4, after: 4 };
+/// let (one, eight) = (mean_noise_ratio(so), mean_noise_ratio_with_looks(so, 8));
+/// assert!(one < eight && eight < 1.0);
+/// ```
+pub fn mean_noise_ratio_with_looks(statistic: TrainingStatistic, looks: usize) -> f64 {
+    match (statistic.check(), check_looks(looks)) {
+        (Ok(s), Ok(())) => mean_ratio_with_looks(s, looks),
+        _ => f64::NAN,
+    }
+}
+
+/// [`mean_noise_ratio_with_looks`] for a statistic and looks already
+/// checked.
+pub(crate) fn mean_ratio_with_looks(statistic: TrainingStatistic, looks: usize) -> f64 {
+    if looks == 1 {
+        return mean_ratio(statistic);
+    }
+    integrated::mean_ratio(statistic.normalised(), looks)
 }
 
 /// [`mean_noise_ratio`] for a statistic already checked.
