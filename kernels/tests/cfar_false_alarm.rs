@@ -221,6 +221,74 @@ fn one_d_false_alarm_rates_match_the_design() {
     }
 }
 
+/// A map of noise cells that each integrate `looks` looks: the sum of
+/// `looks` independent unit-power square-law samples `|z|²` (`Γ(looks)`,
+/// as in a power map summed over `looks` channels).
+fn integrated_noise_map(rng: &mut SplitMix64, looks: usize, len: usize) -> Vec<f32> {
+    (0..len)
+        .map(|_| (0..looks).map(|_| f64::from(rng.noise_power())).sum::<f64>() as f32)
+        .collect()
+}
+
+/// Cells of 1, 4 and 8 looks: ≥ 1.07·10⁶ tested cells per run, every kind,
+/// cyclic and truncated axes (the clipped cells on their own too), at 10⁻²
+/// and 10⁻³, raw decisions (no peak grouping), with the detector told the
+/// number of looks. The one-look factor would give 1.2·10⁻⁵ at a design
+/// 10⁻² on 4-look CA cells, hundreds of standard deviations away.
+#[test]
+fn integrated_cells_false_alarm_rates_match_the_design() {
+    let maps = 672;
+    for looks in [1, 4, 8] {
+        let mut rng = SplitMix64(0x000f_a15e_a1a3 + looks as u64);
+        let data = integrated_noise_map(&mut rng, looks, maps * SHAPE.n0 * SHAPE.n1);
+        for edge in [EdgePolicy::Cyclic, EdgePolicy::Truncated] {
+            for kind in kinds(72) {
+                for p in [1e-2, 1e-3] {
+                    let plain = Cfar2d::new(kind, window_2d(edge), p)
+                        .unwrap()
+                        .with_looks(looks)
+                        .unwrap();
+                    let mut table = vec![0.0; plain.edge_table_len()];
+                    let cfar = plain.with_edge_factors(&mut table).unwrap();
+                    let mut scratch = vec![0.0; cfar.scratch_len(SHAPE)];
+                    let mut mask = vec![false; SHAPE.n0 * SHAPE.n1];
+                    let mut total = Counts::default();
+                    for map in data.chunks_exact(SHAPE.n0 * SHAPE.n1) {
+                        total.add(count_2d(&cfar, map, &mut scratch, &mut mask));
+                    }
+                    assert!(total.tested >= 1_000_000);
+                    let what = format!("2-D {kind:?} {edge:?}, {looks} looks");
+                    assert_rate(&what, total.alarms, total.tested, p);
+                    if edge == EdgePolicy::Truncated {
+                        let what = format!("{what} clipped cells");
+                        assert_rate(&what, total.edge_alarms, total.edge_tested, p);
+                    }
+                }
+            }
+        }
+        // 1-D, truncated: every kind
+        let window = AxisWindow::new(WINDOW_1D.0, WINDOW_1D.1, EdgePolicy::Truncated);
+        let profiles = data.len() / PROFILE;
+        for kind in kinds(2 * WINDOW_1D.1) {
+            let p = 1e-2;
+            let plain = Cfar1d::new(kind, window, p)
+                .unwrap()
+                .with_looks(looks)
+                .unwrap();
+            let mut table = vec![0.0; plain.edge_table_len()];
+            let cfar = plain.with_edge_factors(&mut table).unwrap();
+            let mut scratch = vec![0.0; cfar.scratch_len(PROFILE)];
+            let mut mask = vec![false; PROFILE];
+            let mut total = Counts::default();
+            for profile in data.chunks_exact(PROFILE).take(profiles) {
+                total.add(count_1d(&cfar, profile, &mut scratch, &mut mask));
+            }
+            let what = format!("1-D {kind:?} Truncated, {looks} looks");
+            assert_rate(&what, total.alarms, total.tested, p);
+        }
+    }
+}
+
 /// Sample variance of `counts` over its binomial variance for `cells`
 /// tested cells per count, with its approximate standard error.
 fn inflation(counts: &[usize], cells: usize, p: f64) -> (f64, f64) {
