@@ -90,7 +90,7 @@ impl AntennaArray {
                     v.push(Vec3::new(0.0, c as f64 * dy, r as f64 * dz))
                         .map_err(|_| Error::TooMany {
                             parameter: name,
-                            count: cols * rows,
+                            count: cols.saturating_mul(rows),
                             max: MAX_TX,
                         })?;
                 }
@@ -301,6 +301,27 @@ mod tests {
             AntennaArray::new(&[Vec3::new(f64::NAN, 0.0, 0.0)], &[Vec3::ZERO]),
             Err(Error::NotFinite { .. })
         ));
+    }
+
+    #[test]
+    fn rejects_grids_whose_element_count_overflows() {
+        for (cols, rows) in [(usize::MAX, 2), (2, usize::MAX), (usize::MAX, usize::MAX)] {
+            assert!(matches!(
+                AntennaArray::planar(cols, rows, 4, 1, 0.004),
+                Err(Error::TooMany {
+                    parameter: "tx elements",
+                    count: usize::MAX,
+                    ..
+                })
+            ));
+            assert!(matches!(
+                AntennaArray::planar(1, 1, cols, rows, 0.004),
+                Err(Error::TooMany {
+                    parameter: "rx elements",
+                    ..
+                })
+            ));
+        }
     }
 
     #[test]

@@ -119,6 +119,13 @@ pub enum Error {
         /// ADC sample rate in hertz.
         sample_rate_hz: f64,
     },
+    /// A size formed from the input (a product of counts, e.g. `n·n`
+    /// matrix entries or `chirps·channels·samples` cube elements) exceeds
+    /// `usize::MAX`.
+    SizeOverflow {
+        /// What the size is of.
+        parameter: &'static str,
+    },
     /// Two inputs disagree in a way no single parameter explains.
     Inconsistent {
         /// What is inconsistent.
@@ -221,6 +228,9 @@ impl fmt::Display for Error {
                 f,
                 "path {path} has a beat frequency of {beat_frequency_hz} Hz, outside the ADC band [0, {sample_rate_hz}) Hz"
             ),
+            Error::SizeOverflow { parameter } => {
+                write!(f, "the size of the {parameter} overflows usize")
+            }
             Error::Inconsistent { what } => write!(f, "inconsistent input: {what}"),
             Error::NotPositiveDefinite { parameter, pivot } => write!(
                 f,
@@ -279,6 +289,15 @@ pub(crate) fn nonzero(parameter: &'static str, value: usize) -> Result<usize, Er
     } else {
         Ok(value)
     }
+}
+
+/// The product of `factors`, or [`Error::SizeOverflow`] (`parameter`) if
+/// it exceeds `usize::MAX`.
+pub(crate) fn checked_size(parameter: &'static str, factors: &[usize]) -> Result<usize, Error> {
+    factors
+        .iter()
+        .try_fold(1_usize, |acc, &f| acc.checked_mul(f))
+        .ok_or(Error::SizeOverflow { parameter })
 }
 
 /// Checks that a buffer has the required length.

@@ -197,9 +197,28 @@ pub struct CubeShape {
 }
 
 impl CubeShape {
-    /// Number of complex elements.
+    /// Number of complex elements, saturating at `usize::MAX` (a length no
+    /// buffer has, so a length check against it fails rather than wraps);
+    /// [`checked_len`](Self::checked_len) tells overflow apart.
+    ///
+    /// # Examples
+    /// ```
+    /// use beatsim::mimo::CubeShape;
+    /// let huge = CubeShape { chirps: 1 << 32, channels: 1, samples: 1 << 32 };
+    /// assert_eq!(huge.len(), usize::MAX);
+    /// assert_eq!(huge.checked_len(), None);
+    /// assert_eq!(CubeShape { chirps: 2, channels: 3, samples: 4 }.checked_len(), Some(24));
+    /// ```
     pub fn len(&self) -> usize {
-        self.chirps * self.channels * self.samples
+        self.checked_len().unwrap_or(usize::MAX)
+    }
+
+    /// Number of complex elements, `None` if `chirps·channels·samples`
+    /// overflows `usize`.
+    pub fn checked_len(&self) -> Option<usize> {
+        self.chirps
+            .checked_mul(self.channels)?
+            .checked_mul(self.samples)
     }
 
     /// True when the cube holds no element.

@@ -427,6 +427,13 @@ fn bad_inputs_are_typed_errors() {
         ..opts
     };
     assert!(matches!(good.detect(&bad_pfa), Err(Error::Kernel(_))));
+    let no_looks = DetectOptions { looks: 0, ..opts };
+    assert_eq!(
+        good.detect(&no_looks),
+        Err(Error::Kernel(KernelError::OutOfRange {
+            parameter: "looks"
+        }))
+    );
     // More detections than the list holds: counted, or an error from `detect`.
     let noisy = RangeDopplerMap::compute(
         &cfg,
@@ -463,4 +470,38 @@ fn bad_inputs_are_typed_errors() {
         rd.detect(&siso, &opts, &MapOptions::default()),
         Err(Error::Inconsistent { .. })
     ));
+}
+
+/// Noise alone on 8 virtual channels, rectangular windows (independent
+/// bins): the raw decisions (no peak grouping) of `RangeDopplerCube::detect`
+/// on the channel-integrated map, whose noise cells are `Γ(8)`, occur at
+/// the design rate 10⁻² over 20 frames of 64 × 64 cells, within
+/// `4·√(1.5·n·p(1 − p))` (the bound of `kernels/tests/cfar_false_alarm.rs`).
+/// With one look the same factor would give ≈ 2·10⁻⁹.
+#[test]
+fn cube_detection_holds_the_design_rate_on_the_integrated_map() {
+    let cfg = small_radar(64, 64, 1, 8, MimoScheme::Tdm);
+    let opts = MapOptions {
+        range_window: Window::Rectangular,
+        doppler_window: Window::Rectangular,
+        ..MapOptions::default()
+    };
+    let p = 1e-2;
+    let detect = DetectOptions {
+        false_alarm_probability: p,
+        peak_grouping: [0, 0],
+        ..DetectOptions::default()
+    };
+    let (mut alarms, mut cells) = (0, 0);
+    for seed in 0..20 {
+        let rd = RangeDopplerCube::compute(&cfg, &virtual_cube(&cfg, &[], Some(100 + seed)), &opts)
+            .unwrap();
+        assert_eq!(rd.shape().channels, 8);
+        alarms += rd.detect(&cfg, &detect, &opts).unwrap().len();
+        cells += rd.shape().chirps * rd.shape().samples;
+    }
+    let (n, expected) = (cells as f64, cells as f64 * p);
+    let z = (alarms as f64 - expected) / (n * p * (1.0 - p)).sqrt();
+    println!("{alarms} alarms in {cells} cells (design {expected:.0}), z = {z:+.2}");
+    assert!(z.abs() <= 4.0 * 1.5_f64.sqrt(), "z = {z}");
 }

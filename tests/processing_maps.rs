@@ -414,6 +414,45 @@ fn wrong_sizes_and_geometries_are_typed_errors() {
         maps::integrate_channels(shape, &cube, &mut p),
         Err(size("power map", 32, 31))
     );
+    // Shapes whose element count overflows usize: a typed error in release
+    // (where the product wraps) and debug (where it panics) alike.
+    let half = 1_usize << (usize::BITS / 2);
+    let overflow = |parameter| Error::SizeOverflow { parameter };
+    for huge in [
+        CubeShape {
+            chirps: half,
+            channels: 1,
+            samples: half,
+        },
+        CubeShape {
+            chirps: 2,
+            channels: usize::MAX,
+            samples: 2,
+        },
+    ] {
+        assert_eq!(huge.checked_len(), None);
+        assert_eq!(huge.len(), usize::MAX);
+        assert_eq!(
+            maps::range_fft(huge, &[], &[], &mut p8, &mut []),
+            Err(overflow("cube"))
+        );
+        assert_eq!(
+            maps::doppler_fft(huge, &[], &[], &mut p8, &mut [], &mut []),
+            Err(overflow("cube"))
+        );
+        assert_eq!(
+            maps::integrate_channels(huge, &[], &mut []),
+            Err(overflow("cube"))
+        );
+        assert_eq!(
+            maps::angle_spectrum(huge, &[], 0, 0, &[], &mut p4, &mut []),
+            Err(overflow("cube"))
+        );
+        assert_eq!(
+            maps::angle_fft(huge, &[], &[], &mut p4, &mut [], &mut []),
+            Err(overflow("cube"))
+        );
+    }
     assert_eq!(maps::power(&cube, &mut p), Err(size("power map", 64, 31)));
     assert_eq!(
         maps::power_db(&cube, &mut p),

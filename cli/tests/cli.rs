@@ -681,3 +681,55 @@ fn every_cfar_kind_of_the_scenario_detects_the_s1_target() {
         ],
     );
 }
+
+/// `[processing.cfar] group_peaks`: a wrong type is an error at its
+/// position; `false` keeps every raw CFAR hit, so at a loose P_fa a noisy
+/// S1 scene reports at least as many detections as with grouping, and the
+/// manifest records the choice.
+#[test]
+fn peak_grouping_is_a_scenario_option() {
+    let dir = scratch("group");
+    let text = format!(
+        "{}\n[processing.cfar]\npfa = 1e-3\ngroup_peaks = 1\n",
+        show("s1-site-c")
+    );
+    let file = dir.join("type.toml");
+    std::fs::write(&file, &text).unwrap();
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("group_peaks"))
+        .unwrap()
+        + 1;
+    fails_with(
+        &file,
+        2,
+        &[&format!("type.toml:{line}:15:"), "invalid type"],
+    );
+    let mut counts = Vec::new();
+    for group in [true, false] {
+        let text = format!(
+            "{}\n[processing.cfar]\npfa = 1e-3\ngroup_peaks = {group}\n",
+            show("s1-site-c")
+        );
+        let file = dir.join(format!("{group}.toml"));
+        std::fs::write(&file, text).unwrap();
+        let out_dir = dir.join(format!("out-{group}"));
+        ok(&run(&[
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+            "-q",
+        ]));
+        let m = json(&out_dir.join("manifest.json"));
+        let method = m["detection"]["method"].as_str().unwrap().to_owned();
+        let grouping = if group {
+            "3x3 peak grouping"
+        } else {
+            "no peak grouping"
+        };
+        assert!(method.contains(grouping), "{method}");
+        counts.push(m["detection"]["detections"].as_u64().unwrap());
+    }
+    assert!(counts[1] > counts[0], "{counts:?}");
+}

@@ -226,7 +226,11 @@ fn one_d_false_alarm_rates_match_the_design() {
 /// as in a power map summed over `looks` channels).
 fn integrated_noise_map(rng: &mut SplitMix64, looks: usize, len: usize) -> Vec<f32> {
     (0..len)
-        .map(|_| (0..looks).map(|_| f64::from(rng.noise_power())).sum::<f64>() as f32)
+        .map(|_| {
+            (0..looks)
+                .map(|_| f64::from(rng.noise_power()))
+                .sum::<f64>() as f32
+        })
         .collect()
 }
 

@@ -184,10 +184,11 @@ fn smallest_of_part(a: usize, b: usize, looks: usize, t: f64) -> f64 {
     for j in 0..b * looks {
         for m in 0..looks {
             let (jf, mf) = (j as f64, m as f64);
-            let ln_term = ln_fact(big_a - 1.0 + mf + jf) - ln_fact(big_a - 1.0) - ln_fact(mf) - ln_fact(jf)
-                + mf * (t / af).ln()
-                + jf * (bf / af).ln()
-                - (big_a + mf + jf) * u.ln();
+            let ln_term =
+                ln_fact(big_a - 1.0 + mf + jf) - ln_fact(big_a - 1.0) - ln_fact(mf) - ln_fact(jf)
+                    + mf * (t / af).ln()
+                    + jf * (bf / af).ln()
+                    - (big_a + mf + jf) * u.ln();
             sum += ln_term.exp();
         }
     }

@@ -12,7 +12,7 @@ use num_complex::Complex;
 use num_traits::Float;
 
 use crate::array::AntennaArray;
-use crate::error::{Error, buffer_len};
+use crate::error::{Error, buffer_len, checked_size};
 use crate::mimo::CubeShape;
 
 type C64 = Complex<f64>;
@@ -136,7 +136,11 @@ fn accumulate<F: Float>(
     out: &mut [C64],
     get: impl Fn(usize, usize) -> Complex<F>,
 ) -> Result<(), Error> {
-    buffer_len("covariance", n * n, out.len())?;
+    buffer_len(
+        "covariance",
+        checked_size("covariance", &[n, n])?,
+        out.len(),
+    )?;
     if count == 0 {
         return Err(Error::ZeroCount {
             parameter: "snapshots",
@@ -192,7 +196,7 @@ fn accumulate<F: Float>(
 /// ```
 pub fn forward_backward_average(array: &AntennaArray, r: &mut [C64]) -> Result<(), Error> {
     let n = array.virtual_channels();
-    buffer_len("covariance", n * n, r.len())?;
+    buffer_len("covariance", checked_size("covariance", &[n, n])?, r.len())?;
     let ends = array
         .virtual_position_m(0)
         .zip(array.virtual_position_m(n - 1));

@@ -16,7 +16,7 @@
 
 use num_complex::Complex;
 
-use crate::error::{Error, buffer_len};
+use crate::error::{Error, buffer_len, checked_size};
 
 type C64 = Complex<f64>;
 
@@ -41,6 +41,7 @@ pub struct EigenReport {
 /// `1e-12` of its largest entry) and returns its Frobenius norm.
 ///
 /// # Errors
+/// [`Error::SizeOverflow`] if `n²` overflows `usize`;
 /// [`Error::BufferSize`] for a wrong length, [`Error::NotFinite`] for a
 /// non-finite entry, [`Error::Inconsistent`] when it is not Hermitian.
 ///
@@ -53,7 +54,7 @@ pub struct EigenReport {
 /// assert!(check_hermitian("r", &[c(1.0, 0.0), c(1.0, 0.0), c(0.0, 0.0), c(1.0, 0.0)], 2).is_err());
 /// ```
 pub fn check_hermitian(parameter: &'static str, a: &[C64], n: usize) -> Result<f64, Error> {
-    buffer_len(parameter, n * n, a.len())?;
+    buffer_len(parameter, checked_size(parameter, &[n, n])?, a.len())?;
     let mut frob2 = 0.0;
     let mut max_abs: f64 = 0.0;
     for x in a {
@@ -125,7 +126,11 @@ pub fn hermitian_eigen(
         });
     }
     buffer_len("eigenvalues", n, eigenvalues.len())?;
-    buffer_len("eigenvectors", n * n, eigenvectors.len())?;
+    buffer_len(
+        "eigenvectors",
+        checked_size("eigenvectors", &[n, n])?,
+        eigenvectors.len(),
+    )?;
     let frob = check_hermitian("matrix", a, n)?;
     for i in 0..n {
         // Exactly Hermitian from here on: real diagonal.
@@ -240,6 +245,7 @@ fn sort_ascending(w: &mut [f64], v: &mut [C64], n: usize) {
 /// Only the lower triangle of the input is read.
 ///
 /// # Errors
+/// [`Error::SizeOverflow`] if `n²` overflows `usize`;
 /// [`Error::BufferSize`] for a wrong length, [`Error::NotFinite`] for a
 /// non-finite entry, [`Error::NotPositiveDefinite`] when a pivot is not
 /// larger than `n·ε·max|a_ii|` (singular or indefinite matrix; a sample
@@ -257,7 +263,7 @@ fn sort_ascending(w: &mut [f64], v: &mut [C64], n: usize) {
 /// assert!((a[3].re - 1.0).abs() < 1e-15);
 /// ```
 pub fn cholesky_in_place(a: &mut [C64], n: usize) -> Result<(), Error> {
-    buffer_len("matrix", n * n, a.len())?;
+    buffer_len("matrix", checked_size("matrix", &[n, n])?, a.len())?;
     let mut max_diag: f64 = 0.0;
     for i in 0..n {
         for j in 0..=i {
@@ -303,9 +309,10 @@ pub fn cholesky_in_place(a: &mut [C64], n: usize) -> Result<(), Error> {
 /// [`cholesky_in_place`] leaves.
 ///
 /// # Errors
+/// [`Error::SizeOverflow`] if `n²` overflows `usize`;
 /// [`Error::BufferSize`] for wrong lengths.
 pub fn forward_substitute(l: &[C64], n: usize, b: &mut [C64]) -> Result<(), Error> {
-    buffer_len("factor", n * n, l.len())?;
+    buffer_len("factor", checked_size("factor", &[n, n])?, l.len())?;
     buffer_len("right-hand side", n, b.len())?;
     for i in 0..n {
         let mut s = b[i];
@@ -320,9 +327,10 @@ pub fn forward_substitute(l: &[C64], n: usize, b: &mut [C64]) -> Result<(), Erro
 /// Solves `Lᴴ x = y` in place (`y ← L⁻ᴴ y`).
 ///
 /// # Errors
+/// [`Error::SizeOverflow`] if `n²` overflows `usize`;
 /// [`Error::BufferSize`] for wrong lengths.
 pub fn backward_substitute(l: &[C64], n: usize, y: &mut [C64]) -> Result<(), Error> {
-    buffer_len("factor", n * n, l.len())?;
+    buffer_len("factor", checked_size("factor", &[n, n])?, l.len())?;
     buffer_len("right-hand side", n, y.len())?;
     for i in (0..n).rev() {
         let mut s = y[i];
@@ -338,6 +346,7 @@ pub fn backward_substitute(l: &[C64], n: usize, y: &mut [C64]) -> Result<(), Err
 /// ([`forward_substitute`] then [`backward_substitute`]).
 ///
 /// # Errors
+/// [`Error::SizeOverflow`] if `n²` overflows `usize`;
 /// [`Error::BufferSize`] for wrong lengths.
 ///
 /// # Examples
@@ -382,7 +391,7 @@ pub fn hermitian_inverse(
     inverse: &mut [C64],
     column: &mut [C64],
 ) -> Result<(), Error> {
-    buffer_len("inverse", n * n, inverse.len())?;
+    buffer_len("inverse", checked_size("inverse", &[n, n])?, inverse.len())?;
     buffer_len("column scratch", n, column.len())?;
     cholesky_in_place(a, n)?;
     for j in 0..n {

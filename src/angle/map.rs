@@ -6,7 +6,7 @@ use num_traits::Float;
 use super::covariance::{covariance_at_range_bin, forward_backward_average};
 use super::spectrum::{bartlett_spectrum, capon_scratch_len, capon_spectrum};
 use super::steering::{ScanGrid, Steering};
-use crate::error::{Error, buffer_len};
+use crate::error::{Error, buffer_len, checked_size};
 use crate::mimo::CubeShape;
 
 type C64 = Complex<f64>;
@@ -46,7 +46,9 @@ impl Default for RangeAngleOptions {
 /// Scratch length (complex elements) of [`range_angle_map`]:
 /// `N²` for the covariance plus [`capon_scratch_len`]`(N)`.
 pub const fn range_angle_scratch_len(channels: usize) -> usize {
-    channels * channels + capon_scratch_len(channels)
+    channels
+        .saturating_mul(channels)
+        .saturating_add(capon_scratch_len(channels))
 }
 
 /// Range-angle map: for every range bin `k` of a virtual cube
@@ -113,7 +115,8 @@ pub fn range_angle_map<F: Float>(
     let grid = ScanGrid::azimuth_cut(azimuths_deg);
     grid.validate()?;
     let n_az = azimuths_deg.len();
-    buffer_len("range-angle map", shape.samples * n_az, out.len())?;
+    let out_len = checked_size("range-angle map", &[shape.samples, n_az])?;
+    buffer_len("range-angle map", out_len, out.len())?;
     let (r, work) = scratch.split_at_mut(n * n);
     for (bin, row) in out.chunks_exact_mut(n_az).enumerate() {
         covariance_at_range_bin(cube, shape, bin, r)?;

@@ -27,14 +27,19 @@ pub const fn bartlett_scratch_len(channels: usize) -> usize {
     channels
 }
 
-/// Scratch length (complex elements) of [`capon_spectrum`]: `N² + N`.
+/// Scratch length (complex elements) of [`capon_spectrum`]: `N² + N`
+/// (saturating at `usize::MAX`, which no buffer has).
 pub const fn capon_scratch_len(channels: usize) -> usize {
-    channels * channels + channels
+    channels.saturating_mul(channels).saturating_add(channels)
 }
 
-/// Scratch length (complex elements) of [`music_spectrum`]: `2N² + N`.
+/// Scratch length (complex elements) of [`music_spectrum`]: `2N² + N`
+/// (saturating at `usize::MAX`).
 pub const fn music_scratch_len(channels: usize) -> usize {
-    2 * channels * channels + channels
+    channels
+        .saturating_mul(channels)
+        .saturating_mul(2)
+        .saturating_add(channels)
 }
 
 /// Validates the common inputs; returns N.

@@ -293,6 +293,41 @@ fn cholesky_rejects_singular_and_indefinite() {
     ));
 }
 
+/// Orders whose `n²` overflows `usize`: a typed error, in release (where
+/// the product would wrap to a length that passes) and in debug (where it
+/// would panic) alike.
+#[test]
+fn orders_whose_square_overflows_are_typed_errors() {
+    let huge = 1_usize << (usize::BITS / 2);
+    let overflow = |parameter| crate::Error::SizeOverflow { parameter };
+    assert_eq!(cholesky_in_place(&mut [], huge), Err(overflow("matrix")));
+    assert_eq!(
+        check_hermitian("covariance", &[], huge),
+        Err(overflow("covariance"))
+    );
+    assert_eq!(
+        forward_substitute(&[], huge, &mut []),
+        Err(overflow("factor"))
+    );
+    assert_eq!(
+        backward_substitute(&[], huge, &mut []),
+        Err(overflow("factor"))
+    );
+    assert_eq!(cholesky_solve(&[], huge, &mut []), Err(overflow("factor")));
+    assert_eq!(
+        hermitian_inverse(&mut [], huge, &mut [], &mut []),
+        Err(overflow("inverse"))
+    );
+    assert_eq!(
+        forward_substitute(&[], usize::MAX, &mut []),
+        Err(overflow("factor"))
+    );
+    // the scratch lengths saturate instead of wrapping
+    assert_eq!(capon_scratch_len(huge), usize::MAX);
+    assert_eq!(music_scratch_len(huge), usize::MAX);
+    assert_eq!(range_angle_scratch_len(huge), usize::MAX);
+}
+
 fn snapshots(n: usize, count: usize, rng: &mut Rng) -> Vec<C64> {
     (0..n * count).map(|_| rng.c()).collect()
 }

@@ -2,8 +2,11 @@
 //! ([`beatsim::processing::detect`]): the kernels' CFAR family (CA, GO, SO
 //! or OS) over a 2-D window of the scenario's guard and training cells, the
 //! Doppler axis cyclic and the range axis truncated at the map's ends (the
-//! threshold factor re-solved for the cells that remain, so `P_fa` holds
-//! everywhere), peaks grouped to the maxima of their 3 × 3 neighbourhood,
+//! threshold factor re-solved for the cells that remain), the factors
+//! solved for the map's noise law (a sum over the virtual channels: `Γ(K)`
+//! cells for `K` channels), so the design `P_fa` holds at every cell,
+//! peaks grouped to the maxima of their 3 × 3 neighbourhood (a scenario
+//! option),
 //! and each peak located in metres and m/s with the core's log-power
 //! parabola through its neighbours (docs/MODEL.md §14).
 
@@ -65,18 +68,23 @@ pub struct CfarParams {
     pub training: [usize; 2],
     /// False-alarm probability per cell.
     pub pfa: f64,
+    /// Looks per map cell: the virtual channels the power map sums.
+    pub looks: usize,
+    /// Peak grouping over ±1 cell (else every CFAR hit is kept).
+    pub group_peaks: bool,
 }
 
 impl CfarParams {
-    /// The core's detector options: Doppler cyclic, range truncated, peak
-    /// grouping over ±1 cell.
+    /// The core's detector options: Doppler cyclic, range truncated, the
+    /// map's looks, peak grouping over ±1 cell if asked for.
     pub fn options(&self) -> DetectOptions {
         DetectOptions {
             kind: self.kind,
             doppler_window: AxisWindow::new(self.guard[1], self.training[1], EdgePolicy::Cyclic),
             range_window: AxisWindow::new(self.guard[0], self.training[0], EdgePolicy::Truncated),
             false_alarm_probability: self.pfa,
-            peak_grouping: [1, 1],
+            looks: self.looks,
+            peak_grouping: if self.group_peaks { [1, 1] } else { [0, 0] },
         }
     }
 }
@@ -133,6 +141,8 @@ mod tests {
             guard: [1, 1],
             training: [4, 2],
             pfa: 1e-4,
+            looks: 1,
+            group_peaks: true,
         };
         assert!(detect_peaks(&m, p).unwrap().0.is_empty());
         m.power[5 * nr + 20] = 1e4;
@@ -162,8 +172,21 @@ mod tests {
             guard: [2, 1],
             training: [8, 4],
             pfa: 1e-5,
+            looks: 8,
+            group_peaks: true,
         };
         let o = p.options();
+        assert_eq!((o.looks, o.peak_grouping), (8, [1, 1]));
+        let raw = CfarParams {
+            group_peaks: false,
+            ..p
+        };
+        assert_eq!(raw.options().peak_grouping, [0, 0]);
+        // 8 looks: the factor of Γ(8) cells, below the one-look factor
+        let one = CfarParams { looks: 1, ..p };
+        assert!(
+            o.cfar().unwrap().threshold_factor() < one.options().cfar().unwrap().threshold_factor()
+        );
         assert_eq!(o.range_window, AxisWindow::new(2, 8, EdgePolicy::Truncated));
         assert_eq!(o.doppler_window, AxisWindow::new(1, 4, EdgePolicy::Cyclic));
         assert_eq!(

@@ -163,8 +163,9 @@ pub fn build(i: Inputs<'_>) -> Value {
         "detection": {
             "method": format!(
                 "{} CFAR (beatsim::processing::detect over beatsim_kernels::cfar) on the range-Doppler power map: Doppler axis cyclic, range axis truncated; \
-                 3x3 peak grouping; parabolic interpolation in log power (range edges not refined); azimuth by a 0.1 deg Bartlett scan of the peak cell",
-                cfar_name(r.processing.cfar_kind)
+                 {}; parabolic interpolation in log power (range edges not refined); azimuth by a 0.1 deg Bartlett scan of the peak cell",
+                cfar_name(r.processing.cfar_kind),
+                if r.processing.group_peaks { "3x3 peak grouping" } else { "no peak grouping" }
             ),
             "training_cells": crate::run::detect::training_cells(r.processing.guard_cells, r.processing.training_cells),
             "detections": i.detections,

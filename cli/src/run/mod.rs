@@ -250,6 +250,8 @@ pub fn run(
         guard: p.guard_cells,
         training: p.training_cells,
         pfa: p.pfa,
+        looks: virt.channels,
+        group_peaks: p.group_peaks,
     };
     let azimuth = angle::has_azimuth(&config);
 

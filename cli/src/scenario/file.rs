@@ -422,6 +422,10 @@ pub struct Cfar {
     /// cells).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub os_rank: Option<usize>,
+    /// Keep only the hits that are maxima of their 3 × 3 neighbourhood
+    /// (default true).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub group_peaks: Option<bool>,
 }
 
 /// `[fidelity]`.

@@ -171,6 +171,8 @@ pub struct ProcessingSettings {
     pub training_cells: [usize; 2],
     /// False-alarm probability per cell.
     pub pfa: f64,
+    /// Keep only CFAR hits that are maxima of their 3 × 3 neighbourhood.
+    pub group_peaks: bool,
 }
 
 /// Synthesis fidelity.

@@ -864,6 +864,7 @@ fn processing(
         guard_cells: guard,
         training_cells: training,
         pfa,
+        group_peaks: cf.group_peaks.unwrap_or(true),
     };
     let out = file::Processing {
         range_window: Some(rwn),
@@ -880,6 +881,7 @@ fn processing(
             training_cells: Some(training),
             pfa: Some(pfa),
             os_rank,
+            group_peaks: Some(cf.group_peaks.unwrap_or(true)),
         }),
     };
     Ok((settings, out))

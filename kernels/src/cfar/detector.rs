@@ -3,7 +3,7 @@
 
 use super::detections::{Detection, Detections, is_local_peak};
 use super::engine::{Config, Engine, Levels, scratch_parts};
-use super::factors::{Counts, Rules, Scales, edge_table_len, solve_edge_table};
+use super::factors::{Rules, Scales, edge_table_len, solve_edge_table};
 use super::geometry::Axis;
 use super::threshold::{check_looks, check_probability};
 use super::{AxisWindow, CfarKind, EdgePolicy, InputLaw, MapShape};
@@ -406,7 +406,7 @@ impl<'t> Cfar2d<'t> {
         for a in 0..2 {
             let windows = [
                 Some(self.windows[a].span()),
-                self.peak.map(|h| 2 * h[a] + 1),
+                self.peak.map(|h| h[a].saturating_mul(2).saturating_add(1)),
             ];
             for window in windows.into_iter().flatten() {
                 if window > lens[a] {

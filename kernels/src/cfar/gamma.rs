@@ -164,7 +164,10 @@ mod tests {
             let p = |x| libm::exp(ln_cdf_and_survival(a, x).0);
             let numeric = (p(x + h) - p(x - h)) / (2.0 * h);
             let f = libm::exp(ln_density(a, x));
-            assert!((numeric / f - 1.0).abs() < 1e-6, "a = {a}: {numeric} vs {f}");
+            assert!(
+                (numeric / f - 1.0).abs() < 1e-6,
+                "a = {a}: {numeric} vs {f}"
+            );
         }
         assert_eq!(ln_density(1.0, 0.0), 0.0);
         assert_eq!(ln_density(3.0, 0.0), f64::NEG_INFINITY);

@@ -87,9 +87,7 @@ impl Density {
     /// `ln f_Z(z)`, `z > 0`.
     fn ln_at(&self, z: f64) -> f64 {
         match *self {
-            Self::Mean { cells, looks } => {
-                libm::log(cells) + ln_density(cells * looks, cells * z)
-            }
+            Self::Mean { cells, looks } => libm::log(cells) + ln_density(cells * looks, cells * z),
             Self::Halves {
                 a,
                 b,
@@ -111,7 +109,11 @@ impl Density {
             } => {
                 let (p, q) = ln_cdf_and_survival(looks, z);
                 let below = if rank > 1.0 { (rank - 1.0) * p } else { 0.0 };
-                let above = if cells > rank { (cells - rank) * q } else { 0.0 };
+                let above = if cells > rank {
+                    (cells - rank) * q
+                } else {
+                    0.0
+                };
                 ln_coefficient + below + above + ln_density(looks, z)
             }
         }

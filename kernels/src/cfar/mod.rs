@@ -52,9 +52,17 @@
 //! `T` makes `P(CUT > T·Z) = P_fa` exactly when the cells hold square-law
 //! samples (powers `|x|²`) of homogeneous complex Gaussian noise, i.e.
 //! independent exponentials ([`threshold`] and
-//! `docs/MODEL.md`, section 10). [`InputLaw::Linear`] inputs (envelopes
-//! `|x|`) are squared internally (exactly, in `f64`) before anything else,
-//! so the same `T` and `P_fa` apply and every reported level is a power.
+//! `docs/MODEL.md`, section 14). A map whose cells are powers summed over
+//! `K` independent looks (e.g. a range–Doppler map integrated over `K`
+//! virtual channels) has `Γ(K)` noise cells instead: tell the detector with
+//! [`Cfar2d::with_looks`] and the factors are solved for that law
+//! ([`threshold_factor_with_looks`]); the one-look factor would be
+//! 4.2–7.2 dB too high there for 4–16 looks at `P_fa = 10⁻⁶`.
+//! [`InputLaw::Linear`] inputs (envelopes `|x|`, or `√Σ|x|²` with several
+//! looks) are squared internally (exactly, in `f64`) before anything else,
+//! so the same `T` and `P_fa` apply and every reported level is a power;
+//! sums of envelopes over looks are a different statistic and not
+//! modelled.
 //!
 //! # Outputs
 //! - [`Cfar2d::detect`] fills a fixed-capacity [`Detections`] list (cells in

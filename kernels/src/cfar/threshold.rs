@@ -22,6 +22,13 @@
 //! [`mean_noise_ratio`] gives `E[Z]/σ²`, which turns `Z` into an unbiased
 //! noise-power estimate.
 //!
+//! Cells that each sum `L` looks (`Γ(L)` noise, e.g. a power map summed
+//! over `L` channels) have the `_with_looks` forms:
+//! [`threshold_factor_with_looks`], [`false_alarm_probability_with_looks`]
+//! (CA: `I_{N/(N+T)}(NL, L)`, the regularized incomplete beta function;
+//! GO, SO, OS: integrals of the gamma cdf and density) and
+//! [`mean_noise_ratio_with_looks`]; one look is the table above.
+//!
 //! GO is evaluated as the difference `P_a + P_b − S` where that loses at
 //! most three digits (relative rounding error below about 10⁻¹², e.g.
 //! 5·10⁻¹² at `P_fa = 10⁻¹²` with 16 cells per half), and otherwise (small
@@ -279,9 +286,7 @@ fn safeguarded_newton(g: impl Fn(f64) -> (f64, f64), start: f64) -> f64 {
         let step = (next - t).abs();
         t = next;
         let narrow = hi.is_finite() && hi - lo <= 4.0 * f64::EPSILON * hi;
-        if narrow
-            || step <= 4.0 * f64::EPSILON * t
-            || (step <= 1e-10 * t && step > 0.5 * last_step)
+        if narrow || step <= 4.0 * f64::EPSILON * t || (step <= 1e-10 * t && step > 0.5 * last_step)
         {
             return t;
         }

@@ -6,8 +6,8 @@
 //! - [`locate`] (no allocation, no `alloc` feature): one kernel detection,
 //!   the map and its [`RangeDopplerAxes`] → [`PhysicalDetection`].
 //! - [`DetectOptions`]: the CFAR detector for range-Doppler maps (Doppler
-//!   axis cyclic, range axis truncated, peak grouping over ±1 cell by
-//!   default).
+//!   axis cyclic, range axis truncated, the looks per cell, peak grouping
+//!   over ±1 cell by default).
 //! - With `alloc`: `RangeDopplerMap::detect` and `detect_into` run the
 //!   CFAR and locate every detection; `RangeDopplerCube::detect` adds the
 //!   azimuth from the angle spectrum of each detected cell
@@ -313,12 +313,17 @@ pub fn locate(
 }
 
 /// The CFAR detector for range-Doppler maps: kind, window per axis, design
-/// false-alarm probability and peak grouping.
+/// false-alarm probability, looks per cell and peak grouping.
 ///
 /// The default is cell averaging with S2's window (one guard cell, five
 /// training cells along Doppler with a cyclic edge, ten along range with a
-/// truncated edge: 290 training cells), `P_fa = 10⁻⁶` and peak grouping over
-/// ±1 cell on both axes.
+/// truncated edge: 290 training cells), `P_fa = 10⁻⁶`, one look and peak
+/// grouping over ±1 cell on both axes.
+///
+/// A map summed over `K` virtual channels has `Γ(K)` noise cells: set
+/// `looks` to `K` (as [`RangeDopplerCube::detect`](crate::processing::maps::RangeDopplerCube::detect)
+/// does) for the design `P_fa` to hold; with one look such a map's
+/// threshold is 4–7 dB too high (see [`Cfar2d::with_looks`]).
 ///
 /// # Examples
 /// ```
@@ -339,6 +344,9 @@ pub struct DetectOptions {
     pub range_window: AxisWindow,
     /// Design false-alarm probability per cell (default 10⁻⁶).
     pub false_alarm_probability: f64,
+    /// Looks integrated in every cell: the number of channels the power
+    /// map sums (default 1; at least 1).
+    pub looks: usize,
     /// Peak grouping half-widths `[Doppler, range]` in cells (default
     /// `[1, 1]`; `[0, 0]` keeps every detected cell).
     pub peak_grouping: [usize; 2],
@@ -351,6 +359,7 @@ impl Default for DetectOptions {
             doppler_window: AxisWindow::new(1, 5, EdgePolicy::Cyclic),
             range_window: AxisWindow::new(1, 10, EdgePolicy::Truncated),
             false_alarm_probability: 1e-6,
+            looks: 1,
             peak_grouping: [1, 1],
         }
     }
@@ -361,7 +370,8 @@ impl DetectOptions {
     ///
     /// # Errors
     /// [`Error::Kernel`] for a probability outside (0, 1), windows without
-    /// training cells or a bad order-statistic rank (see [`Cfar2d::new`]).
+    /// training cells, a bad order-statistic rank (see [`Cfar2d::new`]) or
+    /// 0 looks.
     ///
     /// # Examples
     /// ```
@@ -376,6 +386,7 @@ impl DetectOptions {
             [self.doppler_window, self.range_window],
             self.false_alarm_probability,
         )?
+        .with_looks(self.looks)?
         .with_peak_grouping(self.peak_grouping))
     }
 }

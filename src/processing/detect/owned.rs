@@ -190,7 +190,9 @@ pub struct CubeDetection {
 }
 
 impl RangeDopplerCube {
-    /// [`RangeDopplerMap::detect`] on the [`power_map`](Self::power_map),
+    /// [`RangeDopplerMap::detect`] on the [`power_map`](Self::power_map)
+    /// with `options.looks` set to the cube's channel count (the map sums
+    /// that many channels, so its noise cells are `Γ(channels)`),
     /// and the azimuth of each detection from the angle spectrum of its
     /// cell (window `map_options.angle_window`, `map_options.angle_fft_len`
     /// points as in [`angle_spectrum`](Self::angle_spectrum)): the
@@ -235,7 +237,11 @@ impl RangeDopplerCube {
                 what: "the configuration's virtual channel count differs from the cube's",
             });
         }
-        let found = self.power_map().detect(options)?;
+        let integrated = DetectOptions {
+            looks: shape.channels,
+            ..*options
+        };
+        let found = self.power_map().detect(&integrated)?;
         let na = map_options
             .angle_fft_len
             .unwrap_or(next_fft_len(shape.channels).max(64));

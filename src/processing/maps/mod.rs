@@ -35,15 +35,19 @@ pub use owned::{AngleSpectrum, MapOptions, MapPeak, RangeDopplerCube, RangeDoppl
 use beatsim_kernels::fft::{FftPlan, fftshift, zero_pad_windowed};
 use num_complex::Complex32;
 
-use crate::error::{Error, buffer_len, nonzero};
+use crate::error::{Error, buffer_len, checked_size, nonzero};
 use crate::mimo::CubeShape;
 
 const ZERO: Complex32 = Complex32::new(0.0, 0.0);
 
-fn check_shape(shape: CubeShape) -> Result<(), Error> {
+/// Checks that no count is zero; returns the cube's element count.
+fn check_shape(shape: CubeShape) -> Result<usize, Error> {
     nonzero("chirps", shape.chirps)?;
     nonzero("channels", shape.channels)?;
-    nonzero("samples", shape.samples).map(|_| ())
+    nonzero("samples", shape.samples)?;
+    shape
+        .checked_len()
+        .ok_or(Error::SizeOverflow { parameter: "cube" })
 }
 
 fn check_plan(parameter: &'static str, plan: &FftPlan, minimum: usize) -> Result<usize, Error> {
@@ -65,7 +69,8 @@ fn check_plan(parameter: &'static str, plan: &FftPlan, minimum: usize) -> Result
 /// (`[chirp][channel][range bin]`, `chirps·channels·plan.len()` values).
 ///
 /// # Errors
-/// [`Error::ZeroCount`] for an empty shape; [`Error::BufferSize`] when
+/// [`Error::ZeroCount`] for an empty shape; [`Error::SizeOverflow`] when a
+/// buffer's size overflows `usize`; [`Error::BufferSize`] when
 /// `cube`, `window` (`shape.samples`) or `out` have the wrong length;
 /// [`Error::OutOfRange`] when the plan is shorter than a row.
 ///
@@ -88,11 +93,12 @@ pub fn range_fft(
     plan: &mut FftPlan,
     out: &mut [Complex32],
 ) -> Result<(), Error> {
-    check_shape(shape)?;
-    buffer_len("cube", shape.len(), cube.len())?;
+    let len = check_shape(shape)?;
+    buffer_len("cube", len, cube.len())?;
     buffer_len("range window", shape.samples, window.len())?;
     let n = check_plan("range FFT length", plan, shape.samples)?;
-    buffer_len("range cube", shape.chirps * shape.channels * n, out.len())?;
+    let out_len = checked_size("range cube", &[shape.chirps, shape.channels, n])?;
+    buffer_len("range cube", out_len, out.len())?;
     for (row, dst) in cube
         .chunks_exact(shape.samples)
         .zip(out.chunks_exact_mut(n))
@@ -111,7 +117,8 @@ pub fn range_fft(
 /// bin]` (`plan.len()·channels·samples` values).
 ///
 /// # Errors
-/// [`Error::ZeroCount`] for an empty shape; [`Error::BufferSize`] when
+/// [`Error::ZeroCount`] for an empty shape; [`Error::SizeOverflow`] when a
+/// buffer's size overflows `usize`; [`Error::BufferSize`] when
 /// `range_cube`, `window` (`shape.chirps`), `column` (`plan.len()`) or
 /// `out` have the wrong length; [`Error::OutOfRange`] when the plan is
 /// shorter than the chirp count.
@@ -138,13 +145,14 @@ pub fn doppler_fft(
     column: &mut [Complex32],
     out: &mut [Complex32],
 ) -> Result<(), Error> {
-    check_shape(shape)?;
-    buffer_len("range cube", shape.len(), range_cube.len())?;
+    let len = check_shape(shape)?;
+    buffer_len("range cube", len, range_cube.len())?;
     buffer_len("Doppler window", shape.chirps, window.len())?;
     let n = check_plan("Doppler FFT length", plan, shape.chirps)?;
     buffer_len("column", n, column.len())?;
     let (channels, bins) = (shape.channels, shape.samples);
-    buffer_len("range-Doppler cube", n * channels * bins, out.len())?;
+    let out_len = checked_size("range-Doppler cube", &[n, channels, bins])?;
+    buffer_len("range-Doppler cube", out_len, out.len())?;
     for c in 0..channels {
         for r in 0..bins {
             for (l, (v, w)) in column.iter_mut().zip(window).enumerate() {
@@ -180,8 +188,8 @@ pub fn angle_spectrum(
     plan: &mut FftPlan,
     out: &mut [Complex32],
 ) -> Result<(), Error> {
-    check_shape(shape)?;
-    buffer_len("range-Doppler cube", shape.len(), rd_cube.len())?;
+    let len = check_shape(shape)?;
+    buffer_len("range-Doppler cube", len, rd_cube.len())?;
     buffer_len("angle window", shape.channels, window.len())?;
     let n = check_plan("angle FFT length", plan, shape.channels)?;
     buffer_len("angle spectrum", n, out.len())?;
@@ -223,7 +231,8 @@ fn angle_transform(plan: &mut FftPlan, data: &mut [Complex32]) -> Result<(), Err
 /// (`plan.len()`) as scratch.
 ///
 /// # Errors
-/// [`Error::ZeroCount`] for an empty shape; [`Error::BufferSize`] when
+/// [`Error::ZeroCount`] for an empty shape; [`Error::SizeOverflow`] when a
+/// buffer's size overflows `usize`; [`Error::BufferSize`] when
 /// `rd_cube`, `window` (`shape.channels`), `column` or `out` have the wrong
 /// length; [`Error::OutOfRange`] when the plan is shorter than the channel
 /// count.
@@ -250,13 +259,14 @@ pub fn angle_fft(
     column: &mut [Complex32],
     out: &mut [Complex32],
 ) -> Result<(), Error> {
-    check_shape(shape)?;
-    buffer_len("range-Doppler cube", shape.len(), rd_cube.len())?;
+    let len = check_shape(shape)?;
+    buffer_len("range-Doppler cube", len, rd_cube.len())?;
     buffer_len("angle window", shape.channels, window.len())?;
     let n = check_plan("angle FFT length", plan, shape.channels)?;
     buffer_len("column", n, column.len())?;
     let bins = shape.samples;
-    buffer_len("angle cube", shape.chirps * n * bins, out.len())?;
+    let out_len = checked_size("angle cube", &[shape.chirps, n, bins])?;
+    buffer_len("angle cube", out_len, out.len())?;
     for d in 0..shape.chirps {
         for r in 0..bins {
             angle_spectrum(shape, rd_cube, d, r, window, plan, column)?;
@@ -274,7 +284,8 @@ pub fn angle_fft(
 /// map, `[Doppler bin][range bin]`).
 ///
 /// # Errors
-/// [`Error::ZeroCount`] for an empty shape; [`Error::BufferSize`] when
+/// [`Error::ZeroCount`] for an empty shape; [`Error::SizeOverflow`] when a
+/// buffer's size overflows `usize`; [`Error::BufferSize`] when
 /// `cube` or `out` (`chirps·samples`) have the wrong length.
 ///
 /// # Examples
@@ -294,9 +305,10 @@ pub fn integrate_channels(
     cube: &[Complex32],
     out: &mut [f32],
 ) -> Result<(), Error> {
-    check_shape(shape)?;
-    buffer_len("cube", shape.len(), cube.len())?;
-    buffer_len("power map", shape.chirps * shape.samples, out.len())?;
+    let len = check_shape(shape)?;
+    buffer_len("cube", len, cube.len())?;
+    let out_len = checked_size("power map", &[shape.chirps, shape.samples])?;
+    buffer_len("power map", out_len, out.len())?;
     out.fill(0.0);
     for (a, block) in cube
         .chunks_exact(shape.channels * shape.samples)
