@@ -131,6 +131,34 @@ fn count_1d(cfar: &Cfar1d, profile: &[f32], scratch: &mut [f64], mask: &mut [boo
     c
 }
 
+/// Alarm counts of a 2-D detector (edge factors solved beforehand) over
+/// every map of `data`.
+fn total_2d(plain: Cfar2d<'static>, data: &[f32]) -> Counts {
+    let mut table = vec![0.0; plain.edge_table_len()];
+    let cfar = plain.with_edge_factors(&mut table).unwrap();
+    let mut scratch = vec![0.0; cfar.scratch_len(SHAPE)];
+    let mut mask = vec![false; SHAPE.n0 * SHAPE.n1];
+    let mut total = Counts::default();
+    for map in data.chunks_exact(SHAPE.n0 * SHAPE.n1) {
+        total.add(count_2d(&cfar, map, &mut scratch, &mut mask));
+    }
+    total
+}
+
+/// Alarm counts of a 1-D detector (edge factors solved beforehand) over
+/// every profile of `data`.
+fn total_1d(plain: Cfar1d<'static>, data: &[f32]) -> Counts {
+    let mut table = vec![0.0; plain.edge_table_len()];
+    let cfar = plain.with_edge_factors(&mut table).unwrap();
+    let mut scratch = vec![0.0; cfar.scratch_len(PROFILE)];
+    let mut mask = vec![false; PROFILE];
+    let mut total = Counts::default();
+    for profile in data.chunks_exact(PROFILE) {
+        total.add(count_1d(&cfar, profile, &mut scratch, &mut mask));
+    }
+    total
+}
+
 /// `(A − n·p)/√(n·p(1 − p))`.
 fn binomial_z(alarms: usize, n: usize, p: f64) -> f64 {
     (alarms as f64 - n as f64 * p) / (n as f64 * p * (1.0 - p)).sqrt()
@@ -166,15 +194,7 @@ fn two_d_false_alarm_rates_match_the_design() {
             .training_cells();
         for kind in kinds(cells) {
             for p in [1e-2, 1e-3, 1e-4] {
-                let plain = Cfar2d::new(kind, window_2d(edge), p).unwrap();
-                let mut table = vec![0.0; plain.edge_table_len()];
-                let cfar = plain.with_edge_factors(&mut table).unwrap();
-                let mut scratch = vec![0.0; cfar.scratch_len(SHAPE)];
-                let mut mask = vec![false; SHAPE.n0 * SHAPE.n1];
-                let mut total = Counts::default();
-                for map in data.chunks_exact(SHAPE.n0 * SHAPE.n1) {
-                    total.add(count_2d(&cfar, map, &mut scratch, &mut mask));
-                }
+                let total = total_2d(Cfar2d::new(kind, window_2d(edge), p).unwrap(), &data);
                 assert!(total.tested >= 1_000_000);
                 let what = format!("2-D {kind:?} {edge:?}");
                 assert_rate(&what, total.alarms, total.tested, p);
@@ -200,15 +220,7 @@ fn one_d_false_alarm_rates_match_the_design() {
         let window = AxisWindow::new(WINDOW_1D.0, WINDOW_1D.1, edge);
         for kind in kinds(2 * WINDOW_1D.1) {
             for p in [1e-2, 1e-3, 1e-4] {
-                let plain = Cfar1d::new(kind, window, p).unwrap();
-                let mut table = vec![0.0; plain.edge_table_len()];
-                let cfar = plain.with_edge_factors(&mut table).unwrap();
-                let mut scratch = vec![0.0; cfar.scratch_len(PROFILE)];
-                let mut mask = vec![false; PROFILE];
-                let mut total = Counts::default();
-                for profile in data.chunks_exact(PROFILE) {
-                    total.add(count_1d(&cfar, profile, &mut scratch, &mut mask));
-                }
+                let total = total_1d(Cfar1d::new(kind, window, p).unwrap(), &data);
                 assert!(total.tested >= 1_000_000);
                 let what = format!("1-D {kind:?} {edge:?}");
                 assert_rate(&what, total.alarms, total.tested, p);
@@ -248,18 +260,8 @@ fn integrated_cells_false_alarm_rates_match_the_design() {
         for edge in [EdgePolicy::Cyclic, EdgePolicy::Truncated] {
             for kind in kinds(72) {
                 for p in [1e-2, 1e-3] {
-                    let plain = Cfar2d::new(kind, window_2d(edge), p)
-                        .unwrap()
-                        .with_looks(looks)
-                        .unwrap();
-                    let mut table = vec![0.0; plain.edge_table_len()];
-                    let cfar = plain.with_edge_factors(&mut table).unwrap();
-                    let mut scratch = vec![0.0; cfar.scratch_len(SHAPE)];
-                    let mut mask = vec![false; SHAPE.n0 * SHAPE.n1];
-                    let mut total = Counts::default();
-                    for map in data.chunks_exact(SHAPE.n0 * SHAPE.n1) {
-                        total.add(count_2d(&cfar, map, &mut scratch, &mut mask));
-                    }
+                    let plain = Cfar2d::new(kind, window_2d(edge), p).unwrap();
+                    let total = total_2d(plain.with_looks(looks).unwrap(), &data);
                     assert!(total.tested >= 1_000_000);
                     let what = format!("2-D {kind:?} {edge:?}, {looks} looks");
                     assert_rate(&what, total.alarms, total.tested, p);
@@ -272,21 +274,10 @@ fn integrated_cells_false_alarm_rates_match_the_design() {
         }
         // 1-D, truncated: every kind
         let window = AxisWindow::new(WINDOW_1D.0, WINDOW_1D.1, EdgePolicy::Truncated);
-        let profiles = data.len() / PROFILE;
         for kind in kinds(2 * WINDOW_1D.1) {
             let p = 1e-2;
-            let plain = Cfar1d::new(kind, window, p)
-                .unwrap()
-                .with_looks(looks)
-                .unwrap();
-            let mut table = vec![0.0; plain.edge_table_len()];
-            let cfar = plain.with_edge_factors(&mut table).unwrap();
-            let mut scratch = vec![0.0; cfar.scratch_len(PROFILE)];
-            let mut mask = vec![false; PROFILE];
-            let mut total = Counts::default();
-            for profile in data.chunks_exact(PROFILE).take(profiles) {
-                total.add(count_1d(&cfar, profile, &mut scratch, &mut mask));
-            }
+            let plain = Cfar1d::new(kind, window, p).unwrap();
+            let total = total_1d(plain.with_looks(looks).unwrap(), &data);
             let what = format!("1-D {kind:?} Truncated, {looks} looks");
             assert_rate(&what, total.alarms, total.tested, p);
         }

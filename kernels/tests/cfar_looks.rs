@@ -13,9 +13,11 @@
 
 mod cfar_common;
 
+use beatsim_kernels::KernelError;
 use beatsim_kernels::cfar::{
-    TrainingStatistic, false_alarm_probability, false_alarm_probability_with_looks,
-    mean_noise_ratio, mean_noise_ratio_with_looks, threshold_factor, threshold_factor_with_looks,
+    AxisWindow, Cfar1d, Cfar2d, CfarKind, EdgePolicy, MapShape, TrainingStatistic,
+    false_alarm_probability, false_alarm_probability_with_looks, mean_noise_ratio,
+    mean_noise_ratio_with_looks, threshold_factor, threshold_factor_with_looks,
 };
 use cfar_common::SplitMix64;
 
@@ -257,8 +259,77 @@ fn zero_looks_are_rejected() {
     let ca = TrainingStatistic::Mean { cells: 8 };
     assert_eq!(
         threshold_factor_with_looks(ca, 0, 1e-3),
-        Err(beatsim_kernels::KernelError::OutOfRange { parameter: "looks" })
+        Err(KernelError::OutOfRange { parameter: "looks" })
     );
     assert!(false_alarm_probability_with_looks(ca, 0, 1.0).is_nan());
     assert!(mean_noise_ratio_with_looks(ca, 0).is_nan());
+}
+
+/// The detectors take the looks into every window shape: on a map of
+/// ones a CA threshold is the factor itself (to `f32` rounding), `T(N_cell, L)`, in the
+/// interior and at a clipped corner (21 of the 72 cells), whether the
+/// edge factors are solved beforehand or per run; GO's per-run and
+/// beforehand thresholds agree bit for bit. `with_looks` re-solves the
+/// interior factor and drops an edge table; 0 looks are rejected.
+#[test]
+fn detectors_solve_every_window_shape_for_the_looks() {
+    let p = 1e-3;
+    let w = AxisWindow::new(1, 3, EdgePolicy::Truncated);
+    let shape = MapShape::new(16, 16);
+    let ones = [1.0_f32; 256];
+    for looks in [1, 4] {
+        let ca = Cfar2d::new(CfarKind::CellAveraging, [w, w], p)
+            .unwrap()
+            .with_looks(looks)
+            .unwrap();
+        assert_eq!(ca.looks(), looks);
+        let interior = threshold_factor_with_looks(TrainingStatistic::Mean { cells: 72 }, looks, p);
+        assert_eq!(ca.threshold_factor(), interior.unwrap());
+        let mut scratch = vec![0.0; ca.scratch_len(shape)];
+        let mut lazy = [0.0_f32; 256];
+        ca.threshold_map(&ones, shape, &mut scratch, &mut lazy)
+            .unwrap();
+        let corner = threshold_factor_with_looks(TrainingStatistic::Mean { cells: 21 }, looks, p);
+        // (T/N)·Σ of N ones, rounded to f32
+        let close = |got: f32, want: f64| (f64::from(got) / want - 1.0).abs() < 1e-7;
+        assert!(
+            close(lazy[0], corner.unwrap()),
+            "{looks} looks: {}",
+            lazy[0]
+        );
+        assert!(close(lazy[8 * 16 + 8], interior.unwrap()));
+
+        let go = Cfar2d::new(CfarKind::GreatestOf, [w, w], p)
+            .unwrap()
+            .with_looks(looks)
+            .unwrap();
+        let mut table = vec![0.0; go.edge_table_len()];
+        let solved = go.with_edge_factors(&mut table).unwrap();
+        let (mut a, mut b) = ([0.0_f32; 256], [0.0_f32; 256]);
+        let map: Vec<f32> = (0..256).map(|i| 1.0 + (i % 7) as f32).collect();
+        let mut scratch = vec![0.0; go.scratch_len(shape)];
+        go.threshold_map(&map, shape, &mut scratch, &mut a).unwrap();
+        solved
+            .threshold_map(&map, shape, &mut scratch, &mut b)
+            .unwrap();
+        assert_eq!(a.map(f32::to_bits), b.map(f32::to_bits));
+        // with_looks drops the solved table: the scratch grows back
+        let again = solved.with_looks(looks).unwrap();
+        assert_eq!(again.scratch_len(shape), go.scratch_len(shape));
+    }
+    let one = Cfar1d::new(CfarKind::SmallestOf, w, p).unwrap();
+    let eight = one.with_looks(8).unwrap();
+    assert_eq!(eight.looks(), 8);
+    let so = TrainingStatistic::SmallestOf {
+        before: 3,
+        after: 3,
+    };
+    assert_eq!(
+        eight.threshold_factor(),
+        threshold_factor_with_looks(so, 8, p).unwrap()
+    );
+    assert_eq!(
+        one.with_looks(0),
+        Err(KernelError::OutOfRange { parameter: "looks" })
+    );
 }

@@ -259,9 +259,9 @@ impl<'t> Cfar2d<'t> {
     /// let w = [AxisWindow::new(1, 5, EdgePolicy::Cyclic), AxisWindow::new(1, 10, EdgePolicy::Truncated)];
     /// let one = Cfar2d::new(CfarKind::CellAveraging, w, 1e-6)?;
     /// let eight = one.with_looks(8)?;
-    /// // 10·log10 of the factor ratio: the one-look threshold is 5.9 dB too high
+    /// // 10·log10 of the factor ratio: the one-look threshold is 5.87 dB too high
     /// let db = 10.0 * (one.threshold_factor() / eight.threshold_factor()).log10();
-    /// assert!((db - 5.9).abs() < 0.05, "{db}");
+    /// assert!((db - 5.87).abs() < 0.005, "{db}");
     /// # Ok::<(), beatsim_kernels::KernelError>(())
     /// ```
     pub fn with_looks(mut self, looks: usize) -> Result<Self, KernelError> {
