@@ -11,7 +11,10 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::path::PathBuf;
 
+use beatsim::bench::report::TOLERANCES;
 use beatsim::bench::report::{self, NoiseFigures, PATH_COUNTS, Report, Request};
+use beatsim::bench::scenes::{firmware_paths, s1_chamber_radar, s1_frame_paths};
+use beatsim::synth::plan;
 use clap::Args;
 
 use crate::error::CliError;
@@ -152,6 +155,48 @@ impl BenchArgs {
     }
 }
 
+/// Plans every case the requests will measure (scene, path count,
+/// tolerance) the way the measurement does, so that a tolerance the planner
+/// cannot meet is refused before anything is measured.
+///
+/// # Errors
+/// [`CliError::Usage`] naming the tolerance, the case and the planner's
+/// reason; [`CliError::Run`] if a bench scene cannot be built.
+pub fn check_plans(requests: &[Request]) -> Result<(), CliError> {
+    let scene = |e| CliError::run("bench scene", e);
+    let config = s1_chamber_radar().map_err(scene)?;
+    let frame = s1_frame_paths().map_err(scene)?;
+    let firmware = firmware_paths().map_err(scene)?;
+    for request in requests {
+        let tolerances: Vec<f64> = request
+            .tolerance
+            .map(|t| vec![t])
+            .unwrap_or_else(|| TOLERANCES.to_vec());
+        let counts: Vec<usize> = request
+            .paths
+            .map(|p| vec![p])
+            .unwrap_or_else(|| PATH_COUNTS.to_vec());
+        let mut cases: Vec<(&str, &[beatsim::Path])> = Vec::new();
+        if request.paths.is_none() || request.paths == Some(16) {
+            cases.push(("the firmware scene", &firmware));
+        }
+        for &p in &counts {
+            cases.push(("the S1 frame", &frame[..p.min(frame.len())]));
+        }
+        for (name, paths) in cases {
+            for &tol in &tolerances {
+                plan::plan(&config, paths, tol).map_err(|e| {
+                    CliError::Usage(format!(
+                        "--tolerance {tol:e} cannot be met for {name} with {} paths: {e}",
+                        paths.len()
+                    ))
+                })?;
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Runs every request in turn, `progress` receiving each step as
 /// `[bench i/n] …`, and joins the reports: all rows in request order; the
 /// noise figures of the fastest measurement.
@@ -204,25 +249,80 @@ pub fn table(report: &Report) -> String {
     s
 }
 
+/// `--out FILE`, checked before measuring: a temporary file beside it is
+/// created at once and renamed onto it when the report is written, so a
+/// failed or interrupted run leaves `FILE` as it was.
+struct OutFile {
+    path: PathBuf,
+    temp: PathBuf,
+    file: std::fs::File,
+}
+
+impl OutFile {
+    /// Creates the temporary file `.NAME.partial` beside `path`.
+    fn create(path: &std::path::Path) -> Result<OutFile, CliError> {
+        let bad = |e: std::io::Error| {
+            CliError::Usage(format!("--out {} cannot be written: {e}", path.display()))
+        };
+        if path.is_dir() {
+            return Err(CliError::Usage(format!(
+                "--out {} is a directory; give a file name",
+                path.display()
+            )));
+        }
+        let name = path
+            .file_name()
+            .ok_or_else(|| CliError::Usage(format!("--out {} names no file", path.display())))?;
+        let temp = path.with_file_name(format!(".{}.partial", name.to_string_lossy()));
+        let file = std::fs::File::create(&temp).map_err(bad)?;
+        Ok(OutFile {
+            path: path.to_path_buf(),
+            temp,
+            file,
+        })
+    }
+
+    /// Writes `bytes` and renames the file into place.
+    fn commit(mut self, bytes: &[u8]) -> Result<(), CliError> {
+        self.file
+            .write_all(bytes)
+            .and_then(|()| self.file.sync_all())
+            .map_err(|e| CliError::io(&self.temp, e))?;
+        std::fs::rename(&self.temp, &self.path).map_err(|e| CliError::io(&self.path, e))
+    }
+}
+
+impl Drop for OutFile {
+    fn drop(&mut self) {
+        // After a commit the temporary name no longer exists.
+        let _ = std::fs::remove_file(&self.temp);
+    }
+}
+
 /// `beatsim bench`: validate the options, measure with progress on
 /// standard error, then write the table or the JSON lines to `stdout` or
 /// `--out`.
 ///
 /// # Errors
-/// [`CliError::Usage`] for bad options (before anything is measured),
+/// [`CliError::Usage`] for bad options, a tolerance the planner cannot
+/// meet or an `--out` that cannot be written (all before anything is
+/// measured),
 /// [`CliError::Run`] when a measurement fails, [`CliError::Io`] when the
 /// output cannot be written.
 pub fn bench(args: &BenchArgs, stdout: &mut impl Write) -> Result<(), CliError> {
     let requests = args.requests()?;
+    check_plans(&requests)?;
+    let out = args.out.as_deref().map(OutFile::create).transpose()?;
     let report = measure(&requests, |line| eprintln!("{line}"))?;
     let text = if args.json {
         report.json_lines()
     } else {
         table(&report)
     };
-    match &args.out {
-        Some(path) => {
-            std::fs::write(path, text.as_bytes()).map_err(|e| CliError::io(path, e))?;
+    match out {
+        Some(out) => {
+            let path = out.path.clone();
+            out.commit(text.as_bytes())?;
             eprintln!("wrote {} ({} rows)", path.display(), report.rows.len());
         }
         None => stdout

@@ -2,10 +2,12 @@
 
 use std::fmt;
 
+use crate::run::memory::{self, Buffer, Limit};
 use crate::scenario::ScenarioError;
 
 /// Everything that can stop a command.
 #[derive(Debug)]
+#[non_exhaustive]
 pub enum CliError {
     /// Bad command-line usage (exit code 2).
     Usage(String),
@@ -15,6 +17,24 @@ pub enum CliError {
     /// is a full message (`file:line:column: error: …`) stating the limit
     /// and the value.
     Physics(Vec<String>),
+    /// The run would need more memory than its limit (exit code 2), found
+    /// before anything is allocated ([`crate::run::memory`]).
+    Memory {
+        /// Bytes the run needs (`None` when the sum overflows 64 bits).
+        needed: Option<u64>,
+        /// The limit it exceeds (`None` on overflow).
+        limit: Option<Limit>,
+        /// The buffers counted.
+        buffers: Vec<Buffer>,
+    },
+    /// The output directory holds files this run would leave beside its
+    /// own without a manifest listing them (exit code 2).
+    StaleOutputs {
+        /// The directory.
+        dir: String,
+        /// The files.
+        files: Vec<String>,
+    },
     /// Reading or writing a file failed (exit code 1).
     Io {
         /// The file or directory.
@@ -27,11 +47,15 @@ pub enum CliError {
 }
 
 impl CliError {
-    /// The process exit code: 2 for bad usage or a bad scenario, 1 for a
-    /// failure while running.
+    /// The process exit code: 2 for bad usage, a bad scenario, a run beyond
+    /// the memory limit or stale outputs, 1 for a failure while running.
     pub fn exit_code(&self) -> u8 {
         match self {
-            CliError::Usage(_) | CliError::Scenario(_) | CliError::Physics(_) => 2,
+            CliError::Usage(_)
+            | CliError::Scenario(_)
+            | CliError::Physics(_)
+            | CliError::Memory { .. }
+            | CliError::StaleOutputs { .. } => 2,
             CliError::Io { .. } | CliError::Run(_) => 1,
         }
     }
@@ -64,6 +88,22 @@ impl fmt::Display for CliError {
                 }
                 Ok(())
             }
+            CliError::Memory {
+                needed,
+                limit,
+                buffers,
+            } => write!(
+                f,
+                "error: {}",
+                memory::describe(*needed, limit.as_ref(), buffers)
+            ),
+            CliError::StaleOutputs { dir, files } => write!(
+                f,
+                "error: {dir} holds {} from an earlier run that no manifest.json there lists, \
+                 and this run would not replace; remove {} or choose another --out",
+                files.join(", "),
+                if files.len() == 1 { "it" } else { "them" }
+            ),
             CliError::Io { path, source } => write!(f, "error: {path}: {source}"),
             CliError::Run(m) => write!(f, "error: {m}"),
         }

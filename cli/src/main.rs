@@ -2,11 +2,13 @@
 //! print link budgets and benchmark the synthesis methods. Exit codes: 0
 //! success, 2 bad usage or bad scenario, 1 failure while running.
 
+use std::io::Read;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use beatsim_cli::CliError;
 use beatsim_cli::bench::{self, BenchArgs};
+use beatsim_cli::run::memory::{self, Limit};
 use beatsim_cli::run::{RunOptions, run};
 use beatsim_cli::scenario::{self, ScenarioError};
 use beatsim_cli::scenes::{self, BUILT_IN, DEFAULT_SCENE};
@@ -28,8 +30,10 @@ enum Command {
     /// and write cube.npy, virtual_cube.npy, adc.bin, plots, detections,
     /// truth and manifest.json.
     Run {
-        /// Scenario file (TOML); see `beatsim scenes show NAME` and
-        /// docs/SCENARIO.md. Without it the default scene runs.
+        /// Scenario file (TOML; see docs/SCENARIO.md), `-` for standard
+        /// input, or the name of a built-in scene (`beatsim scenes`; a file
+        /// of that name takes precedence). Without it the default scene
+        /// runs.
         scenario: Option<PathBuf>,
         /// Output directory.
         #[arg(long, default_value = "beatsim-out")]
@@ -43,6 +47,11 @@ enum Command {
         /// No progress bar and no report on standard output.
         #[arg(long, short)]
         quiet: bool,
+        /// Most memory the run may use, e.g. 512M or 8G (default: the
+        /// machine's available memory, 8 GiB where it cannot be read); the
+        /// run refuses before any work when its buffers would need more.
+        #[arg(long, value_parser = memory::parse_size)]
+        memory_limit: Option<u64>,
     },
     /// List the built-in scenes, or print one as a scenario file.
     Scenes {
@@ -83,6 +92,58 @@ fn unknown_scene(name: &str) -> CliError {
     ))
 }
 
+/// A built-in scene's scenario, resolved; named `built-in NAME`.
+fn built_in(name: &str) -> Result<(scenario::Resolved, String), CliError> {
+    let s = scenes::scene(name).ok_or_else(|| unknown_scene(name))?;
+    let text = scenario::to_toml(&s).map_err(CliError::Run)?;
+    let source = format!("built-in {name}");
+    Ok((scenario::load_str(&source, &text)?, source))
+}
+
+/// The scenario of `beatsim run ARG`: standard input for `-`, a file, or
+/// (when no such file exists) a built-in scene by name; the default scene
+/// without an argument.
+fn load(arg: Option<&std::path::Path>) -> Result<(scenario::Resolved, String), CliError> {
+    let Some(path) = arg else {
+        return built_in(DEFAULT_SCENE);
+    };
+    let cannot = |name: &str, e: std::io::Error, help: Option<String>| {
+        CliError::Scenario(ScenarioError {
+            file: name.to_string(),
+            line: 1,
+            column: 1,
+            message: format!("cannot read the scenario: {e}"),
+            help,
+            source_line: String::new(),
+        })
+    };
+    if path.as_os_str() == "-" {
+        let mut text = String::new();
+        std::io::stdin()
+            .read_to_string(&mut text)
+            .map_err(|e| cannot("<stdin>", e, None))?;
+        return Ok((scenario::load_str("<stdin>", &text)?, "<stdin>".into()));
+    }
+    let name = path.display().to_string();
+    if !path.exists() && scenes::scene(&name).is_some() {
+        return built_in(&name);
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        let names: Vec<&str> = BUILT_IN.iter().map(|b| b.name).collect();
+        let help = (e.kind() == std::io::ErrorKind::NotFound).then(|| {
+            let near = scenario::nearest(&name, &names)
+                .map(|n| format!("did you mean the built-in scene `{n}`? "))
+                .unwrap_or_default();
+            format!(
+                "{near}give a scenario file, `-` for standard input, or a built-in scene: {}",
+                names.join(", ")
+            )
+        });
+        cannot(&name, e, help)
+    })?;
+    Ok((scenario::load_str(&name, &text)?, name))
+}
+
 fn execute(cli: Cli) -> Result<(), CliError> {
     let mut stdout = std::io::stdout().lock();
     match cli.command {
@@ -92,36 +153,16 @@ fn execute(cli: Cli) -> Result<(), CliError> {
             frames,
             seed,
             quiet,
+            memory_limit,
         } => {
-            let (resolved, source) = match file {
-                Some(path) => {
-                    let name = path.display().to_string();
-                    let text = std::fs::read_to_string(&path).map_err(|e| {
-                        CliError::Scenario(ScenarioError {
-                            file: name.clone(),
-                            line: 1,
-                            column: 1,
-                            message: format!("cannot read the scenario: {e}"),
-                            help: None,
-                            source_line: String::new(),
-                        })
-                    })?;
-                    (scenario::load_str(&name, &text)?, name)
-                }
-                None => {
-                    let s =
-                        scenes::scene(DEFAULT_SCENE).ok_or_else(|| unknown_scene(DEFAULT_SCENE))?;
-                    let text = scenario::to_toml(&s).map_err(CliError::Run)?;
-                    let name = format!("built-in {DEFAULT_SCENE}");
-                    (scenario::load_str(&name, &text)?, name)
-                }
-            };
+            let (resolved, source) = load(file.as_deref())?;
             let opts = RunOptions {
                 out_dir: out,
                 frames,
                 seed,
                 quiet,
                 source,
+                memory_limit: Limit::resolve(memory_limit),
             };
             run(resolved, &opts, &mut stdout)?;
             Ok(())

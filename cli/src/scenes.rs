@@ -147,6 +147,7 @@ fn s2_localization() -> Option<Scenario> {
                 bits: Some(16),
                 full_scale_v: Some(1.0),
                 noise_lsb_rms: Some(4.0),
+                dither: None,
             }),
         },
         platform: Some(Platform {
@@ -210,6 +211,7 @@ fn s1_site(site: &str, lateral_m: f64) -> Scenario {
                 bits: Some(16),
                 full_scale_v: Some(1.0),
                 noise_lsb_rms: Some(4.0),
+                dither: None,
             }),
         },
         platform: Some(Platform {

@@ -31,8 +31,10 @@ Worked example (S2 section 2.4, Table 2.2): with no options the budget is
 S2's: five 0.2 m trihedral reflectors (24.3 dBsm) at 10.10, 11.92, 12.73,
 13.28 and 14.61 m, 60 GHz, 0 dBi antennas, noise figure 12 dB, -174 dBm/Hz
 over 1.28 MHz, G_FFT = 39 dB and a target SNR of 15 dB. It prints path
-losses of -94.87 ... -101.28 dB and minimal TX powers of -30.06 ... -23.65
-dBm (0.99 ... 4.32 uW):
+losses of -94.87 ... -101.28 dB and minimal TX powers of -30.06 ... -23.64
+dBm (0.99 ... 4.32 uW). S2 lists -23.65 for the last: the exact value is
+-23.644996 dBm, which S2's sum of rounded terms puts just below -23.645;
+the tool carries full precision (--decimals 6 shows it):
 
   beatsim budget
   beatsim budget --range 10.10 --range 14.61 --tx-power-dbm 7";
@@ -128,11 +130,46 @@ fn out(w: &mut dyn Write, s: String) -> Result<(), CliError> {
         .map_err(|e| CliError::io("<stdout>", e))
 }
 
+/// `v` in scientific notation with at most 12 significant digits and no
+/// trailing zeros: `2e-4` for `1.9999999999999998e-4`, `2.2727272727e-4`
+/// for `2.27272727272727e-4`.
+pub fn short_e(v: f64) -> String {
+    let full = format!("{v:.11e}");
+    match full.split_once('e') {
+        Some((mantissa, exponent)) => {
+            let m = mantissa.trim_end_matches('0').trim_end_matches('.');
+            format!("{m}e{exponent}")
+        }
+        None => full,
+    }
+}
+
+/// The `[radar.waveform]` table `design` prints, checked by resolving it
+/// in a scenario (one explicit path) so that it is one a scenario accepts.
+///
+/// # Errors
+/// [`CliError::Usage`] with the scenario's complaint when it rejects the
+/// table.
+fn checked_waveform_table(table: &str) -> Result<(), CliError> {
+    let text = format!("{table}\n[[paths]]\nrange_m = 1.0\namplitude_v = 1e-3\n");
+    crate::scenario::load_str("design", &text).map_err(|e| {
+        CliError::Usage(format!(
+            "the design is not one a scenario accepts: {}{}; relax the requirements \
+             (range resolution, maximum range, velocity resolution) or choose another \
+             --bandwidth, --chirp-interval, --chirps or --samples",
+            e.message,
+            e.help.map(|h| format!(" ({h})")).unwrap_or_default()
+        ))
+    })?;
+    Ok(())
+}
+
 /// `beatsim design`.
 ///
 /// # Errors
 /// [`CliError::Usage`] for requirements or a choice that violate a bound
-/// (the message names the bound).
+/// (the message names the bound), or a design whose `[radar.waveform]`
+/// table a scenario would reject (nothing is printed then).
 pub fn design(a: &DesignArgs, w: &mut dyn Write) -> Result<(), CliError> {
     let req = Requirements {
         range_resolution_m: a.range_resolution,
@@ -144,9 +181,10 @@ pub fn design(a: &DesignArgs, w: &mut dyn Write) -> Result<(), CliError> {
         wave_speed_mps: a.wave_speed,
     };
     let b = design::bounds(&req).map_err(bad)?;
-    out(
-        w,
-        format!(
+    // The report is printed once the whole design, the table included,
+    // has been checked.
+    let mut report = String::new();
+    report.push_str(&format!(
             "requirements: range resolution {} m, velocity resolution {} m/s, max range {} m, max speed {} m/s, carrier {} GHz, Tp/Tc = {}, c = {} m/s\n",
             a.range_resolution,
             a.velocity_resolution,
@@ -155,22 +193,16 @@ pub fn design(a: &DesignArgs, w: &mut dyn Write) -> Result<(), CliError> {
             a.carrier / 1e9,
             a.ratio,
             a.wave_speed
-        ),
-    )?;
-    out(
-        w,
-        format!(
-            "step 1 (S2 eqs 2.33, 2.34): bandwidth B >= {:.4} GHz, chirp interval Tp <= {:.3} us\n",
-            b.min_bandwidth_hz / 1e9,
-            b.max_chirp_interval_s * 1e6
-        ),
-    )?;
+    ));
+    report.push_str(&format!(
+        "step 1 (S2 eqs 2.33, 2.34): bandwidth B >= {:.4} GHz, chirp interval Tp <= {:.3} us\n",
+        b.min_bandwidth_hz / 1e9,
+        b.max_chirp_interval_s * 1e6
+    ));
     let bandwidth = a.bandwidth.unwrap_or(b.min_bandwidth_hz);
     let tp = a.chirp_interval.unwrap_or(b.max_chirp_interval_s);
     let cb = design::chirp_bounds(&req, bandwidth, tp).map_err(bad)?;
-    out(
-        w,
-        format!(
+    report.push_str(&format!(
             "step 2 (S2 eqs 2.35-2.38) for B = {:.4} GHz, Tp = {:.3} us: {:.2} <= N <= {:.2} chirps, Tc = Tp/{} = {:.3} us, Ns >= {:.2} samples\n",
             bandwidth / 1e9,
             tp * 1e6,
@@ -179,8 +211,7 @@ pub fn design(a: &DesignArgs, w: &mut dyn Write) -> Result<(), CliError> {
             a.ratio,
             cb.chirp_duration_s * 1e6,
             cb.min_samples_per_chirp
-        ),
-    )?;
+    ));
     let chirps = a.chirps.unwrap_or_else(|| {
         let p = cb.min_chirp_count().max(1).next_power_of_two();
         if p <= cb.max_chirp_count() {
@@ -200,9 +231,7 @@ pub fn design(a: &DesignArgs, w: &mut dyn Write) -> Result<(), CliError> {
     };
     let d = design::design(&req, &choice).map_err(bad)?;
     let wf = d.waveform();
-    out(
-        w,
-        format!(
+    report.push_str(&format!(
             "step 3 (S2 eqs 2.39-2.44, 2.26): N = {chirps}, Ns = {samples}: fs = {:.4} MHz, range resolution {:.4} m, max range {:.3} m (last bin {:.3} m), \
          velocity resolution {:.4} m/s, velocity grid [{:.4}, {:.4}] m/s, range-migration limit {:.3} m/s\n\n",
             d.sample_rate_hz() / 1e6,
@@ -213,25 +242,24 @@ pub fn design(a: &DesignArgs, w: &mut dyn Write) -> Result<(), CliError> {
             d.min_velocity_mps(),
             d.max_velocity_mps(),
             d.range_migration_speed_limit_mps()
-        ),
-    )?;
+    ));
     let spec = wf.spec();
-    out(
-        w,
-        format!(
-            "[radar.waveform]\nstart_frequency_hz = {:e}\nramp_bandwidth_hz = {:e}\nchirp_duration_s = {:e}\nchirp_interval_s = {:e}\n\
-         adc_start_delay_s = 0.0\nsample_rate_hz = {:e}\nsamples_per_chirp = {}\nchirps_per_frame = {}\nframe_period_s = {:e}\nwave_speed_mps = {:e}\n",
-            spec.start_frequency_hz,
-            bandwidth,
-            spec.chirp_duration_s,
-            spec.chirp_interval_s,
-            spec.sample_rate_hz,
-            spec.samples_per_chirp,
-            spec.chirps_per_frame,
-            spec.frame_period_s,
-            spec.wave_speed_mps
-        ),
-    )
+    let table = format!(
+        "[radar.waveform]\nstart_frequency_hz = {}\nramp_bandwidth_hz = {}\nchirp_duration_s = {}\nchirp_interval_s = {}\n\
+         adc_start_delay_s = 0.0\nsample_rate_hz = {}\nsamples_per_chirp = {}\nchirps_per_frame = {}\nframe_period_s = {}\nwave_speed_mps = {}\n",
+        short_e(spec.start_frequency_hz),
+        short_e(bandwidth),
+        short_e(spec.chirp_duration_s),
+        short_e(spec.chirp_interval_s),
+        short_e(spec.sample_rate_hz),
+        spec.samples_per_chirp,
+        spec.chirps_per_frame,
+        short_e(spec.frame_period_s),
+        short_e(spec.wave_speed_mps)
+    );
+    checked_waveform_table(&table)?;
+    out(w, report)?;
+    out(w, table)
 }
 
 /// The S2 Table 2.2 ranges, m.

@@ -141,6 +141,23 @@ fn bad_options_exit_2_with_a_message() {
         (&["--tolerance", "1"][..], "strictly between 0 and 1"),
         (&["--tolerance", "-1e-3"][..], "strictly between 0 and 1"),
         (&["--tolerance", "0"][..], "strictly between 0 and 1"),
+        // Below what the planner can meet: refused before measuring.
+        (
+            &["--paths", "16", "--tolerance", "1e-12"][..],
+            "--tolerance 1e-12 cannot be met for the firmware scene with 16 paths",
+        ),
+        // An --out that cannot be written: refused before measuring.
+        (
+            &[
+                "--paths",
+                "16",
+                "--tolerance",
+                "1e-3",
+                "--out",
+                "/nonexistent-dir/b.md",
+            ][..],
+            "--out /nonexistent-dir/b.md cannot be written",
+        ),
         (&["--tolerance", "tight"][..], "got `tight`"),
         (&["--budget", "inf"][..], "--budget takes a positive number"),
     ] {

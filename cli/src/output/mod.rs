@@ -4,6 +4,7 @@
 pub mod adc;
 pub mod csv;
 pub mod npy;
+pub mod staged;
 
 use std::path::Path;
 

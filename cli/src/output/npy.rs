@@ -19,6 +19,16 @@ pub fn encode_c64(shape: &[usize], data: &[Complex32]) -> Result<Vec<u8>, String
             data.len()
         ));
     }
+    let mut out = header_c64(shape);
+    out.reserve(8 * data.len());
+    append_c64(data, &mut out);
+    Ok(out)
+}
+
+/// The `.npy` header of a complex64 array of `shape` (C order): the data
+/// that follows it, [`append_c64`] in order, must hold the product of
+/// `shape` values.
+pub fn header_c64(shape: &[usize]) -> Vec<u8> {
     let dims = match shape {
         [one] => format!("({one},)"),
         _ => format!(
@@ -35,15 +45,19 @@ pub fn encode_c64(shape: &[usize], data: &[Complex32]) -> Result<Vec<u8>, String
     let unpadded = 10 + header.len() + 1;
     header.push_str(&" ".repeat((64 - unpadded % 64) % 64));
     header.push('\n');
-    let mut out = Vec::with_capacity(10 + header.len() + 8 * data.len());
+    let mut out = Vec::with_capacity(10 + header.len());
     out.extend_from_slice(b"\x93NUMPY\x01\x00");
     out.extend_from_slice(&(header.len() as u16).to_le_bytes());
     out.extend_from_slice(header.as_bytes());
+    out
+}
+
+/// Appends `data` as little-endian complex64 (real, then imaginary f32).
+pub fn append_c64(data: &[Complex32], out: &mut Vec<u8>) {
     for v in data {
         out.extend_from_slice(&v.re.to_le_bytes());
         out.extend_from_slice(&v.im.to_le_bytes());
     }
-    Ok(out)
 }
 
 /// A decoded `.npy` file: dtype descriptor, shape and raw data bytes.

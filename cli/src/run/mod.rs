@@ -8,23 +8,34 @@
 //!   ─► range-Doppler maps ─► CFAR and sub-bin location (processing::detect) ─► azimuth per detection
 //!   ─► range-angle map, time-Doppler map ─► PNGs; truth matching ─► CSV, JSON, manifest
 //! ```
+//!
+//! Before any work the run's peak memory is computed and held to its limit
+//! ([`memory`]); the cubes and the ADC capture are streamed to disk frame
+//! by frame, and every file is written under a temporary name and renamed
+//! into place when the run completes, `manifest.json` last
+//! ([`crate::output::staged`]).
 
 pub mod angle;
 pub mod detect;
 mod manifest;
+pub mod memory;
+mod plots;
 pub mod report;
 pub mod scene;
+mod warnings;
 
 use std::io::{IsTerminal, Write};
-use std::path::{Path as FsPath, PathBuf};
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use beatsim::mimo::{TdmCompensation, decode};
 use beatsim::noise::add_thermal_noise_f32;
+use beatsim::processing::FftPlan;
 use beatsim::processing::Symmetry;
 use beatsim::processing::maps::{MapOptions, RangeDopplerCube};
 use beatsim::processing::microdoppler::{
-    FrameLayout, RangeSelection, TimeDopplerMap, TimeDopplerOptions,
+    FrameLayout, RangeSelection, TimeDopplerSpec, TimeDopplerWork, time_doppler_axes,
+    time_doppler_frame,
 };
 use beatsim::reference::SynthesisOptions;
 use beatsim::synth::plan::{DIRECT_ERROR, synthesize};
@@ -38,13 +49,11 @@ pub use report::Match;
 pub use scene::Truth;
 
 use crate::error::CliError;
-use crate::output::{self, adc::Quantizer, npy};
-use crate::plot::{self, Heatmap};
+use crate::output::adc::{Dither, Quantizer};
+use crate::output::staged::{MANIFEST, Staged, Staging};
+use crate::output::{self, npy};
 use crate::scenario::model::FidelityMode;
-use crate::scenario::{Resolved, physics};
-
-/// Most bytes of cubes a run may keep in memory (8 GiB).
-pub const MAX_HELD_BYTES: u64 = 8 << 30;
+use crate::scenario::{MAX_SEED, Resolved, physics};
 
 /// Options of `beatsim run`.
 #[derive(Clone, Debug, PartialEq)]
@@ -59,6 +68,8 @@ pub struct RunOptions {
     pub quiet: bool,
     /// Where the scenario came from (file name or `built-in NAME`).
     pub source: String,
+    /// The memory limit ([`memory::Limit::resolve`]).
+    pub memory_limit: memory::Limit,
 }
 
 /// What one frame's synthesis chose.
@@ -87,7 +98,8 @@ pub struct RunOutcome {
     pub matches: Vec<Match>,
     /// Clipped samples over all frames.
     pub clipped: u64,
-    /// Physics warnings.
+    /// Physics and ADC warnings (also printed on standard error and
+    /// written to the manifest).
     pub warnings: Vec<String>,
     /// Files written (names in the output directory).
     pub files: Vec<String>,
@@ -146,23 +158,151 @@ impl Progress {
     }
 }
 
-fn write(
-    out_dir: &FsPath,
-    name: &str,
-    bytes: &[u8],
-    files: &mut Vec<String>,
+/// The files a run of `r` writes, in order, the manifest last.
+fn expected_files(r: &Resolved, azimuth: bool) -> Vec<&'static str> {
+    let o = &r.outputs;
+    let mut names = Vec::new();
+    for (on, name) in [
+        (o.cube, "cube.npy"),
+        (o.virtual_cube, "virtual_cube.npy"),
+        (o.adc, "adc.bin"),
+        (o.plots, "rdm.png"),
+        (o.plots && azimuth, "ram.png"),
+        (o.plots && r.frames > 1, "microdoppler.png"),
+        (o.detections, "detections.csv"),
+        (o.detections, "detections.json"),
+        (o.detections, "truth.csv"),
+    ] {
+        if on {
+            names.push(name);
+        }
+    }
+    names.push(MANIFEST);
+    names
+}
+
+/// A `.npy` file written frame by frame: the header with the whole run's
+/// shape first, then each frame's values.
+struct NpyStream {
+    file: Staged,
+    bytes: Vec<u8>,
+}
+
+impl NpyStream {
+    fn open(staging: &mut Staging, name: &str, dims: &[usize]) -> Result<Self, CliError> {
+        let mut file = staging.create(name)?;
+        file.write(&npy::header_c64(dims))?;
+        Ok(NpyStream {
+            file,
+            bytes: Vec::new(),
+        })
+    }
+
+    fn append(&mut self, frame: &[Complex32]) -> Result<(), CliError> {
+        self.bytes.clear();
+        npy::append_c64(frame, &mut self.bytes);
+        self.file.write(&self.bytes)
+    }
+}
+
+/// The buffers of the time-Doppler map, one column per frame.
+struct TimeDoppler {
+    layout: FrameLayout,
+    range_window: Vec<f32>,
+    doppler_window: Vec<f32>,
+    range_plan: FftPlan,
+    doppler_plan: FftPlan,
+    range_cube: Vec<Complex32>,
+    column: Vec<Complex32>,
+    power: Vec<f32>,
+    columns: Vec<f32>,
+}
+
+impl TimeDoppler {
+    fn new(r: &Resolved) -> Result<Self, CliError> {
+        let layout = FrameLayout::virtual_frames(&r.config);
+        let shape = layout.shape();
+        let p = &r.processing;
+        let (nr, nd) = (p.range_fft_len, p.doppler_fft_len);
+        let window = |w: beatsim::processing::Window, n: usize| {
+            let mut v = vec![0.0f32; n];
+            w.fill(Symmetry::Symmetric, &mut v)
+                .map_err(|e| CliError::run("time-Doppler window", e))?;
+            Ok::<_, CliError>(v)
+        };
+        let plan = |n: usize| FftPlan::new(n).map_err(|e| CliError::run("time-Doppler FFT", e));
+        Ok(TimeDoppler {
+            range_window: window(p.range_window, shape.samples)?,
+            doppler_window: window(p.doppler_window, shape.chirps)?,
+            range_plan: plan(nr)?,
+            doppler_plan: plan(nd)?,
+            range_cube: vec![Complex32::new(0.0, 0.0); shape.chirps * shape.channels * nr],
+            column: vec![Complex32::new(0.0, 0.0); nd],
+            power: vec![0.0; nr * nd],
+            columns: Vec::with_capacity(r.frames as usize * nd),
+            layout,
+        })
+    }
+
+    /// Appends the column of one frame's virtual cube.
+    fn add(&mut self, frame: &[Complex32]) -> Result<(), CliError> {
+        let nd = self.column.len();
+        let spec = TimeDopplerSpec {
+            range_window: &self.range_window,
+            doppler_window: &self.doppler_window,
+            gate: RangeSelection::All,
+            neighbours: 1,
+        };
+        let mut work = TimeDopplerWork {
+            range_plan: &mut self.range_plan,
+            doppler_plan: &mut self.doppler_plan,
+            range_cube: &mut self.range_cube,
+            column: &mut self.column,
+            power: &mut self.power,
+        };
+        let start = self.columns.len();
+        self.columns.resize(start + nd, 0.0);
+        time_doppler_frame(
+            &self.layout,
+            frame,
+            &spec,
+            &mut work,
+            &mut self.columns[start..],
+        )
+        .map_err(|e| CliError::run("time-Doppler map", e))?;
+        Ok(())
+    }
+}
+
+/// Refuses to hold more detections than the memory limit leaves.
+fn check_detections(
+    plan: &memory::Plan,
+    limit: &memory::Limit,
+    held: usize,
 ) -> Result<(), CliError> {
-    output::write_file(&out_dir.join(name), bytes)?;
-    files.push(name.to_string());
-    Ok(())
+    let bytes = (held as u64).saturating_mul(std::mem::size_of::<Detection>() as u64);
+    let mut buffers = plan.buffers.clone();
+    buffers.push(memory::Buffer {
+        name: format!("{held} detections"),
+        bytes,
+    });
+    memory::Plan {
+        total: plan.total.saturating_add(bytes),
+        buffers,
+    }
+    .check(limit)
 }
 
 /// Runs a resolved scenario and writes its outputs; `report` receives the
 /// printed summary (unless quiet).
 ///
 /// # Errors
-/// [`CliError::Physics`] when a physics check fails (before any work);
-/// [`CliError::Run`] / [`CliError::Io`] for failures while running.
+/// [`CliError::Memory`] when the run would exceed the memory limit,
+/// [`CliError::Physics`] when a physics check fails,
+/// [`CliError::Scenario`] when a target's path cannot be formed,
+/// [`CliError::StaleOutputs`] for unlisted files in the output directory
+/// (all before any work); [`CliError::Run`] / [`CliError::Io`] for
+/// failures while running.
 pub fn run(
     mut r: Resolved,
     opts: &RunOptions,
@@ -178,6 +318,11 @@ pub fn run(
         r.frames = f;
     }
     if let Some(s) = opts.seed {
+        if s > MAX_SEED {
+            return Err(CliError::Usage(format!(
+                "--seed {s} is out of range (0 to {MAX_SEED})"
+            )));
+        }
         r.seed = s;
     }
     r.file.frames = Some(r.frames);
@@ -187,25 +332,10 @@ pub fn run(
     let config = r.config.clone();
     let raw = config.raw_shape();
     let virt = config.virtual_shape();
-    // The run keeps every frame's cubes for the output files: refuse runs
-    // that would not fit in memory before doing any work.
-    let keep_virtual = r.outputs.virtual_cube || (r.outputs.plots && r.frames > 1);
-    let per_frame = 8 * raw.len() as u64 * u64::from(r.outputs.cube)
-        + 8 * virt.len() as u64 * u64::from(keep_virtual)
-        + 4 * raw.len() as u64 * u64::from(r.outputs.adc);
-    let held = per_frame.saturating_mul(r.frames) + 48 * raw.len().max(virt.len()) as u64;
-    if held > MAX_HELD_BYTES {
-        return Err(CliError::Usage(format!(
-            "{} frames of {} x {} x {} would hold {:.1} GiB of cubes in memory, more than the {} GiB limit; \
-             lower --frames, or set outputs.cube / outputs.virtual_cube / outputs.adc = false",
-            r.frames,
-            raw.chirps,
-            raw.channels,
-            raw.samples,
-            held as f64 / (1u64 << 30) as f64,
-            MAX_HELD_BYTES >> 30
-        )));
-    }
+    let azimuth = angle::has_azimuth(&config);
+    let memory_plan = memory::plan(&r, azimuth)?;
+    memory_plan.check(&opts.memory_limit)?;
+
     // Scene and physics checks, before any work.
     let t = Instant::now();
     let mut frame_paths = Vec::with_capacity(r.frames as usize);
@@ -219,12 +349,14 @@ pub fn run(
     if !findings.errors.is_empty() {
         return Err(CliError::Physics(findings.errors));
     }
-    for w in &findings.warnings {
+    let mut warnings = findings.warnings;
+    warnings.extend(warnings::before_run(&r));
+    for w in &warnings {
         eprintln!("{w}");
     }
     timings.add("scene and checks", t);
 
-    std::fs::create_dir_all(&opts.out_dir).map_err(|e| CliError::io(&opts.out_dir, e))?;
+    let mut staging = Staging::open(&opts.out_dir, &expected_files(&r, azimuth))?;
     let array = config.array();
     let w = config.waveform();
     let quantizer = Quantizer {
@@ -251,19 +383,45 @@ pub fn run(
         training: p.training_cells,
         pfa: p.pfa,
     };
-    let azimuth = angle::has_azimuth(&config);
+
+    let lead = |s: [usize; 3]| -> Vec<usize> {
+        if r.frames > 1 {
+            vec![r.frames as usize, s[0], s[1], s[2]]
+        } else {
+            s.to_vec()
+        }
+    };
+    let raw_dims = lead([raw.chirps, raw.channels, raw.samples]);
+    let virt_dims = lead([virt.chirps, virt.channels, virt.samples]);
+    let mut cube_out = match r.outputs.cube {
+        true => Some(NpyStream::open(&mut staging, "cube.npy", &raw_dims)?),
+        false => None,
+    };
+    let mut virtual_out = match r.outputs.virtual_cube {
+        true => Some(NpyStream::open(
+            &mut staging,
+            "virtual_cube.npy",
+            &virt_dims,
+        )?),
+        false => None,
+    };
+    let mut adc_out = match r.outputs.adc {
+        true => Some(staging.create("adc.bin")?),
+        false => None,
+    };
+    let mut time_doppler = match r.outputs.plots && r.frames > 1 {
+        true => Some(TimeDoppler::new(&r)?),
+        false => None,
+    };
 
     let mut progress = Progress::new(r.frames + 1, opts.quiet);
-    let mut cube_all: Vec<Complex32> = Vec::new();
-    let mut virtual_all: Vec<Complex32> = Vec::new();
     let mut adc_bytes: Vec<u8> = Vec::new();
     let mut clipped = 0u64;
     let mut detections = Vec::new();
     let mut dropped_detections = 0u64;
     let mut choices: Vec<SynthesisChoice> = Vec::new();
-    let mut first_rdm: Option<(Vec<f32>, Vec<f64>, Vec<f64>)> = None;
+    let mut first_rdm: Option<plots::FirstMap> = None;
     let mut first_virtual: Vec<Complex32> = Vec::new();
-    let keep_virtual = r.outputs.virtual_cube || (r.outputs.plots && r.frames > 1);
     let mut codes = Vec::new();
     let mut cube = vec![Complex32::new(0.0, 0.0); raw.len()];
     let mut dequantized = vec![Complex32::new(0.0, 0.0); raw.len()];
@@ -313,18 +471,23 @@ pub fn run(
         }
         timings.add("noise", t);
         let t = Instant::now();
-        clipped += quantizer.quantize(&cube, &mut codes);
-        if r.outputs.adc {
-            output::adc::write_dca1000(&codes, raw.samples, &mut adc_bytes)
-                .map_err(CliError::Run)?;
-        }
+        let mut dither = r.adc.dither.then(|| Dither::new(r.seed, f));
+        clipped += quantizer.quantize(&cube, &mut codes, dither.as_mut());
         for (d, c) in dequantized.iter_mut().zip(&codes) {
             *d = Complex32::new(quantizer.volts(c[0]), quantizer.volts(c[1]));
         }
-        if r.outputs.cube {
-            cube_all.extend_from_slice(&cube);
-        }
         timings.add("adc", t);
+        let t = Instant::now();
+        if let Some(out) = adc_out.as_mut() {
+            adc_bytes.clear();
+            output::adc::write_dca1000(&codes, raw.samples, &mut adc_bytes)
+                .map_err(CliError::Run)?;
+            out.write(&adc_bytes)?;
+        }
+        if let Some(out) = cube_out.as_mut() {
+            out.append(&cube)?;
+        }
+        timings.add("write cubes", t);
         let t = Instant::now();
         decode(
             config.mimo(),
@@ -339,10 +502,12 @@ pub fn run(
             w.chirp_interval_s(),
         )
         .map_err(|e| CliError::run("MIMO decoding", e))?;
-        if keep_virtual {
-            virtual_all.extend_from_slice(&virtual_cube);
-        }
         timings.add("decode", t);
+        let t = Instant::now();
+        if let Some(out) = virtual_out.as_mut() {
+            out.append(&virtual_cube)?;
+        }
+        timings.add("write cubes", t);
         let t = Instant::now();
         let rd = RangeDopplerCube::compute(&config, &virtual_cube, &map_options)
             .map_err(|e| CliError::run("range-Doppler map", e))?;
@@ -352,6 +517,11 @@ pub fn run(
         let t = Instant::now();
         let (peaks, dropped) = detect::detect_peaks(&map, cfar)?;
         dropped_detections += dropped as u64;
+        check_detections(
+            &memory_plan,
+            &opts.memory_limit,
+            detections.len() + peaks.len(),
+        )?;
         for peak in &peaks {
             let (d, rb) = (peak.doppler_bin, peak.range_bin);
             let az = if azimuth {
@@ -371,189 +541,63 @@ pub fn run(
             detections.push(Detection::new(f, peak, az));
         }
         timings.add("detection", t);
-        if first_rdm.is_none() {
-            first_rdm = Some((
-                map.power_db(),
-                map.range_axis_m.clone(),
-                map.velocity_axis_mps.clone(),
-            ));
-            first_virtual = virtual_cube.clone();
+        let t = Instant::now();
+        if let Some(td) = time_doppler.as_mut() {
+            td.add(&virtual_cube)?;
         }
+        if first_rdm.is_none() && r.outputs.plots {
+            drop(rd);
+            first_rdm = Some(plots::FirstMap {
+                db: map.power_db(),
+                range_axis_m: map.range_axis_m.clone(),
+                velocity_axis_mps: map.velocity_axis_mps.clone(),
+            });
+            if azimuth {
+                first_virtual = virtual_cube.clone();
+            }
+        }
+        timings.add("plots", t);
         progress.step(&format!("frame {}/{}", f + 1, r.frames));
     }
-
-    // Outputs.
-    let mut files = Vec::new();
-    let dir = opts.out_dir.as_path();
     let t = Instant::now();
-    let lead = |s: [usize; 3]| -> Vec<usize> {
-        if r.frames > 1 {
-            vec![r.frames as usize, s[0], s[1], s[2]]
-        } else {
-            s.to_vec()
-        }
-    };
-    let raw_dims = lead([raw.chirps, raw.channels, raw.samples]);
-    let virt_dims = lead([virt.chirps, virt.channels, virt.samples]);
-    if r.outputs.cube {
-        write(
-            dir,
-            "cube.npy",
-            &npy::encode_c64(&raw_dims, &cube_all).map_err(CliError::Run)?,
-            &mut files,
-        )?;
+    for out in [cube_out, virtual_out].into_iter().flatten() {
+        out.file.finish()?;
     }
-    if r.outputs.virtual_cube {
-        write(
-            dir,
-            "virtual_cube.npy",
-            &npy::encode_c64(&virt_dims, &virtual_all).map_err(CliError::Run)?,
-            &mut files,
-        )?;
-    }
-    if r.outputs.adc {
-        write(dir, "adc.bin", &adc_bytes, &mut files)?;
+    if let Some(out) = adc_out {
+        out.finish()?;
     }
     timings.add("write cubes", t);
 
     let t = Instant::now();
     let mut ram_written = false;
-    if r.outputs.plots {
-        if let Some((full_db, full_range_axis, vel_axis)) = &first_rdm {
-            // Show the ranges that matter: 1.5 times the farthest target or
-            // detection of frame 0, at least a fifth of the map.
-            let farthest = truth
-                .iter()
-                .filter(|t| t.frame == 0)
-                .map(|t| t.range_m)
-                .chain(
-                    detections
-                        .iter()
-                        .filter(|d| d.frame == 0)
-                        .map(|d| d.range_m),
-                )
-                .fold(0.0, f64::max);
-            let nr_all = full_range_axis.len();
-            let step = full_range_axis.get(1).copied().unwrap_or(1.0) - full_range_axis[0];
-            let shown = ((1.5 * farthest / step).ceil() as usize + 1)
-                .max(nr_all / 5)
-                .clamp(2, nr_all);
-            let range_axis = &full_range_axis[..shown];
-            let db: Vec<f32> = full_db
-                .chunks_exact(nr_all)
-                .flat_map(|row| row[..shown].iter().copied())
-                .collect();
-            let db = &db;
-            let (lo, hi) = plot::db_range(db, 60.0);
-            let h = Heatmap {
-                title: format!("{}: range-Doppler map, frame 0", r.name),
-                x_label: "range (m)".into(),
-                y_label: "radial velocity (m/s)".into(),
-                colorbar_label: "dB".into(),
-                x: (range_axis[0], range_axis[range_axis.len() - 1]),
-                y: (vel_axis[0], vel_axis[vel_axis.len() - 1]),
-                cols: range_axis.len(),
-                rows: vel_axis.len(),
-                values_db: db,
-                db_range: (lo, hi),
-            };
-            write(
-                dir,
-                "rdm.png",
-                &plot::png::encode(&h.render()).map_err(CliError::Run)?,
-                &mut files,
-            )?;
-            if azimuth {
-                let ram = angle::range_angle(
-                    &config,
-                    &first_virtual,
-                    p.range_window,
-                    p.range_fft_len,
-                    p.capon_loading,
-                )?;
-                let naz = ram.azimuth_deg.len();
-                // Rows = range bins, columns = azimuths; in dB.
-                let db: Vec<f32> = ram
-                    .power
+    if let Some(first) = &first_rdm {
+        let farthest = truth
+            .iter()
+            .filter(|t| t.frame == 0)
+            .map(|t| t.range_m)
+            .chain(
+                detections
                     .iter()
-                    .map(|v| (10.0 * v.max(1e-300).log10()) as f32)
-                    .collect();
-                let (lo, hi) = plot::db_range(&db, 50.0);
-                let h = Heatmap {
-                    title: format!(
-                        "{}: range-angle map ({}), frame 0",
-                        r.name,
-                        if p.capon_loading.is_some() {
-                            "Capon"
-                        } else {
-                            "Bartlett"
-                        }
-                    ),
-                    x_label: "azimuth (deg, + = left)".into(),
-                    y_label: "range (m)".into(),
-                    colorbar_label: "dB".into(),
-                    x: (ram.azimuth_deg[0], ram.azimuth_deg[naz - 1]),
-                    y: (range_axis[0], range_axis[range_axis.len() - 1]),
-                    cols: naz,
-                    rows: shown,
-                    values_db: &db,
-                    db_range: (lo, hi),
-                };
-                write(
-                    dir,
-                    "ram.png",
-                    &plot::png::encode(&h.render()).map_err(CliError::Run)?,
-                    &mut files,
-                )?;
-                ram_written = true;
-            }
-            if r.frames > 1 {
-                let layout = FrameLayout::virtual_frames(&config);
-                let options = TimeDopplerOptions {
-                    range_window: p.range_window,
-                    doppler_window: p.doppler_window,
-                    symmetry: Symmetry::Symmetric,
-                    range_fft_len: Some(p.range_fft_len),
-                    doppler_fft_len: Some(p.doppler_fft_len),
-                    gate: RangeSelection::All,
-                    neighbours: 1,
-                };
-                let td = TimeDopplerMap::compute(&layout, &virtual_all, &options)
-                    .map_err(|e| CliError::run("time-Doppler map", e))?;
-                let (frames, nd) = (td.columns(), td.axes.velocity.len);
-                let column_db = td.power_db();
-                // Rows = velocity bins, columns = frames.
-                let mut db = vec![0.0f32; nd * frames];
-                for f in 0..frames {
-                    for d in 0..nd {
-                        db[d * frames + f] = column_db[f * nd + d];
-                    }
-                }
-                let (lo, hi) = plot::db_range(&db, 50.0);
-                let time = td.axes.time;
-                let vel = td.axes.velocity;
-                let h = Heatmap {
-                    title: format!("{}: time-Doppler map at the strongest range bin", r.name),
-                    x_label: "time (s)".into(),
-                    y_label: "radial velocity (m/s)".into(),
-                    colorbar_label: "dB".into(),
-                    x: (
-                        time.first_s,
-                        time.first_s + (frames - 1) as f64 * time.frame_period_s,
-                    ),
-                    y: (vel.value(0), vel.value(nd - 1)),
-                    cols: frames,
-                    rows: nd,
-                    values_db: &db,
-                    db_range: (lo, hi),
-                };
-                write(
-                    dir,
-                    "microdoppler.png",
-                    &plot::png::encode(&h.render()).map_err(CliError::Run)?,
-                    &mut files,
-                )?;
-            }
+                    .filter(|d| d.frame == 0)
+                    .map(|d| d.range_m),
+            )
+            .fold(0.0, f64::max);
+        let crop = plots::RangeCrop::new(&first.range_axis_m, farthest);
+        staging.write("rdm.png", &plots::range_doppler(&r, first, &crop)?)?;
+        if azimuth {
+            staging.write(
+                "ram.png",
+                &plots::range_angle(&r, &first_virtual, first, &crop)?,
+            )?;
+            ram_written = true;
+        }
+        if let Some(td) = &time_doppler {
+            let axes = time_doppler_axes(&td.layout, r.frames as usize, p.doppler_fft_len)
+                .map_err(|e| CliError::run("time-Doppler map", e))?;
+            staging.write(
+                "microdoppler.png",
+                &plots::time_doppler(&r, &axes, &td.columns)?,
+            )?;
         }
     }
     timings.add("plots", t);
@@ -570,27 +614,21 @@ pub fn run(
     };
     let matches = report::match_truth(&truth, &detections, bins);
     if r.outputs.detections {
-        write(
-            dir,
+        staging.write(
             "detections.csv",
             output::csv::detections(&detections).as_bytes(),
-            &mut files,
         )?;
-        write(
-            dir,
-            "detections.json",
-            &output::json_bytes(&detections)?,
-            &mut files,
-        )?;
-        write(
-            dir,
-            "truth.csv",
-            output::csv::truth(&truth).as_bytes(),
-            &mut files,
-        )?;
+        staging.write("detections.json", &output::json_bytes(&detections)?)?;
+        staging.write("truth.csv", output::csv::truth(&truth).as_bytes())?;
     }
     timings.add("detections and truth", t);
-    files.push("manifest.json".into());
+    let after = warnings::after_run(&r, clipped);
+    for w in &after {
+        eprintln!("{w}");
+    }
+    warnings.extend(after);
+    let mut files: Vec<String> = staging.files().to_vec();
+    files.push(MANIFEST.into());
     let mut stage_times: Vec<(&'static str, f64)> = timings
         .0
         .iter()
@@ -605,14 +643,15 @@ pub fn run(
         raw_dims: &raw_dims,
         virt_dims: &virt_dims,
         files: &files,
-        warnings: &findings.warnings,
+        warnings: &warnings,
         detections: detections.len(),
         dropped_detections,
         matched: matches.iter().filter(|m| m.detection.is_some()).count(),
         ram_written,
         timings: &stage_times,
     });
-    output::write_file(&dir.join("manifest.json"), &output::json_bytes(&m)?)?;
+    let dir = opts.out_dir.as_path();
+    let files = staging.commit(&output::json_bytes(&m)?)?;
     progress.step("outputs written");
     progress.finish();
 
@@ -695,7 +734,7 @@ pub fn run(
         truth,
         matches,
         clipped,
-        warnings: findings.warnings,
+        warnings,
         files,
     })
 }

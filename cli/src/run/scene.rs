@@ -6,7 +6,19 @@ use beatsim::{Path, PathGeometry};
 use serde::Serialize;
 
 use crate::error::CliError;
-use crate::scenario::Resolved;
+use crate::scenario::{Key, MAX_POSITION_M, Resolved, ScenarioError};
+
+/// A scenario error at `path` of the scenario file.
+fn scenario_error(r: &Resolved, path: &[Key], message: String, help: &str) -> CliError {
+    let (file, text) = (&r.source.0, &r.source.1);
+    CliError::Scenario(ScenarioError::at_path(
+        file,
+        text,
+        path,
+        message,
+        Some(help.to_string()),
+    ))
+}
 
 /// One row of `truth.csv`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -33,22 +45,48 @@ pub struct Truth {
 /// The paths of frame `frame` with their names.
 ///
 /// # Errors
-/// [`CliError::Run`] when a target's path cannot be formed (e.g. it sits on
-/// an antenna).
+/// [`CliError::Scenario`] at the target's `position_m` (or the path's
+/// `range_m`) when its path cannot be formed: it sits on an antenna, or
+/// its motion takes it beyond [`MAX_POSITION_M`].
 pub fn frame_paths(r: &Resolved, frame: u64) -> Result<Vec<(String, Path)>, CliError> {
     let t = r.frame_time_s(frame);
     let platform = r.platform_at(t);
     let mut out = Vec::with_capacity(r.targets.len() + r.paths.len());
-    for nt in &r.targets {
+    for (i, nt) in r.targets.iter().enumerate() {
         let moved = PointTarget {
             position_m: nt.target.position_m + nt.target.velocity_mps * t,
             ..nt.target
         };
+        let at = [
+            Key::Field("targets"),
+            Key::Index(i),
+            Key::Field("position_m"),
+        ];
+        let p = moved.position_m;
+        if [p.x, p.y, p.z].iter().any(|c| !(c.abs() <= MAX_POSITION_M)) {
+            return Err(scenario_error(
+                r,
+                &at,
+                format!(
+                    "{} reaches [{:e}, {:e}, {:e}] m in frame {frame} (t = {t:e} s), \
+                     beyond the {MAX_POSITION_M:e} m the simulator handles",
+                    nt.name, p.x, p.y, p.z
+                ),
+                "lower its velocity, the frame count or the frame period",
+            ));
+        }
         let path = r.tx_pattern.with(|tx| {
             r.rx_pattern
                 .with(|rx| moved.path(&platform, &r.config, tx, rx, NearField::default()))
         });
-        let path = path.map_err(|e| CliError::run(&format!("{} (frame {frame})", nt.name), e))?;
+        let path = path.map_err(|e| {
+            scenario_error(
+                r,
+                &at,
+                format!("{} (frame {frame}): {e}", nt.name),
+                "a target must lie away from every antenna element",
+            )
+        })?;
         out.push((nt.name.clone(), path));
     }
     for p in &r.paths {
@@ -59,8 +97,18 @@ pub fn frame_paths(r: &Resolved, frame: u64) -> Result<Vec<(String, Path)>, CliE
             direction: p.direction,
             geometry: PathGeometry::FarField,
         };
-        path.validate()
-            .map_err(|e| CliError::run(&format!("{} (frame {frame})", p.name), e))?;
+        path.validate().map_err(|e| {
+            scenario_error(
+                r,
+                &[
+                    Key::Field("paths"),
+                    Key::Index(out.len() - r.targets.len()),
+                    Key::Field("range_m"),
+                ],
+                format!("{} (frame {frame}): {e}", p.name),
+                "see docs/SCENARIO.md for the allowed path values",
+            )
+        })?;
         out.push((p.name.clone(), path));
     }
     Ok(out)

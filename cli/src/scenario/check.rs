@@ -12,6 +12,17 @@ pub struct Ctx<'a> {
     pub text: &'a str,
 }
 
+/// A number as a message shows it: plain decimal when short, otherwise
+/// scientific (`1e155`, not 156 digits).
+pub fn num(v: f64) -> String {
+    let plain = format!("{v}");
+    if plain.len() > 12 {
+        format!("{v:e}")
+    } else {
+        plain
+    }
+}
+
 /// A key path under construction.
 pub type KeyPath = Vec<Key>;
 
@@ -33,7 +44,11 @@ impl<'a> Ctx<'a> {
         } else {
             Err(self.err(
                 path,
-                format!("{} = {value} must be a positive number", DisplayPath(path)),
+                format!(
+                    "{} = {} must be a positive number",
+                    DisplayPath(path),
+                    num(value)
+                ),
                 Some("allowed: any finite value > 0".into()),
             ))
         }
@@ -46,7 +61,11 @@ impl<'a> Ctx<'a> {
         } else {
             Err(self.err(
                 path,
-                format!("{} = {value} must not be negative", DisplayPath(path)),
+                format!(
+                    "{} = {} must not be negative",
+                    DisplayPath(path),
+                    num(value)
+                ),
                 Some("allowed: any finite value >= 0".into()),
             ))
         }
@@ -73,6 +92,39 @@ impl<'a> Ctx<'a> {
         Ok(v)
     }
 
+    /// Every component finite and at most `max` in magnitude.
+    pub fn bounded3(
+        &self,
+        path: &[Key],
+        v: [f64; 3],
+        max: f64,
+        unit: &str,
+    ) -> Result<[f64; 3], ScenarioError> {
+        for (i, x) in v.iter().enumerate() {
+            self.within(&join(path, &[Key::Index(i)]), *x, -max, max, unit)?;
+        }
+        Ok(v)
+    }
+
+    /// Of the fields `given` (name, present) of `table`, only those in
+    /// `allowed` may be present; the first other one is an error saying
+    /// `why`.
+    pub fn only(
+        &self,
+        table: &[Key],
+        given: &[(&'static str, bool)],
+        allowed: &[&str],
+        why: &str,
+    ) -> Result<(), ScenarioError> {
+        match given
+            .iter()
+            .find(|(name, present)| *present && !allowed.contains(name))
+        {
+            Some((name, _)) => self.forbidden(table, name, &Some(()), why),
+            None => Ok(()),
+        }
+    }
+
     /// `value` must lie in `[min, max]`.
     pub fn within(
         &self,
@@ -87,8 +139,8 @@ impl<'a> Ctx<'a> {
         } else {
             Err(self.err(
                 path,
-                format!("{} = {value} is out of range", DisplayPath(path)),
-                Some(format!("allowed: {min} to {max}{unit}")),
+                format!("{} = {} is out of range", DisplayPath(path), num(value)),
+                Some(format!("allowed: {} to {}{unit}", num(min), num(max))),
             ))
         }
     }

@@ -6,6 +6,46 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Fixed-length arrays that reject any other length, with the position of
+/// the array (serde's `[T; N]` reads the first `N` elements of a longer
+/// TOML array and ignores the rest).
+mod exact {
+    use serde::de::{Deserialize, Deserializer, Error};
+
+    /// Exactly `N` elements.
+    pub fn array<'de, D, T, const N: usize>(d: D) -> Result<[T; N], D::Error>
+    where
+        D: Deserializer<'de>,
+        T: Deserialize<'de>,
+    {
+        let list = Vec::<T>::deserialize(d)?;
+        let len = list.len();
+        let what = format!("an array of exactly {N} elements");
+        list.try_into()
+            .map_err(|_| D::Error::invalid_length(len, &what.as_str()))
+    }
+
+    /// An optional field of exactly `N` elements.
+    pub fn optional<'de, D, T, const N: usize>(d: D) -> Result<Option<[T; N]>, D::Error>
+    where
+        D: Deserializer<'de>,
+        T: Deserialize<'de>,
+    {
+        array(d).map(Some)
+    }
+
+    /// An optional list of `[x, y, z]` elements, each of exactly 3.
+    pub fn optional_list<'de, D>(d: D) -> Result<Option<Vec<[f64; 3]>>, D::Error>
+    where
+        D: Deserializer<'de>,
+    {
+        #[derive(serde::Deserialize)]
+        struct Element(#[serde(deserialize_with = "array")] [f64; 3]);
+        let list = Vec::<Element>::deserialize(d)?;
+        Ok(Some(list.into_iter().map(|e| e.0).collect()))
+    }
+}
+
 /// A whole scenario file.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -124,10 +164,18 @@ pub struct Antennas {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rx_rows: Option<usize>,
     /// Custom: transmitter positions, m, radar frame.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "exact::optional_list",
+        skip_serializing_if = "Option::is_none"
+    )]
     pub tx_positions_m: Option<Vec<[f64; 3]>>,
     /// Custom: receiver positions, m, radar frame.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "exact::optional_list",
+        skip_serializing_if = "Option::is_none"
+    )]
     pub rx_positions_m: Option<Vec<[f64; 3]>>,
     /// Transmit element pattern (default isotropic).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -226,6 +274,10 @@ pub struct Adc {
     /// gain aims at (default 4).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub noise_lsb_rms: Option<f64>,
+    /// Add triangular dither of ±1 LSB before quantization (default
+    /// false).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dither: Option<bool>,
 }
 
 /// `[platform]`.
@@ -233,10 +285,18 @@ pub struct Adc {
 #[serde(deny_unknown_fields)]
 pub struct Platform {
     /// Position at t = 0, m (default origin); not with `waypoints`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "exact::optional",
+        skip_serializing_if = "Option::is_none"
+    )]
     pub position_m: Option<[f64; 3]>,
     /// Velocity, m/s (default 0); not with `waypoints`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "exact::optional",
+        skip_serializing_if = "Option::is_none"
+    )]
     pub velocity_mps: Option<[f64; 3]>,
     /// Radar frame axes in the scene (default identity).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -253,6 +313,7 @@ pub struct Waypoint {
     /// Time, s.
     pub time_s: f64,
     /// Position, m.
+    #[serde(deserialize_with = "exact::array")]
     pub position_m: [f64; 3],
 }
 
@@ -271,10 +332,18 @@ pub struct Orientation {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub roll_deg: Option<f64>,
     /// Body x axis in the parent frame.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "exact::optional",
+        skip_serializing_if = "Option::is_none"
+    )]
     pub x_axis: Option<[f64; 3]>,
     /// Body y axis in the parent frame.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "exact::optional",
+        skip_serializing_if = "Option::is_none"
+    )]
     pub y_axis: Option<[f64; 3]>,
 }
 
@@ -286,9 +355,14 @@ pub struct Target {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     /// Position at t = 0, m, scene frame.
+    #[serde(deserialize_with = "exact::array")]
     pub position_m: [f64; 3],
     /// Velocity, m/s (default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "exact::optional",
+        skip_serializing_if = "Option::is_none"
+    )]
     pub velocity_mps: Option<[f64; 3]>,
     /// Scattering phase, degrees (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -409,11 +483,19 @@ pub struct Cfar {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub kind: Option<String>,
     /// Guard cells on each side, `[range, doppler]` (default `[2, 2]`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "exact::optional",
+        skip_serializing_if = "Option::is_none"
+    )]
     pub guard_cells: Option<[usize; 2]>,
     /// Training cells on each side beyond the guard, `[range, doppler]`
     /// (default `[8, 4]`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "exact::optional",
+        skip_serializing_if = "Option::is_none"
+    )]
     pub training_cells: Option<[usize; 2]>,
     /// Probability of false alarm per cell (default 1e-6).
     #[serde(default, skip_serializing_if = "Option::is_none")]

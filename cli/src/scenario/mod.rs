@@ -15,7 +15,7 @@ pub use check::Ctx;
 pub use error::{ScenarioError, edit_distance, nearest};
 pub use locate::{Key, line_column, locate};
 pub use model::Resolved;
-pub use resolve::{WINDOWS, resolve};
+pub use resolve::{MAX_POSITION_M, MAX_SEED, MAX_SPEED_MPS, WINDOWS, resolve};
 
 /// Parses and resolves scenario text; `file` names it in errors.
 ///
@@ -34,7 +34,14 @@ pub fn load_str(file: &str, text: &str) -> Result<Resolved, ScenarioError> {
 /// As [`load_str`] for syntax, unknown fields and types.
 pub fn parse_str(file: &str, text: &str) -> Result<file::Scenario, ScenarioError> {
     toml::from_str::<file::Scenario>(text).map_err(|e| {
-        let (message, help) = error::explain_serde(e.message());
+        let (mut message, mut help) = error::explain_serde(e.message());
+        let key = e.span().and_then(|s| text.get(s)).map(str::trim);
+        if let (Some(key), true) = (key, message == "duplicate key") {
+            message = format!("duplicate key `{key}`");
+            help = Some(format!(
+                "`{key}` is already given in this table; keep one of them"
+            ));
+        }
         ScenarioError::at_span(file, text, e.span(), message, help)
     })
 }

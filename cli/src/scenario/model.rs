@@ -61,6 +61,9 @@ pub struct AdcSettings {
     pub rx_gain_db: f64,
     /// Thermal-noise rms per rail, LSB, that results.
     pub noise_lsb_rms: f64,
+    /// Triangular dither of ±1 LSB per rail before quantization
+    /// ([`crate::output::adc`]).
+    pub dither: bool,
 }
 
 impl AdcSettings {

@@ -14,13 +14,30 @@ use beatsim::waveform::Sweep;
 use beatsim::{AntennaArray, Complex, MimoScheme, OutOfBand, RadarConfig, WaveformSpec};
 use beatsim_kernels::cfar::CfarKind;
 
-use super::check::{Ctx, KeyPath, join};
+use super::check::{Ctx, KeyPath, join, num};
 use super::error::ScenarioError;
 use super::file;
 use super::locate::{DisplayPath, Key};
 use super::model::*;
 
 use Key::{Field as F, Index as I};
+
+/// The largest seed: 2⁶³ − 1, the largest integer a TOML file (and so the
+/// manifest's scenario) can hold.
+pub const MAX_SEED: u64 = i64::MAX as u64;
+
+/// Largest magnitude of a position component (scene and radar frames), m:
+/// far beyond any radar range, and small enough that squared distances
+/// stay finite.
+pub const MAX_POSITION_M: f64 = 1e12;
+
+/// Largest magnitude of a velocity component, m/s.
+pub const MAX_SPEED_MPS: f64 = 1e8;
+
+/// Largest |cos| of the angle between an orientation's `x_axis` and
+/// `y_axis`: they must be orthogonal to this tolerance (the y axis is then
+/// re-orthogonalised exactly).
+pub const AXES_COS_TOLERANCE: f64 = 1e-6;
 
 /// Window names accepted by `processing.*_window`.
 pub const WINDOWS: [&str; 8] = [
@@ -74,6 +91,15 @@ pub fn resolve(ctx: &Ctx<'_>, s: &file::Scenario) -> Result<Resolved, ScenarioEr
         ));
     }
     let seed = s.seed.unwrap_or(1);
+    if seed > MAX_SEED {
+        return Err(ctx.err(
+            &[F("seed")],
+            format!("seed = {seed} is out of range"),
+            Some(format!(
+                "allowed: an integer from 0 to {MAX_SEED} (2^63 - 1, the largest TOML integer)"
+            )),
+        ));
+    }
     out_file.frames = Some(frames);
     out_file.seed = Some(seed);
 
@@ -178,13 +204,31 @@ pub fn resolve(ctx: &Ctx<'_>, s: &file::Scenario) -> Result<Resolved, ScenarioEr
         let v = ctx.required(&ap, f, v, &format!("for layout = \"{layout}\""))?;
         ctx.count(&join(&ap, &[F(f)]), v, 1, max)
     };
+    let given = [
+        ("tx", ant.tx.is_some()),
+        ("rx", ant.rx.is_some()),
+        ("tx_cols", ant.tx_cols.is_some()),
+        ("tx_rows", ant.tx_rows.is_some()),
+        ("rx_cols", ant.rx_cols.is_some()),
+        ("rx_rows", ant.rx_rows.is_some()),
+        ("tx_positions_m", ant.tx_positions_m.is_some()),
+        ("rx_positions_m", ant.rx_positions_m.is_some()),
+    ];
+    let (fields, why): (&[&str], &str) = match kind {
+        0 => (&[], "layout \"siso\" has one Tx and one Rx"),
+        1 => (&["tx", "rx"], "layout \"ula\" takes only `tx` and `rx`"),
+        2 => (
+            &["tx_cols", "tx_rows", "rx_cols", "rx_rows"],
+            "layout \"planar\" takes only `tx_cols`, `tx_rows`, `rx_cols` and `rx_rows`",
+        ),
+        _ => (
+            &["tx_positions_m", "rx_positions_m"],
+            "layout \"custom\" takes only `tx_positions_m` and `rx_positions_m`",
+        ),
+    };
+    ctx.only(&ap, &given, fields, why)?;
     let array = match kind {
-        0 => {
-            for (f, v) in [("tx", &ant.tx), ("rx", &ant.rx)] {
-                ctx.forbidden(&ap, f, v, "layout \"siso\" has one Tx and one Rx")?;
-            }
-            AntennaArray::siso()
-        }
+        0 => AntennaArray::siso(),
         1 => {
             let tx = count("tx", &ant.tx, MAX_TX)?;
             let rx = count("rx", &ant.rx, MAX_RX)?;
@@ -221,7 +265,10 @@ pub fn resolve(ctx: &Ctx<'_>, s: &file::Scenario) -> Result<Resolved, ScenarioEr
                 }
                 list.iter()
                     .enumerate()
-                    .map(|(i, e)| ctx.finite3(&join(&p, &[I(i)]), *e).map(Vec3::from_array))
+                    .map(|(i, e)| {
+                        ctx.bounded3(&join(&p, &[I(i)]), *e, MAX_POSITION_M, " m")
+                            .map(Vec3::from_array)
+                    })
                     .collect::<Result<Vec<_>, _>>()
             };
             let t = v("tx_positions_m", &txp, MAX_TX)?;
@@ -346,12 +393,16 @@ pub fn resolve(ctx: &Ctx<'_>, s: &file::Scenario) -> Result<Resolved, ScenarioEr
     let rail_var_unity = unity.noise_variance_v2(fs) / 2.0;
     let rx_gain_db = match rs.rx_gain_db {
         Some(g) => ctx.within(&rat("rx_gain_db"), g, -100.0, 200.0, " dB")?,
-        None => 10.0 * ((noise_target * lsb).powi(2) / rail_var_unity).log10(),
+        None => {
+            let g = 10.0 * ((noise_target * lsb).powi(2) / rail_var_unity).log10();
+            derived_gain(ctx, &dp, &adc_s, g, noise_target, full_scale)?
+        }
     };
     fe_spec.rx_gain_db = rx_gain_db;
     let front_end = FrontEnd::new(fe_spec).map_err(|e| core_err(ctx, &rp, e))?;
     let noise_lsb_rms = (rail_var_unity * 10f64.powf(rx_gain_db / 10.0)).sqrt() / lsb;
     let noise = rs.noise.unwrap_or(true);
+    let dither = adc_s.dither.unwrap_or(false);
     out_file.radar.receiver = Some(file::Receiver {
         tx_power_w: Some(fe_spec.tx_power_w),
         rx_gain_db: Some(rx_gain_db),
@@ -364,6 +415,7 @@ pub fn resolve(ctx: &Ctx<'_>, s: &file::Scenario) -> Result<Resolved, ScenarioEr
         bits: Some(bits),
         full_scale_v: Some(full_scale),
         noise_lsb_rms: Some(noise_lsb_rms),
+        dither: Some(dither),
     });
 
     let config = RadarConfig::new(waveform, array, scheme, front_end)
@@ -403,19 +455,28 @@ pub fn resolve(ctx: &Ctx<'_>, s: &file::Scenario) -> Result<Resolved, ScenarioEr
                         ));
                     }
                 }
-                let p = ctx.finite3(&join(&e, &[F("position_m")]), wpt.position_m)?;
+                let p = ctx.bounded3(
+                    &join(&e, &[F("position_m")]),
+                    wpt.position_m,
+                    MAX_POSITION_M,
+                    " m",
+                )?;
                 list.push((t, Vec3::from_array(p)));
             }
             Motion::Waypoints(list)
         }
         None => Motion::Linear {
-            position_m: Vec3::from_array(ctx.finite3(
+            position_m: Vec3::from_array(ctx.bounded3(
                 &join(&pp, &[F("position_m")]),
                 ps.position_m.unwrap_or([0.0; 3]),
+                MAX_POSITION_M,
+                " m",
             )?),
-            velocity_mps: Vec3::from_array(ctx.finite3(
+            velocity_mps: Vec3::from_array(ctx.bounded3(
                 &join(&pp, &[F("velocity_mps")]),
                 ps.velocity_mps.unwrap_or([0.0; 3]),
+                MAX_SPEED_MPS,
+                " m/s",
             )?),
         },
     };
@@ -424,10 +485,17 @@ pub fn resolve(ctx: &Ctx<'_>, s: &file::Scenario) -> Result<Resolved, ScenarioEr
     let mut targets = Vec::new();
     for (i, t) in s.targets.iter().enumerate() {
         let tp_: KeyPath = vec![F("targets"), I(i)];
-        let position = ctx.finite3(&join(&tp_, &[F("position_m")]), t.position_m)?;
-        let velocity = ctx.finite3(
+        let position = ctx.bounded3(
+            &join(&tp_, &[F("position_m")]),
+            t.position_m,
+            MAX_POSITION_M,
+            " m",
+        )?;
+        let velocity = ctx.bounded3(
             &join(&tp_, &[F("velocity_mps")]),
             t.velocity_mps.unwrap_or([0.0; 3]),
+            MAX_SPEED_MPS,
+            " m/s",
         )?;
         let phase = ctx.finite(
             &join(&tp_, &[F("scattering_phase_deg")]),
@@ -552,6 +620,7 @@ pub fn resolve(ctx: &Ctx<'_>, s: &file::Scenario) -> Result<Resolved, ScenarioEr
             full_scale_v: full_scale,
             rx_gain_db,
             noise_lsb_rms,
+            dither,
         },
         motion,
         orientation: platform_orientation,
@@ -566,6 +635,50 @@ pub fn resolve(ctx: &Ctx<'_>, s: &file::Scenario) -> Result<Resolved, ScenarioEr
     })
 }
 
+/// The reason a field does not apply to a choice: what the choice takes.
+fn fields_of(choice: &str, value: &str, fields: &[&str]) -> String {
+    if fields.is_empty() {
+        return format!("{choice} = \"{value}\" takes no other fields");
+    }
+    let list: Vec<String> = fields.iter().map(|f| format!("`{f}`")).collect();
+    format!("{choice} = \"{value}\" takes only {}", list.join(", "))
+}
+
+/// The receiver gain derived from the ADC's noise target, checked against
+/// the range a given `rx_gain_db` has; out of range, the error points at
+/// the ADC field that caused it.
+fn derived_gain(
+    ctx: &Ctx<'_>,
+    adc: &[Key],
+    given: &file::Adc,
+    gain_db: f64,
+    noise_lsb_rms: f64,
+    full_scale_v: f64,
+) -> Result<f64, ScenarioError> {
+    if gain_db.is_finite() && (-100.0..=200.0).contains(&gain_db) {
+        return Ok(gain_db);
+    }
+    let field = if given.full_scale_v.is_some() || given.noise_lsb_rms.is_none() {
+        "full_scale_v"
+    } else {
+        "noise_lsb_rms"
+    };
+    Err(ctx.err(
+        &join(adc, &[F(field)]),
+        format!(
+            "with full_scale_v = {} V the receiver gain that puts thermal noise at \
+             {} LSB rms would be {gain_db:.1} dB, outside -100 to 200 dB",
+            num(full_scale_v),
+            num(noise_lsb_rms)
+        ),
+        Some(
+            "choose a full scale (or noise_lsb_rms) nearer the receiver's noise voltage, \
+             or give radar.receiver.rx_gain_db"
+                .into(),
+        ),
+    ))
+}
+
 fn pattern(
     ctx: &Ctx<'_>,
     base: &[Key],
@@ -576,6 +689,30 @@ fn pattern(
     };
     let kinds = ["isotropic", "field_of_view", "patch", "tabulated"];
     let kind = ctx.one_of(&join(base, &[F("kind")]), &p.kind, &kinds)?;
+    let given = [
+        ("azimuth_fov_deg", p.azimuth_fov_deg.is_some()),
+        ("elevation_fov_deg", p.elevation_fov_deg.is_some()),
+        ("gain_dbi", p.gain_dbi.is_some()),
+        ("peak_gain_dbi", p.peak_gain_dbi.is_some()),
+        ("hpbw_azimuth_deg", p.hpbw_azimuth_deg.is_some()),
+        ("hpbw_elevation_deg", p.hpbw_elevation_deg.is_some()),
+        ("backlobe_db", p.backlobe_db.is_some()),
+        ("azimuth_deg", p.azimuth_deg.is_some()),
+        ("elevation_deg", p.elevation_deg.is_some()),
+        ("gain_db", p.gain_db.is_some()),
+    ];
+    let fields: &[&str] = match kind {
+        0 => &[],
+        1 => &["azimuth_fov_deg", "elevation_fov_deg", "gain_dbi"],
+        2 => &[
+            "peak_gain_dbi",
+            "hpbw_azimuth_deg",
+            "hpbw_elevation_deg",
+            "backlobe_db",
+        ],
+        _ => &["azimuth_deg", "elevation_deg", "gain_db"],
+    };
+    ctx.only(base, &given, fields, &fields_of("kind", &p.kind, fields))?;
     let why = format!("for kind = \"{}\"", p.kind);
     let at = |f: &'static str| join(base, &[F(f)]);
     let req = |f: &'static str, v: &Option<f64>| ctx.required(base, f, v, &why);
@@ -675,6 +812,19 @@ fn orientation(
         (false, Some(x), Some(y)) => {
             let x = Vec3::from_array(ctx.finite3(&join(base, &[F("x_axis")]), x)?);
             let y = Vec3::from_array(ctx.finite3(&join(base, &[F("y_axis")]), y)?);
+            let cos = x.dot(y) / (x.norm() * y.norm());
+            if cos.abs() > AXES_COS_TOLERANCE {
+                return Err(ctx.err(
+                    &join(base, &[F("y_axis")]),
+                    format!(
+                        "x_axis and y_axis are {:.6}° apart, not orthogonal",
+                        cos.clamp(-1.0, 1.0).acos().to_degrees()
+                    ),
+                    Some(format!(
+                        "the body axes must be orthogonal (|cos| of their angle at most {AXES_COS_TOLERANCE})"
+                    )),
+                ));
+            }
             Orientation::from_axes(x, y).map_err(|e| {
                 ctx.err(
                     base,
@@ -712,6 +862,25 @@ fn rcs(ctx: &Ctx<'_>, base: &[Key], r: &file::Rcs) -> Result<RcsModel, ScenarioE
         "ellipsoid",
     ];
     let kind = ctx.one_of(&join(base, &[F("model")]), &r.model, &models)?;
+    let given = [
+        ("rcs_m2", r.rcs_m2.is_some()),
+        ("rcs_dbsm", r.rcs_dbsm.is_some()),
+        ("radius_m", r.radius_m.is_some()),
+        ("width_m", r.width_m.is_some()),
+        ("height_m", r.height_m.is_some()),
+        ("edge_m", r.edge_m.is_some()),
+        ("a_m", r.a_m.is_some()),
+        ("b_m", r.b_m.is_some()),
+        ("c_m", r.c_m.is_some()),
+    ];
+    let fields: &[&str] = match kind {
+        0 => &["rcs_m2", "rcs_dbsm"],
+        1 => &["radius_m"],
+        2 => &["width_m", "height_m"],
+        3 | 4 => &["edge_m"],
+        _ => &["a_m", "b_m", "c_m"],
+    };
+    ctx.only(base, &given, fields, &fields_of("model", &r.model, fields))?;
     let why = format!("for model = \"{}\"", r.model);
     let len = |f: &'static str, v: &Option<f64>| -> Result<f64, ScenarioError> {
         let v = ctx.required(base, f, v, &why)?;

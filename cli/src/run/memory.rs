@@ -1,0 +1,435 @@
+//! The run's peak memory, computed from the resolved scenario with checked
+//! arithmetic before anything is allocated, and the limit it is held to.
+//!
+//! Every buffer the pipeline allocates is counted at its largest: the
+//! per-frame cubes (synthesis, ADC codes, dequantized, virtual), the range
+//! FFT and range-Doppler cubes with their FFT plans, the power maps and the
+//! CFAR working maps, the frame-0 copies the plots use, the range-angle
+//! and time-Doppler working sets, the plot rasters and the paths and truth
+//! of every frame. Frames are streamed to disk, so the cubes of a run do
+//! not grow with its frame count; the detections, whose number is known
+//! only while running, are checked against the same limit as they arrive.
+//! The sum is an upper bound: buffers that are never live at the same time
+//! are added as if they were.
+
+use std::mem::size_of;
+
+use num_complex::Complex32;
+
+use super::detect::{Detection, MAX_DETECTIONS};
+use super::scene::Truth;
+use crate::error::CliError;
+use crate::scenario::Resolved;
+
+/// The limit when the machine's available memory cannot be read (8 GiB).
+pub const DEFAULT_LIMIT_BYTES: u64 = 8 << 30;
+
+/// Azimuth bins of the range-angle map (−90° to 90° in 0.5° steps).
+const RANGE_ANGLE_AZIMUTHS: u64 = 361;
+
+/// Bytes of one plot's RGB raster plus its PNG encoding (960 × 640 pixels).
+const PLOT_BYTES: u64 = 2 * 3 * 960 * 640;
+
+/// One buffer of the plan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Buffer {
+    /// What it holds, with its dimensions.
+    pub name: String,
+    /// Its size, bytes.
+    pub bytes: u64,
+}
+
+/// The memory limit and where it came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Limit {
+    /// Bytes.
+    pub bytes: u64,
+    /// `--memory-limit`, `available memory` or `default`.
+    pub source: String,
+}
+
+impl Limit {
+    /// `--memory-limit` if given, else the machine's available memory
+    /// (`MemAvailable` of `/proc/meminfo`), else [`DEFAULT_LIMIT_BYTES`].
+    pub fn resolve(given: Option<u64>) -> Limit {
+        if let Some(bytes) = given {
+            return Limit {
+                bytes,
+                source: "--memory-limit".into(),
+            };
+        }
+        match available_bytes() {
+            Some(bytes) => Limit {
+                bytes,
+                source: "the machine's available memory".into(),
+            },
+            None => Limit {
+                bytes: DEFAULT_LIMIT_BYTES,
+                source: "the default limit".into(),
+            },
+        }
+    }
+}
+
+/// `MemAvailable` of `/proc/meminfo`, bytes.
+fn available_bytes() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    kib.checked_mul(1024)
+}
+
+/// Parses a size: bytes, or a number with `K`, `M`, `G`, `T` (powers of
+/// 1024, optionally followed by `iB` or `B`), e.g. `512M`, `8GiB`, `1.5G`.
+///
+/// # Errors
+/// A message for anything else or a size beyond `u64`.
+pub fn parse_size(text: &str) -> Result<u64, String> {
+    let t = text.trim();
+    let split = t
+        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .unwrap_or(t.len());
+    let (number, unit) = t.split_at(split);
+    let scale = match unit.trim().trim_end_matches("iB").trim_end_matches('B') {
+        "" => 1u64,
+        "K" | "k" => 1 << 10,
+        "M" => 1 << 20,
+        "G" => 1 << 30,
+        "T" => 1 << 40,
+        _ => {
+            return Err(format!(
+                "`{text}` is not a size (e.g. 512M, 8G, 8589934592)"
+            ));
+        }
+    };
+    let value: f64 = number
+        .parse()
+        .map_err(|_| format!("`{text}` is not a size (e.g. 512M, 8G, 8589934592)"))?;
+    let bytes = value * scale as f64;
+    if !(bytes.is_finite() && bytes >= 1.0 && bytes < u64::MAX as f64) {
+        return Err(format!("`{text}` is out of range (1 byte to 16 EiB)"));
+    }
+    Ok(bytes as u64)
+}
+
+/// A size in GiB or MiB for messages.
+pub fn human(bytes: u64) -> String {
+    let b = bytes as f64;
+    if b >= (1u64 << 30) as f64 {
+        format!("{:.2} GiB", b / (1u64 << 30) as f64)
+    } else {
+        format!("{:.1} MiB", b / (1u64 << 20) as f64)
+    }
+}
+
+/// The buffers of a run and their sum.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Every buffer.
+    pub buffers: Vec<Buffer>,
+    /// Their sum, bytes.
+    pub total: u64,
+}
+
+/// Accumulates buffers with checked arithmetic.
+struct Builder {
+    buffers: Vec<Buffer>,
+    overflow: Option<String>,
+}
+
+impl Builder {
+    /// Adds `count` elements of `element` bytes, the product of `dims`.
+    fn add(&mut self, name: String, element: usize, dims: &[usize]) {
+        let bytes = dims
+            .iter()
+            .try_fold(element as u64, |acc, &d| acc.checked_mul(d as u64));
+        match bytes {
+            Some(bytes) => self.buffers.push(Buffer { name, bytes }),
+            None => {
+                self.overflow.get_or_insert(name);
+            }
+        }
+    }
+}
+
+const C64: usize = size_of::<Complex32>();
+const F32: usize = size_of::<f32>();
+const F64: usize = size_of::<f64>();
+
+/// The buffers of running `r` (frames already overridden); `azimuth`: the
+/// virtual array has extent along y (range-angle map and azimuths).
+///
+/// # Errors
+/// [`CliError::Memory`] when a size overflows 64 bits.
+pub fn plan(r: &Resolved, azimuth: bool) -> Result<Plan, CliError> {
+    let raw = r.config.raw_shape();
+    let virt = r.config.virtual_shape();
+    let (nr, nd) = (r.processing.range_fft_len, r.processing.doppler_fft_len);
+    let frames = usize::try_from(r.frames).unwrap_or(usize::MAX);
+    let plots = r.outputs.plots;
+    let (lv, cv) = (virt.chirps, virt.channels);
+    let rd = format!("{nd} x {cv} x {nr}");
+    let mut b = Builder {
+        buffers: Vec::new(),
+        overflow: None,
+    };
+    let raw_dims = [raw.chirps, raw.channels, raw.samples];
+    let raw_text = format!("{} x {} x {}", raw.chirps, raw.channels, raw.samples);
+    b.add(
+        format!("synthesized cube {raw_text} complex64"),
+        C64,
+        &raw_dims,
+    );
+    b.add(
+        "synthesis workspace (two raw cubes)".into(),
+        2 * C64,
+        &raw_dims,
+    );
+    b.add(format!("ADC codes {raw_text} int16 pairs"), 4, &raw_dims);
+    b.add(
+        format!("dequantized cube {raw_text} complex64"),
+        C64,
+        &raw_dims,
+    );
+    if r.outputs.adc {
+        b.add(
+            format!("adc.bin frame {raw_text} int16 pairs"),
+            4,
+            &raw_dims,
+        );
+    }
+    let virt_dims = [lv, cv, virt.samples];
+    b.add(
+        format!("virtual cube {lv} x {cv} x {} complex64", virt.samples),
+        C64,
+        &virt_dims,
+    );
+    b.add(
+        format!("range FFT cube {lv} x {cv} x {nr} complex64"),
+        C64,
+        &[lv, cv, nr],
+    );
+    b.add(
+        format!("range-Doppler cube {rd} complex64"),
+        C64,
+        &[nd, cv, nr],
+    );
+    b.add(
+        format!("FFT plans and scratch ({nr}- and {nd}-point)"),
+        4 * C64,
+        &[nr.saturating_add(nd)],
+    );
+    b.add(format!("power map {nd} x {nr} f32"), F32, &[nd, nr]);
+    b.add(
+        format!("CFAR working maps 2 x {nd} x {nr} f32"),
+        2 * F32,
+        &[nd, nr],
+    );
+    b.add(
+        format!("detection buffer of {MAX_DETECTIONS} peaks"),
+        4 * size_of::<Detection>(),
+        &[MAX_DETECTIONS],
+    );
+    if plots {
+        b.add(
+            format!("frame-0 map in dB and its crop 3 x {nd} x {nr} f32"),
+            3 * F32,
+            &[nd, nr],
+        );
+        b.add(
+            format!("plot rasters 3 x {PLOT_BYTES} bytes"),
+            3,
+            &[PLOT_BYTES as usize],
+        );
+        if azimuth {
+            b.add(
+                format!(
+                    "frame-0 virtual cube {lv} x {cv} x {} complex64",
+                    virt.samples
+                ),
+                C64,
+                &virt_dims,
+            );
+            b.add(
+                format!("range-angle range FFT {lv} x {cv} x {nr} complex64"),
+                C64,
+                &[lv, cv, nr],
+            );
+            b.add(
+                format!("range-angle map {nr} x {RANGE_ANGLE_AZIMUTHS} f64 and dB"),
+                F64 + F32,
+                &[nr, RANGE_ANGLE_AZIMUTHS as usize],
+            );
+        }
+        if frames > 1 {
+            b.add(
+                format!("time-Doppler range FFT {lv} x {cv} x {nr} complex64"),
+                C64,
+                &[lv, cv, nr],
+            );
+            b.add(
+                format!("time-Doppler power {nd} x {nr} f32"),
+                F32,
+                &[nd, nr],
+            );
+            b.add(
+                format!("time-Doppler columns 3 x {frames} x {nd} f32"),
+                3 * F32,
+                &[frames, nd],
+            );
+        }
+    }
+    let sources = r.targets.len() + r.paths.len();
+    b.add(
+        format!("paths and truth of {frames} frames x {sources} sources"),
+        size_of::<beatsim::Path>() + size_of::<Truth>() + 64,
+        &[frames, sources],
+    );
+    if let Some(name) = b.overflow {
+        return Err(CliError::Memory {
+            needed: None,
+            limit: None,
+            buffers: vec![Buffer {
+                name,
+                bytes: u64::MAX,
+            }],
+        });
+    }
+    let total = b
+        .buffers
+        .iter()
+        .try_fold(0u64, |acc, x| acc.checked_add(x.bytes));
+    match total {
+        Some(total) => Ok(Plan {
+            buffers: b.buffers,
+            total,
+        }),
+        None => Err(CliError::Memory {
+            needed: None,
+            limit: None,
+            buffers: b.buffers,
+        }),
+    }
+}
+
+impl Plan {
+    /// `Ok` when the plan fits `limit`.
+    ///
+    /// # Errors
+    /// [`CliError::Memory`] naming the limit, the total and the largest
+    /// buffers.
+    pub fn check(&self, limit: &Limit) -> Result<(), CliError> {
+        if self.total <= limit.bytes {
+            return Ok(());
+        }
+        Err(CliError::Memory {
+            needed: Some(self.total),
+            limit: Some(limit.clone()),
+            buffers: self.buffers.clone(),
+        })
+    }
+}
+
+/// The message of [`CliError::Memory`]: the total against the limit and the
+/// three largest buffers.
+pub fn describe(needed: Option<u64>, limit: Option<&Limit>, buffers: &[Buffer]) -> String {
+    let mut largest: Vec<&Buffer> = buffers.iter().collect();
+    largest.sort_by(|a, b| b.bytes.cmp(&a.bytes));
+    let list = largest
+        .iter()
+        .take(3)
+        .map(|b| {
+            if b.bytes == u64::MAX {
+                format!("{} (more than 2^64 bytes)", b.name)
+            } else {
+                format!("{} ({})", b.name, human(b.bytes))
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    let head = match (needed, limit) {
+        (Some(n), Some(l)) => format!(
+            "the run needs {} of memory ({n} bytes), more than the {} limit of {} ({} bytes)",
+            human(n),
+            human(l.bytes),
+            l.source,
+            l.bytes
+        ),
+        _ => "the run's memory does not fit in 64 bits".to_string(),
+    };
+    format!(
+        "{head}; largest buffers: {list}. Lower processing.range_fft_len / doppler_fft_len, \
+         the frame count or the cube sizes, switch outputs off, or raise --memory-limit"
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn site_c() -> Resolved {
+        let s = crate::scenes::scene("s1-site-c").unwrap();
+        let text = crate::scenario::to_toml(&s).unwrap();
+        crate::scenario::load_str("c", &text).unwrap()
+    }
+
+    #[test]
+    fn the_plan_counts_the_cubes_once_whatever_the_frame_count() {
+        let mut r = site_c();
+        let one = plan(&r, true).unwrap();
+        r.frames = 1500;
+        let many = plan(&r, true).unwrap();
+        // S1: raw 256 x 4 x 256, virtual 128 x 8 x 256 (2 MiB each as
+        // complex64). Growing with the frames: the time-Doppler columns
+        // (plus its working set from 2 frames on) and the paths and truth.
+        let raw = 256 * 4 * 256 * 8;
+        assert_eq!(
+            one.buffers
+                .iter()
+                .find(|b| b.name.starts_with("synthesized cube"))
+                .unwrap()
+                .bytes,
+            raw
+        );
+        let growth = many.total - one.total;
+        let time_doppler = 128 * 8 * 256 * 8 + 128 * 256 * 4 + 3 * 1500 * 128 * 4;
+        let paths = 1499
+            * (std::mem::size_of::<beatsim::Path>() + std::mem::size_of::<Truth>() + 64) as u64;
+        assert_eq!(growth, time_doppler + paths);
+        assert!(many.total < 64 << 20, "{}", many.total);
+    }
+
+    #[test]
+    fn the_range_doppler_cube_is_counted_at_its_fft_lengths() {
+        let mut r = site_c();
+        r.processing.range_fft_len = 65536;
+        r.processing.doppler_fft_len = 8192;
+        let p = plan(&r, true).unwrap();
+        let rd = p
+            .buffers
+            .iter()
+            .find(|b| b.name.starts_with("range-Doppler cube"))
+            .unwrap();
+        assert_eq!(rd.bytes, 8192 * 8 * 65536 * 8);
+        let limit = Limit {
+            bytes: 8 << 30,
+            source: "test".into(),
+        };
+        match p.check(&limit) {
+            Err(CliError::Memory { needed, .. }) => assert_eq!(needed, Some(p.total)),
+            other => panic!("expected a memory error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn sizes_parse_with_binary_units() {
+        assert_eq!(parse_size("8589934592"), Ok(8 << 30));
+        assert_eq!(parse_size("8G"), Ok(8 << 30));
+        assert_eq!(parse_size("8GiB"), Ok(8 << 30));
+        assert_eq!(parse_size("512M"), Ok(512 << 20));
+        assert_eq!(parse_size("1.5K"), Ok(1536));
+        assert!(parse_size("8 apples").is_err());
+        assert!(parse_size("0").is_err());
+        assert!(parse_size("1e30G").is_err());
+    }
+}
