@@ -171,6 +171,16 @@ fn unlisted_beatsim_files_make_the_run_refuse() {
     );
 }
 
+/// A child process killed when dropped (also when the test fails).
+struct Killed(std::process::Child);
+
+impl Drop for Killed {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
 #[test]
 fn a_killed_run_leaves_the_previous_run_intact() {
     let dir = scratch("killed");
@@ -179,14 +189,16 @@ fn a_killed_run_leaves_the_previous_run_intact() {
     ok(&run(&file, &out_dir, &[]));
     let cube = std::fs::read(out_dir.join("cube.npy")).unwrap();
     let manifest = std::fs::read(out_dir.join("manifest.json")).unwrap();
-    let mut child = bin()
-        .arg("run")
-        .arg(&file)
-        .arg("--out")
-        .arg(&out_dir)
-        .args(["-q", "--frames", "400", "--seed", "9"])
-        .spawn()
-        .unwrap();
+    let child = Killed(
+        bin()
+            .arg("run")
+            .arg(&file)
+            .arg("--out")
+            .arg(&out_dir)
+            .args(["-q", "--frames", "400", "--seed", "9"])
+            .spawn()
+            .unwrap(),
+    );
     // Kill it while it streams its first frames.
     let partial = out_dir.join(".beatsim-partial.cube.npy");
     let start = Instant::now();
@@ -197,8 +209,7 @@ fn a_killed_run_leaves_the_previous_run_intact() {
         );
         std::thread::sleep(Duration::from_millis(20));
     }
-    child.kill().unwrap();
-    child.wait().unwrap();
+    drop(child);
     assert_eq!(std::fs::read(out_dir.join("cube.npy")).unwrap(), cube);
     assert_eq!(
         std::fs::read(out_dir.join("manifest.json")).unwrap(),

@@ -64,7 +64,7 @@ fn the_tour_run_prints_the_rows_the_readme_shows() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let shown = block_after("the truth against the\ndetections:");
+    let shown = block_after("the first of the 16 frames is shown");
     let rows: Vec<&str> = shown.lines().collect();
     assert_eq!(rows.len(), 3, "{shown}");
     for row in rows {

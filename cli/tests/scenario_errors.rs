@@ -233,13 +233,16 @@ fn targets_on_the_radar_or_beyond_its_reach_are_scenario_errors() {
 
 #[test]
 fn a_full_scale_no_receiver_gain_reaches_blames_the_full_scale() {
+    // Site C: kT·F·fs·R/2 = 1.380649e-23 · 290 · 10^1.5 · 1e7 · 50 / 2 =
+    // 3.165e-11 V² per rail at unity gain; 4 LSB of 1e-30 V / 2^15 is
+    // 1.2207e-34 V: G = 10 log10(1.4901e-68 / 3.165e-11) = -573.3 dB.
     let (t, line) = replaced("full_scale_v = 1.0", "full_scale_v = 1e-30");
     rejects(
         &t,
         "scale.toml",
         line,
         16,
-        "with full_scale_v = 1e-30 V the receiver gain that puts thermal noise at 4 LSB rms would be -577.",
+        "with full_scale_v = 1e-30 V the receiver gain that puts thermal noise at 4 LSB rms would be -573.3 dB, outside -100 to 200 dB",
         &[
             "outside -100 to 200 dB",
             "or give radar.receiver.rx_gain_db",

@@ -6,8 +6,9 @@
 //! into place last. So a directory with a `manifest.json` holds exactly
 //! the files it lists, from one run:
 //!
-//! - an interrupted run leaves the previous run's files and manifest as
-//!   they were, plus temporary files the next run removes;
+//! - a run that stops with an error removes its temporary files; an
+//!   interrupted (killed) run leaves the previous run's files and manifest
+//!   as they were, plus temporary files the next run removes;
 //! - files of a beatsim output name (see [`OUTPUT_NAMES`]) that no
 //!   manifest lists and this run would not replace make the run refuse
 //!   before any work ([`CliError::StaleOutputs`]); beatsim never removes a
@@ -49,6 +50,20 @@ pub struct Staging {
     written: Vec<String>,
     /// Files the previous manifest listed.
     previous: Vec<String>,
+    /// Whether the files are in place.
+    committed: bool,
+}
+
+impl Drop for Staging {
+    /// A run that stops with an error removes its temporary files; the
+    /// previous run's files stay as they were.
+    fn drop(&mut self) {
+        if !self.committed {
+            for name in &self.written {
+                let _ = std::fs::remove_file(self.temp(name));
+            }
+        }
+    }
 }
 
 /// An output file being written under its temporary name.
@@ -138,6 +153,7 @@ impl Staging {
             dir: dir.to_path_buf(),
             written: Vec::new(),
             previous,
+            committed: false,
         })
     }
 
@@ -205,7 +221,8 @@ impl Staging {
         }
         std::fs::rename(self.temp(MANIFEST), &final_manifest)
             .map_err(|e| CliError::io(&final_manifest, e))?;
-        Ok(self.written)
+        self.committed = true;
+        Ok(std::mem::take(&mut self.written))
     }
 }
 
@@ -260,8 +277,12 @@ mod tests {
             _ => panic!("an unlisted rdm.png must be refused"),
         }
         assert!(!dir.join(format!("{TEMP_PREFIX}cube.npy")).exists());
-        // A run that writes rdm.png itself replaces it.
-        let s = Staging::open(&dir, &["rdm.png", MANIFEST]);
-        assert!(s.is_ok());
+        // A run that writes rdm.png itself replaces it; one that stops
+        // before its commit removes its temporary files.
+        let mut s = Staging::open(&dir, &["rdm.png", MANIFEST]).unwrap();
+        s.write("rdm.png", b"new").unwrap();
+        assert!(dir.join(format!("{TEMP_PREFIX}rdm.png")).exists());
+        drop(s);
+        assert_eq!(names(&dir), vec!["rdm.png"]);
     }
 }

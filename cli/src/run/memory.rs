@@ -334,7 +334,7 @@ impl Plan {
 /// three largest buffers.
 pub fn describe(needed: Option<u64>, limit: Option<&Limit>, buffers: &[Buffer]) -> String {
     let mut largest: Vec<&Buffer> = buffers.iter().collect();
-    largest.sort_by(|a, b| b.bytes.cmp(&a.bytes));
+    largest.sort_by_key(|b| std::cmp::Reverse(b.bytes));
     let list = largest
         .iter()
         .take(3)

@@ -63,7 +63,10 @@ pub fn frame_paths(r: &Resolved, frame: u64) -> Result<Vec<(String, Path)>, CliE
             Key::Field("position_m"),
         ];
         let p = moved.position_m;
-        if [p.x, p.y, p.z].iter().any(|c| !(c.abs() <= MAX_POSITION_M)) {
+        if [p.x, p.y, p.z]
+            .iter()
+            .any(|c| c.is_nan() || c.abs() > MAX_POSITION_M)
+        {
             return Err(scenario_error(
                 r,
                 &at,
