@@ -154,7 +154,6 @@ fn expressions_match_monte_carlo() {
                         buf.sort_by(f64::total_cmp);
                         buf[rank - 1]
                     }
-                    _ => unreachable!(),
                 };
                 p.push(poisson_survival(looks, t * stat));
                 z.push(stat / looks as f64);

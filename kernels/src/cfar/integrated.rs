@@ -217,7 +217,7 @@ fn integrate(density: &Density, weights: impl Fn(f64, f64) -> [f64; 2]) -> [f64;
                 sums[c].add(v[c]);
                 peak[c] = peak[c].max(v[c]);
             }
-            let negligible = (0..2).all(|c| !(v[c] > peak[c] - LN_NEGLIGIBLE));
+            let negligible = (0..2).all(|c| v[c].is_nan() || v[c] <= peak[c] - LN_NEGLIGIBLE);
             if negligible && i >= 8 {
                 break;
             }
