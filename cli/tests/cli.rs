@@ -146,6 +146,11 @@ fn check_scene(name: &str, frames: u64) {
         m["synthesis"]["method"].is_string()
             && m["synthesis"]["error_bound"].as_f64().unwrap() > 0.0
     );
+    // The backend the binary's kernels run on, as this process detects it.
+    assert_eq!(
+        m["synthesis"]["kernels_backend"].as_str(),
+        Some(beatsim_kernels::backend())
+    );
     let raw = dims(&m["radar"]["raw_shape"]);
     let virt = dims(&m["radar"]["virtual_shape"]);
     let lead = |s: &[usize]| {

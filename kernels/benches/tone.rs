@@ -1,6 +1,8 @@
-//! Tone accumulation throughput: 16 tones × 256 samples × 1024 rows, scalar
-//! and wide backends in the same run, in path-samples per second
-//! (tones × samples). Prints the median-based speed-up at the end.
+//! Tone accumulation throughput: 16 tones × 256 samples × 1024 rows, the
+//! scalar, `wide` and (where the CPU has AVX2 and FMA) AVX2 backends and the
+//! public entry (the backend chosen at run time) in the same run, in
+//! path-samples per second (tones × samples). Prints the median-based
+//! speed-ups at the end.
 //!
 //! `cargo bench -p beatsim-kernels --bench tone`
 
@@ -8,7 +10,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use beatsim_kernels::backends::{portable, scalar};
-use beatsim_kernels::{QuadraticTone, backend};
+use beatsim_kernels::{QuadraticTone, accumulate_tones_from, backend};
 use criterion::{Criterion, Throughput};
 use num_complex::Complex32;
 
@@ -60,14 +62,22 @@ fn main() {
         .configure_from_args();
     let tones = tones();
     let mut buf = vec![Complex32::new(0.0, 0.0); SAMPLES * ROWS];
-    let backends: [(&str, Kernel); 2] = [
+    let mut backends: Vec<(&str, Kernel)> = vec![
         ("scalar", scalar::accumulate_tones_from),
         ("wide", portable::accumulate_tones_from),
     ];
+    #[cfg(target_arch = "x86_64")]
+    if beatsim_kernels::backends::avx2::supported() {
+        backends.push((
+            "avx2",
+            beatsim_kernels::backends::avx2::accumulate_tones_from,
+        ));
+    }
+    backends.push(("public", accumulate_tones_from));
     {
         let mut group = c.benchmark_group("tone_16x256x1024");
         group.throughput(Throughput::Elements((TONES * SAMPLES * ROWS) as u64));
-        for (name, kernel) in backends {
+        for &(name, kernel) in &backends {
             group.bench_function(name, |b| {
                 b.iter(|| frame(kernel, black_box(&tones), black_box(&mut buf)))
             });
@@ -78,12 +88,17 @@ fn main() {
 
     let path_samples = (TONES * SAMPLES * ROWS) as f64;
     let t_scalar = median_frame_seconds(scalar::accumulate_tones_from, &tones, &mut buf);
-    let t_wide = median_frame_seconds(portable::accumulate_tones_from, &tones, &mut buf);
     println!(
-        "active backend {}: scalar {:.1} Mpath-samples/s, wide {:.1} Mpath-samples/s, wide/scalar = {:.2}x",
+        "active backend {}: scalar {:.1} Mpath-samples/s",
         backend(),
-        path_samples / t_scalar / 1e6,
-        path_samples / t_wide / 1e6,
-        t_scalar / t_wide
+        path_samples / t_scalar / 1e6
     );
+    for &(name, kernel) in &backends[1..] {
+        let t = median_frame_seconds(kernel, &tones, &mut buf);
+        println!(
+            "{name} {:.1} Mpath-samples/s, {name}/scalar = {:.2}x",
+            path_samples / t / 1e6,
+            t_scalar / t
+        );
+    }
 }

@@ -61,13 +61,19 @@
 //!   any output; threshold maps hold NaN where a cell is not tested.
 //!
 //! # Backends
-//! Every kernel has a scalar version and a SIMD version on `wide`, chosen in
+//! Every kernel has a scalar version and an 8-lane SIMD version, chosen in
 //! one place (the `simd` module): the `scalar` feature forces the scalar
-//! one. [`backend`] names the active one. The SIMD results of the tone,
-//! trig, spreading and noise kernels are **bit-identical** to the scalar
-//! ones (no FMA in either); the [`factored`] and [`oscillator`] products
-//! use fused multiply-add where the target has it and agree to f32
-//! rounding. The synthesis
+//! one; on x86-64 the SIMD kernels run on AVX2 with FMA where the CPU has
+//! them, detected **at run time** once (so a crate depending on this one
+//! gets them with default compiler flags), and on `wide`'s types (SSE2 on
+//! the x86-64 baseline, NEON, WebAssembly `simd128`) otherwise.
+//! [`backend`] names the one in use. On every SIMD backend the results of
+//! the tone, trig, spreading and noise kernels are **bit-identical** to the
+//! scalar ones (no FMA in either); the [`factored`], [`oscillator`] and
+//! [`resonator`] products use fused multiply-add where the backend has it
+//! and agree to f32 rounding. The AVX2 backend's intrinsics and the CPU
+//! detection are the only `unsafe` code (allowed in those two modules,
+//! denied elsewhere). The synthesis
 //! inner loops use only `f32` and integer arithmetic (suitable for the
 //! Cortex-M4F); `f64` is used in set-up code ([`QuadraticTone::from_turns`],
 //! CFAR threshold factors) and in the CFAR window sums, which need its
@@ -80,7 +86,7 @@
 //! - `scalar`: force the scalar backend.
 #![no_std]
 #![deny(missing_docs)]
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 
 #[cfg(feature = "std")]
 extern crate std;
@@ -114,5 +120,7 @@ pub use window::{Symmetry, Window, WindowMetrics};
 /// one build. Not part of the stable API.
 #[doc(hidden)]
 pub mod backends {
+    #[cfg(target_arch = "x86_64")]
+    pub use crate::simd::avx2;
     pub use crate::simd::{portable, scalar};
 }

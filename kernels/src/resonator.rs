@@ -97,7 +97,7 @@ pub struct ResonatorBank<'a> {
 /// ```
 pub fn step_rounding(max_coefficient: f64) -> f64 {
     const UNIT_ROUNDOFF: f64 = 5.960_464_477_539_063e-8;
-    if active::resonator::FUSED {
+    if active::resonator_fused() {
         UNIT_ROUNDOFF
     } else {
         (1.0 + libm::fabs(max_coefficient)) * UNIT_ROUNDOFF
@@ -120,7 +120,7 @@ pub fn step_rounding(max_coefficient: f64) -> f64 {
 /// assert_eq!(beatsim_kernels::resonator::sum_depth(0), 0);
 /// ```
 pub fn sum_depth(count: usize) -> usize {
-    active::resonator::sum_depth(count)
+    active::resonator_sum_depth(count)
 }
 
 /// Roundings the base passes through in [`advance`]'s sums (see

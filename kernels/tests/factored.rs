@@ -1,7 +1,9 @@
 //! The factored-synthesis kernels against slow f64 references, and the SIMD
 //! backend against the scalar one.
 
-use beatsim_kernels::backends::{portable, scalar};
+mod common;
+
+use beatsim_kernels::backends::scalar;
 use beatsim_kernels::factored::{
     MAX_ORDER, PairVectors, Shared, accumulate_pairs, accumulate_taylor, basis, rotate_planes,
     tiled_index, tiled_len, tones_to_tiled,
@@ -90,10 +92,8 @@ fn taylor_backends_match_the_f64_reference_and_rotate_in_place() {
                 })
                 .sum();
             let tol = 8.0 * f32::EPSILON as f64 * 2e-3 * (paths as f64 + 1.0) * basis_max;
-            let kernels: [(&str, TaylorKernel); 2] = [
-                ("scalar", scalar::factored::taylor),
-                ("simd", portable::factored::taylor),
-            ];
+            let mut kernels: Vec<(&str, TaylorKernel)> = vec![("scalar", scalar::factored::taylor)];
+            kernels.extend(simd_backends!(factored::taylor));
             for (name, f) in kernels {
                 let (mut gr, mut gi) = (g_re.clone(), g_im.clone());
                 let mut out = vec![Complex32::new(0.0, 0.0); rows * samples];
@@ -155,10 +155,8 @@ fn pair_backends_match_the_f64_reference() {
         }
         // |c|, |g|, |e| ≤ √2: each term ≤ 2√2, two products and a sum per term.
         let tol = 16.0 * f32::EPSILON as f64 * (paths as f64 + 1.0);
-        let kernels: [(&str, PairKernel); 2] = [
-            ("scalar", scalar::factored::pairs),
-            ("simd", portable::factored::pairs),
-        ];
+        let mut kernels: Vec<(&str, PairKernel)> = vec![("scalar", scalar::factored::pairs)];
+        kernels.extend(simd_backends!(factored::pairs));
         for (name, f) in kernels {
             let (mut gr, mut gi) = (g_re.clone(), g_im.clone());
             let mut out = vec![Complex32::new(0.0, 0.0); rows * samples];
@@ -233,14 +231,19 @@ fn rotation_backends_agree_and_match_f64() {
     for n in [0usize, 1, 7, 8, 9, 255, 256] {
         let (g_re, g_im) = rng.planes(n);
         let (w_re, w_im) = rng.planes(n);
+        type RotateKernel = fn(&mut [f32], &mut [f32], &[f32], &[f32]);
+        let mut kernels: Vec<(&str, RotateKernel)> = vec![("scalar", scalar::factored::rotate)];
+        kernels.extend(simd_backends!(factored::rotate));
         let mut results = Vec::new();
-        for f in [scalar::factored::rotate, portable::factored::rotate] {
+        for (_, f) in &kernels {
             let (mut gr, mut gi) = (g_re.clone(), g_im.clone());
             f(&mut gr, &mut gi, &w_re, &w_im);
             results.push((gr, gi));
         }
-        // Both backends compute a·b − c·d without fusing: bit-identical.
-        assert_eq!(results[0], results[1]);
+        // Every backend computes a·b − c·d without fusing: bit-identical.
+        for (r, (name, _)) in results.iter().zip(&kernels) {
+            assert_eq!(&results[0], r, "{name}");
+        }
         for k in 0..n {
             let want = Complex64::new(g_re[k] as f64, g_im[k] as f64)
                 * Complex64::new(w_re[k] as f64, w_im[k] as f64);

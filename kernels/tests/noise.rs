@@ -1,8 +1,10 @@
 //! The complex Gaussian transform: distribution, exactness of its pieces,
 //! and SIMD against scalar bit for bit.
 
+mod common;
+
 use beatsim_kernels::KernelError;
-use beatsim_kernels::backends::{portable, scalar};
+use beatsim_kernels::backends::scalar;
 use beatsim_kernels::noise::add_complex_gaussian;
 use num_complex::Complex32;
 
@@ -43,17 +45,23 @@ fn simd_is_bit_identical_to_scalar_including_tails_and_extremes() {
     let mut bits = words(2 * 1003, 1);
     bits[..EXTREME_WORDS.len()].copy_from_slice(&EXTREME_WORDS);
     for n in [0usize, 1, 7, 8, 9, 1003] {
-        let (mut a, mut b) = (
+        let (mut a, b) = (
             vec![Complex32::new(0.5, -0.5); n],
             vec![Complex32::new(0.5, -0.5); n],
         );
         scalar::noise::add_complex_gaussian(&bits[..2 * n], 3.0, &mut a);
-        portable::noise::add_complex_gaussian(&bits[..2 * n], 3.0, &mut b);
-        for (x, y) in a.iter().zip(&b) {
-            assert_eq!(
-                (x.re.to_bits(), x.im.to_bits()),
-                (y.re.to_bits(), y.im.to_bits())
-            );
+        let kernels: Vec<(_, fn(&[u32], f32, &mut [Complex32]))> =
+            simd_backends!(noise::add_complex_gaussian);
+        for (name, kernel) in kernels {
+            let mut b = b.clone();
+            kernel(&bits[..2 * n], 3.0, &mut b);
+            for (x, y) in a.iter().zip(&b) {
+                assert_eq!(
+                    (x.re.to_bits(), x.im.to_bits()),
+                    (y.re.to_bits(), y.im.to_bits()),
+                    "{name}"
+                );
+            }
         }
     }
 }
@@ -230,13 +238,18 @@ fn lanes_draw_each_generator_in_order_and_backends_agree_bit_for_bit() {
         let mut public = vec![Complex32::new(0.25, 0.0); len];
         let mut lanes = NoiseLanes::from_seed_words(seed);
         add_complex_gaussian_lanes(&mut lanes, 1.5, &mut public).unwrap();
-        let (mut s_scalar, mut s_simd) = (lane_state(), lane_state());
+        let mut s_scalar = lane_state();
         let mut a = vec![Complex32::new(0.25, 0.0); len];
-        let mut b = a.clone();
         scalar::noise::add_complex_gaussian_lanes(&mut s_scalar, 1.5, &mut a);
-        portable::noise::add_complex_gaussian_lanes(&mut s_simd, 1.5, &mut b);
-        assert_eq!(s_scalar, s_simd, "state after {len} samples");
-        assert_eq!(bits(&a), bits(&b), "backends, {len} samples");
+        let kernels: Vec<(_, fn(&mut [[u32; 8]; 4], f32, &mut [Complex32]))> =
+            simd_backends!(noise::add_complex_gaussian_lanes);
+        for (name, kernel) in kernels {
+            let mut s_simd = lane_state();
+            let mut b = vec![Complex32::new(0.25, 0.0); len];
+            kernel(&mut s_simd, 1.5, &mut b);
+            assert_eq!(s_scalar, s_simd, "{name} state after {len} samples");
+            assert_eq!(bits(&a), bits(&b), "{name}, {len} samples");
+        }
         assert_eq!(bits(&public), bits(&a), "public kernel, {len} samples");
         assert_eq!(
             bits(&a),

@@ -2,7 +2,7 @@
 //! backend against the scalar one.
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
-use beatsim_kernels::backends::{portable, scalar};
+use beatsim_kernels::backends::scalar;
 use beatsim_kernels::factored::{tiled_index, tiled_len, tones_to_tiled};
 use beatsim_kernels::oscillator::{
     Bank, Chain, RowUpdate, advance_sum, sums_index, sums_len, tiled_to_rows,
@@ -38,6 +38,8 @@ const SHAPES: [(usize, usize, usize); 8] = [
     (5, 8, 1),
 ];
 
+type RowKernel = fn(&[f32], &[f32], usize, usize, RowUpdate, f32, &mut [Complex32]);
+type TiledKernel = fn(&[QuadraticTone], usize, &mut [f32], &mut [f32]);
 type AdvanceKernel =
     fn(Bank<'_>, usize, Option<(&[f32], &[f32])>, Option<&[Complex32]>, &mut [f32], &mut [f32]);
 
@@ -63,10 +65,8 @@ fn bank_inputs(rng: &mut Rng, count: usize, samples: usize) -> [Vec<f32>; 4] {
 #[test]
 fn advance_sum_backends_match_the_f64_reference() {
     let mut rng = Rng(11);
-    let kernels: [(&str, AdvanceKernel); 2] = [
-        ("scalar", scalar::oscillator::advance_sum),
-        ("portable", portable::oscillator::advance_sum),
-    ];
+    let mut kernels: Vec<(&str, AdvanceKernel)> = vec![("scalar", scalar::oscillator::advance_sum)];
+    kernels.extend(simd_backends!(oscillator::advance_sum));
     for &(count, samples, steps) in &SHAPES {
         for (use_base, use_weights) in [(false, false), (true, false), (true, true), (false, true)]
         {
@@ -84,7 +84,7 @@ fn advance_sum_backends_match_the_f64_reference() {
                 .map(|j| Complex32::from_polar(1.0, j as f32 * 0.7))
                 .collect();
             let mut results = Vec::new();
-            for (name, kernel) in kernels {
+            for &(name, kernel) in &kernels {
                 let (mut re, mut im) = (inputs[0].clone(), inputs[1].clone());
                 let m = sums_len(steps, samples);
                 let (mut sr, mut si) = (vec![f32::NAN; m], vec![f32::NAN; m]);
@@ -141,11 +141,14 @@ fn advance_sum_backends_match_the_f64_reference() {
                 results.push((sr, si));
             }
             // Padding lanes aside, the backends agree to f32 rounding.
-            for k in 0..samples {
-                for j in 0..steps {
-                    let a = get_sum(&results[0].0, &results[0].1, steps, j, k);
-                    let b = get_sum(&results[1].0, &results[1].1, steps, j, k);
-                    assert!((a - b).norm() <= (count as f64 + 1.0) * 3e-7 * steps as f64 + 1e-6);
+            for (other, (name, _)) in results.iter().zip(&kernels).skip(1) {
+                for k in 0..samples {
+                    for j in 0..steps {
+                        let a = get_sum(&results[0].0, &results[0].1, steps, j, k);
+                        let b = get_sum(&other.0, &other.1, steps, j, k);
+                        let tol = (count as f64 + 1.0) * 3e-7 * steps as f64 + 1e-6;
+                        assert!((a - b).norm() <= tol, "{name}: {a} vs {b}");
+                    }
                 }
             }
         }
@@ -215,19 +218,23 @@ fn row_writes_are_bit_identical_across_backends() {
         let scale = 0.3_f32 + rng.unit() as f32;
         for update in [RowUpdate::Write, RowUpdate::Add] {
             for j in [0, steps / 2, steps - 1] {
-                let (mut a, mut b) = (start.clone(), start.clone());
+                let mut a = start.clone();
                 scalar::oscillator::tiles_to_row(&re, &im, steps, j, update, scale, &mut a);
-                portable::oscillator::tiles_to_row(&re, &im, steps, j, update, scale, &mut b);
                 let bits = |v: &[Complex32]| {
                     v.iter()
                         .map(|z| (z.re.to_bits(), z.im.to_bits()))
                         .collect::<Vec<_>>()
                 };
-                assert_eq!(
-                    bits(&a),
-                    bits(&b),
-                    "{samples} × {steps}, step {j}, {update:?}"
-                );
+                let kernels: Vec<(_, RowKernel)> = simd_backends!(oscillator::tiles_to_row);
+                for (name, kernel) in kernels {
+                    let mut b = start.clone();
+                    kernel(&re, &im, steps, j, update, scale, &mut b);
+                    assert_eq!(
+                        bits(&a),
+                        bits(&b),
+                        "{name} {samples} × {steps}, step {j}, {update:?}"
+                    );
+                }
             }
         }
     }
@@ -257,18 +264,15 @@ fn tiled_tones_are_bit_identical_across_backends() {
             ];
             let [a, b, c, d] = &mut planes;
             scalar::tones_to_tiled(&tones, samples, a, b);
-            portable::tones_to_tiled(&tones, samples, c, d);
             let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            assert_eq!(
-                bits(&planes[0]),
-                bits(&planes[2]),
-                "{count} tones × {samples}"
-            );
-            assert_eq!(
-                bits(&planes[1]),
-                bits(&planes[3]),
-                "{count} tones × {samples}"
-            );
+            let kernels: Vec<(_, TiledKernel)> = simd_backends!(tones_to_tiled);
+            for (name, kernel) in kernels {
+                c.fill(f32::NAN);
+                d.fill(f32::NAN);
+                kernel(&tones, samples, c, d);
+                assert_eq!(bits(a), bits(c), "{name} {count} tones × {samples}");
+                assert_eq!(bits(b), bits(d), "{name} {count} tones × {samples}");
+            }
         }
     }
 }

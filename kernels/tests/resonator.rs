@@ -4,6 +4,8 @@
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
 use beatsim_kernels::KernelError;
+#[cfg(target_arch = "x86_64")]
+use beatsim_kernels::backends::avx2;
 use beatsim_kernels::backends::{portable, scalar};
 use beatsim_kernels::factored::{tiled_index, tiled_len, tiles};
 use beatsim_kernels::oscillator::{sums_index, sums_len};
@@ -127,10 +129,20 @@ fn planes(tones: &[Tone], count: usize, samples: usize) -> [Vec<f32>; 7] {
 #[test]
 fn advance_backends_match_the_f64_reference() {
     let mut rng = Rng(23);
-    let kernels: [(&str, Kernel); 2] = [
-        ("scalar", scalar::resonator::advance),
-        ("portable", portable::resonator::advance),
+    // Every backend, with whether its multiply-subtracts are fused.
+    #[allow(unused_mut)]
+    let mut kernels: Vec<(&str, Kernel, bool)> = vec![
+        (
+            "scalar",
+            scalar::resonator::advance,
+            scalar::resonator::FUSED,
+        ),
+        ("portable", portable::resonator::advance, portable::FUSED),
     ];
+    #[cfg(target_arch = "x86_64")]
+    if avx2::supported() {
+        kernels.push(("avx2", avx2::resonator::advance, avx2::FUSED));
+    }
     for &(count, share, samples, steps) in &SHAPES {
         for case in 0..4 {
             let (use_base, use_weights, backwards) = (case != 1, case >= 2, case % 2 == 1);
@@ -157,7 +169,7 @@ fn advance_backends_match_the_f64_reference() {
                 .map(|j| Complex32::from_polar(1.0, j as f32 * 0.7))
                 .collect();
             let mut results = Vec::new();
-            for (name, kernel) in kernels {
+            for &(name, kernel, fused) in &kernels {
                 let [mut re, mut im, mut nr, mut ni, c, wr, wi] = inputs.clone();
                 // Half the cases start from the phasors (the successors
                 // left as garbage), half from the exact successors.
@@ -186,8 +198,14 @@ fn advance_backends_match_the_f64_reference() {
                 // Documented bound per vector: the start pair (2u, amplified
                 // by ≤ √2 with |sin θ| or |cos θ| ≥ 1/√2 by form), then per
                 // step the coefficient's phase slip (δc/2 ≤ u/2) plus the
-                // backend's rounding (|c| ≤ √2), amplified alike.
-                let per_step = U / 2.0 + step_rounding(std::f64::consts::SQRT_2);
+                // backend's rounding (|c| ≤ √2; see `step_rounding`),
+                // amplified alike.
+                let rounding = if fused {
+                    U
+                } else {
+                    (1.0 + std::f64::consts::SQRT_2) * U
+                };
+                let per_step = U / 2.0 + rounding;
                 let vector_bound =
                     |j: usize| std::f64::consts::SQRT_2 * (4.0 * U + j as f64 * per_step);
                 let mut worst: f64 = 0.0;
@@ -239,15 +257,17 @@ fn advance_backends_match_the_f64_reference() {
                 results.push((sr, si));
             }
             // Padding lanes aside, the backends agree to f32 rounding.
-            for k in 0..samples {
-                for j in 0..steps {
-                    let a = get_sum(&results[0].0, &results[0].1, steps, j, k);
-                    let b = get_sum(&results[1].0, &results[1].1, steps, j, k);
-                    let tol = (count as f64 + 1.0) * (3.0 * U * j as f64 + 8.0 * U);
-                    assert!(
-                        (a - b).norm() <= tol,
-                        "{count}×{samples}×{steps}: {a} vs {b}"
-                    );
+            for (other, (name, _, _)) in results.iter().zip(&kernels).skip(1) {
+                for k in 0..samples {
+                    for j in 0..steps {
+                        let a = get_sum(&results[0].0, &results[0].1, steps, j, k);
+                        let b = get_sum(&other.0, &other.1, steps, j, k);
+                        let tol = (count as f64 + 1.0) * (3.0 * U * j as f64 + 8.0 * U);
+                        assert!(
+                            (a - b).norm() <= tol,
+                            "{name} {count}×{samples}×{steps}: {a} vs {b}"
+                        );
+                    }
                 }
             }
         }

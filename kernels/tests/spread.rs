@@ -2,10 +2,18 @@
 //! backend bit-identical to the scalar one, the spread against a direct
 //! f64 sum, and typed errors.
 
+mod common;
+
 use beatsim_kernels::KernelError;
-use beatsim_kernels::backends::{portable, scalar};
+use beatsim_kernels::backends::scalar;
 use beatsim_kernels::spread::{MAX_WIDTH, PlanarShape, SpreadKernel, spread_point_planar};
 use num_complex::Complex32;
+
+type HornerKernel = fn(&[[f32; MAX_WIDTH]], usize, f32, &mut [f32; MAX_WIDTH]);
+type PairKernel =
+    fn(&[[f32; MAX_WIDTH]], usize, (f32, f32), (&mut [f32; MAX_WIDTH], &mut [f32; MAX_WIDTH]));
+type BatchKernel = fn(&[[f32; MAX_WIDTH]], usize, &mut [f32]);
+type PlanarKernel = fn(&mut [f32], PlanarShape, usize, usize, &[f32], &[f32], &[Complex32]);
 
 fn lcg(state: &mut u64) -> f64 {
     *state = state
@@ -69,26 +77,42 @@ fn simd_weights_are_bit_identical_to_scalar() {
             let half = 0.5 * w as f64;
             let s = ((x - half).ceil() - x + half - 0.5) as f32;
             let coef = k.coefficients();
-            let (mut p, mut q) = ([0.0_f32; MAX_WIDTH], [0.0_f32; MAX_WIDTH]);
+            let mut p = [0.0_f32; MAX_WIDTH];
             scalar::spread::horner(coef, w, s, &mut p);
-            portable::spread::horner(coef, w, s, &mut q);
-            assert_eq!(p.map(f32::to_bits), q.map(f32::to_bits), "w {w} x {x}");
+            let singles: Vec<(_, HornerKernel)> = simd_backends!(spread::horner);
+            for (name, horner) in singles {
+                let mut q = [0.0_f32; MAX_WIDTH];
+                horner(coef, w, s, &mut q);
+                assert_eq!(
+                    p.map(f32::to_bits),
+                    q.map(f32::to_bits),
+                    "{name} w {w} x {x}"
+                );
+            }
             assert_eq!(a.map(f32::to_bits), p.map(f32::to_bits));
             // Pairs: each backend's pair equals its single evaluations.
             let other = -0.37 - 0.5 * x;
             let s2 = ((other - half).ceil() - other + half - 0.5) as f32;
-            let (mut p2, mut q2) = ([0.0_f32; MAX_WIDTH], [0.0_f32; MAX_WIDTH]);
+            let mut p2 = [0.0_f32; MAX_WIDTH];
             scalar::spread::horner(coef, w, s2, &mut p2);
             let (mut pa, mut pb) = ([0.0_f32; MAX_WIDTH], [0.0_f32; MAX_WIDTH]);
             scalar::spread::horner_pair(coef, w, (s, s2), (&mut pa, &mut pb));
             assert_eq!((pa, pb), (p, p2), "scalar pair w {w} x {x}");
-            portable::spread::horner_pair(coef, w, (s, s2), (&mut q, &mut q2));
-            assert_eq!(q.map(f32::to_bits), p.map(f32::to_bits), "pair w {w} x {x}");
-            assert_eq!(
-                q2.map(f32::to_bits),
-                p2.map(f32::to_bits),
-                "pair w {w} x {x}"
-            );
+            let pairs: Vec<(_, PairKernel)> = simd_backends!(spread::horner_pair);
+            for (name, horner_pair) in pairs {
+                let (mut q, mut q2) = ([0.0_f32; MAX_WIDTH], [0.0_f32; MAX_WIDTH]);
+                horner_pair(coef, w, (s, s2), (&mut q, &mut q2));
+                assert_eq!(
+                    q.map(f32::to_bits),
+                    p.map(f32::to_bits),
+                    "{name} pair w {w} x {x}"
+                );
+                assert_eq!(
+                    q2.map(f32::to_bits),
+                    p2.map(f32::to_bits),
+                    "{name} pair w {w} x {x}"
+                );
+            }
             assert_eq!(k.weights_pair(x, other), (k.weights(x), k.weights(other)));
         }
     }
@@ -141,13 +165,17 @@ fn batched_weights_equal_single_ones_on_both_backends() {
                 .map(|x| ((x - half).ceil() - x + half - 0.5) as f32)
                 .collect();
             let m = offsets.len();
-            let (mut a, mut b) = (vec![0.0_f32; w * m], vec![0.0_f32; w * m]);
+            let mut a = vec![0.0_f32; w * m];
             a[..m].copy_from_slice(&offsets);
-            b[..m].copy_from_slice(&offsets);
             scalar::spread::horner_batch(coef, w, &mut a);
-            portable::spread::horner_batch(coef, w, &mut b);
             let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&a), bits(&b), "w {w} n {n}");
+            let batches: Vec<(_, BatchKernel)> = simd_backends!(spread::horner_batch);
+            for (name, horner_batch) in batches {
+                let mut b = vec![0.0_f32; w * m];
+                b[..m].copy_from_slice(&offsets);
+                horner_batch(coef, w, &mut b);
+                assert_eq!(bits(&a), bits(&b), "{name} w {w} n {n}");
+            }
         }
     }
     let k = kernel(4);
@@ -191,7 +219,11 @@ fn simd_spread_is_bit_identical_to_scalar_and_matches_a_direct_sum() {
             stride,
         };
         let mut a = vec![0.0_f32; shape.len()];
-        let mut b = vec![0.0_f32; shape.len()];
+        let kernels: Vec<(_, PlanarKernel)> = simd_backends!(spread::spread_point_planar);
+        let mut simd: Vec<_> = kernels
+            .into_iter()
+            .map(|(name, kernel)| (name, kernel, vec![0.0_f32; shape.len()]))
+            .collect();
         let mut want = vec![0.0_f64; shape.len()];
         for point in 0..40 {
             let nu = 1 + point % rows.min(6);
@@ -202,7 +234,9 @@ fn simd_spread_is_bit_identical_to_scalar_and_matches_a_direct_sum() {
             let cw: Vec<f32> = (0..nv).map(|_| lcg(&mut st) as f32).collect();
             let s = random_strengths(&mut st, planes);
             scalar::spread::spread_point_planar(&mut a, shape, row0, col0, &rw, &cw, &s);
-            portable::spread::spread_point_planar(&mut b, shape, row0, col0, &rw, &cw, &s);
+            for (_, kernel, b) in &mut simd {
+                kernel(b, shape, row0, col0, &rw, &cw, &s);
+            }
             for (u, wu) in rw.iter().enumerate() {
                 for (v, wv) in cw.iter().enumerate() {
                     for (g, sg) in s.iter().enumerate() {
@@ -213,7 +247,12 @@ fn simd_spread_is_bit_identical_to_scalar_and_matches_a_direct_sum() {
                 }
             }
         }
-        assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()));
+        for (name, _, b) in &simd {
+            assert!(
+                a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()),
+                "{name}"
+            );
+        }
         // Each product rounds twice and each sum once: ≤ 40 terms of ≤ 1.
         for (x, y) in a.iter().zip(&want) {
             assert!(

@@ -4,16 +4,19 @@
 
 mod common;
 
-use beatsim_kernels::backends::{portable, scalar};
+use beatsim_kernels::backends::scalar;
 use beatsim_kernels::{QuadraticTone, accumulate_tones, accumulate_tones_from, backend};
 use common::{RefTone, SplitMix64, c64, centred, exact_phase, random_tone, tone_bound};
 use num_complex::{Complex32, Complex64};
 
 type Kernel = fn(&[QuadraticTone], u64, &mut [Complex32]);
-const BACKENDS: [(&str, Kernel); 2] = [
-    ("scalar", scalar::accumulate_tones_from),
-    ("portable", portable::accumulate_tones_from),
-];
+
+/// The scalar backend and every SIMD backend this CPU runs.
+fn backends() -> Vec<(&'static str, Kernel)> {
+    let mut all: Vec<(&str, Kernel)> = vec![("scalar", scalar::accumulate_tones_from)];
+    all.extend(simd_backends!(accumulate_tones_from));
+    all
+}
 const ZERO: Complex32 = Complex32::new(0.0, 0.0);
 
 fn kernels(tones: &[RefTone]) -> Vec<QuadraticTone> {
@@ -24,14 +27,16 @@ fn bits(z: &[Complex32]) -> Vec<(u32, u32)> {
     z.iter().map(|z| (z.re.to_bits(), z.im.to_bits())).collect()
 }
 
-/// Runs both backends and the public entry on a copy of `init`, asserts they
-/// agree bit for bit, and returns the result.
+/// Runs every backend and the public entry on a copy of `init`, asserts
+/// they agree bit for bit, and returns the result.
 fn run_all(tones: &[QuadraticTone], first: u64, init: &[Complex32]) -> Vec<Complex32> {
     let mut want = init.to_vec();
     scalar::accumulate_tones_from(tones, first, &mut want);
-    let mut simd = init.to_vec();
-    portable::accumulate_tones_from(tones, first, &mut simd);
-    assert_eq!(bits(&want), bits(&simd), "portable differs from scalar");
+    for (name, kernel) in backends() {
+        let mut simd = init.to_vec();
+        kernel(tones, first, &mut simd);
+        assert_eq!(bits(&want), bits(&simd), "{name} differs from scalar");
+    }
     let mut public = init.to_vec();
     accumulate_tones_from(tones, first, &mut public);
     assert_eq!(bits(&want), bits(&public), "public entry differs");
@@ -154,7 +159,7 @@ fn long_record_in_pieces_is_identical_to_one_call() {
     let mut rng = SplitMix64(0x70e5_0004);
     let tones: Vec<QuadraticTone> = (0..20).map(|_| random_tone(&mut rng).kernel()).collect();
     let n = 10_007;
-    for (name, kernel) in BACKENDS {
+    for (name, kernel) in backends() {
         let mut whole = vec![ZERO; n];
         kernel(&tones, 0, &mut whole);
         let mut pieces = vec![ZERO; n];
@@ -208,7 +213,7 @@ fn zero_tones_and_zero_length_are_no_ops() {
     let init: Vec<Complex32> = (0..37)
         .map(|_| Complex32::new(rng.range(-1.0, 1.0) as f32, f32::NAN))
         .collect();
-    for (name, kernel) in BACKENDS {
+    for (name, kernel) in backends() {
         let mut out = init.clone();
         kernel(&[], 12, &mut out);
         assert_eq!(bits(&out), bits(&init), "{name}");
@@ -298,15 +303,32 @@ fn nan_amplitude_touches_only_its_samples() {
     assert!(out[10..].iter().all(|z| z.re.is_nan() && z.im.is_nan()));
 }
 
+/// The name follows the feature and, on x86-64, the CPU as `std` detects
+/// it (a check of the crate's own `CPUID` detection).
 #[test]
-fn backend_name_follows_the_feature() {
+fn backend_name_follows_the_feature_and_the_cpu() {
+    println!("backend: {}", backend());
     if cfg!(feature = "scalar") {
         assert_eq!(backend(), "scalar");
-        println!("backend: {}", backend());
-    } else {
-        assert!(backend().starts_with("wide-"), "{}", backend());
-        println!("backend: {}", backend());
+        return;
     }
+    #[cfg(target_arch = "x86_64")]
+    {
+        let avx2_fma =
+            std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma");
+        assert_eq!(beatsim_kernels::backends::avx2::supported(), avx2_fma);
+        if avx2_fma {
+            assert_eq!(backend(), "x86-avx2-fma");
+        } else {
+            assert!(backend().starts_with("x86-"), "{}", backend());
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    assert!(
+        ["aarch64-", "wasm-", "x86-", "scalar"]
+            .iter()
+            .any(|p| backend().starts_with(p))
+    );
 }
 
 #[test]

@@ -3,9 +3,27 @@
 
 mod common;
 
-use beatsim_kernels::backends::{portable, scalar};
+use beatsim_kernels::backends::scalar;
 use beatsim_kernels::{KernelError, sincos_turns, sincos_turns_fixed_slice, sincos_turns_slice};
 use common::{SINCOS_BOUND, SplitMix64, centred};
+
+type SliceKernel = fn(&[f32], &mut [f32], &mut [f32]);
+type FixedKernel = fn(&[u32], &mut [f32], &mut [f32]);
+
+/// `(name, sin, cos)` of every SIMD backend's slice kernel on `x`.
+fn simd_outputs<T>(
+    kernels: Vec<(&'static str, fn(&[T], &mut [f32], &mut [f32]))>,
+    x: &[T],
+) -> Vec<(&'static str, Vec<f32>, Vec<f32>)> {
+    kernels
+        .into_iter()
+        .map(|(name, kernel)| {
+            let (mut s, mut c) = (vec![0.0_f32; x.len()], vec![0.0_f32; x.len()]);
+            kernel(x, &mut s, &mut c);
+            (name, s, c)
+        })
+        .collect()
+}
 
 /// Arguments: an even grid, random values, every f32 near each octant
 /// boundary in [−1/2, 1/2], every f32 in [15/128, 1/8], and tiny values.
@@ -45,19 +63,21 @@ fn dense_points() -> Vec<f32> {
 }
 
 /// Max |error| of (sin, cos) against f64 over `pts`, computed by the scalar
-/// function, after checking both slice paths agree with it bit for bit.
+/// function, after checking every SIMD backend and the public slice path
+/// agree with it bit for bit.
 fn max_errors(pts: &[f32]) -> (f64, f64) {
-    let mut s_simd = vec![0.0_f32; pts.len()];
-    let mut c_simd = vec![0.0_f32; pts.len()];
-    portable::sincos_turns_slice(pts, &mut s_simd, &mut c_simd);
+    let kernels: Vec<(_, SliceKernel)> = simd_backends!(sincos_turns_slice);
+    let simd = simd_outputs(kernels, pts);
     let mut s_pub = vec![0.0_f32; pts.len()];
     let mut c_pub = vec![0.0_f32; pts.len()];
     sincos_turns_slice(pts, &mut s_pub, &mut c_pub).unwrap();
     let (mut es, mut ec) = (0.0_f64, 0.0_f64);
     for (i, &x) in pts.iter().enumerate() {
         let (s, c) = scalar::sincos_turns(x);
-        assert_eq!(s.to_bits(), s_simd[i].to_bits(), "sin simd x={x:e}");
-        assert_eq!(c.to_bits(), c_simd[i].to_bits(), "cos simd x={x:e}");
+        for (name, s_simd, c_simd) in &simd {
+            assert_eq!(s.to_bits(), s_simd[i].to_bits(), "sin {name} x={x:e}");
+            assert_eq!(c.to_bits(), c_simd[i].to_bits(), "cos {name} x={x:e}");
+        }
         assert_eq!(s.to_bits(), s_pub[i].to_bits(), "sin public x={x:e}");
         assert_eq!(c.to_bits(), c_pub[i].to_bits(), "cos public x={x:e}");
         let a = core::f64::consts::TAU * centred(x as f64);
@@ -134,9 +154,12 @@ fn nan_and_infinity_give_nan() {
     let (mut s, mut c) = ([0.0_f32; 9], [0.0_f32; 9]);
     let mut xs = [0.1_f32; 9];
     xs[..4].copy_from_slice(&inputs);
-    portable::sincos_turns_slice(&xs, &mut s, &mut c);
-    for i in 0..9 {
-        assert_eq!(s[i].is_nan() && c[i].is_nan(), i < 4, "lane {i}");
+    let kernels: Vec<(_, SliceKernel)> = simd_backends!(sincos_turns_slice);
+    for (name, kernel) in kernels {
+        kernel(&xs, &mut s, &mut c);
+        for i in 0..9 {
+            assert_eq!(s[i].is_nan() && c[i].is_nan(), i < 4, "{name} lane {i}");
+        }
     }
 }
 
@@ -225,15 +248,17 @@ fn fixed_point_slice_matches_scalar_bit_for_bit() {
     h.extend((0..10_001).map(|_| rng.next_u64() as u32));
     for len in [0, 1, 7, 8, 9, h.len()] {
         let x = &h[..len];
-        let (mut s_simd, mut c_simd) = (vec![0.0_f32; len], vec![0.0_f32; len]);
-        portable::sincos_turns_fixed_slice(x, &mut s_simd, &mut c_simd);
+        let kernels: Vec<(_, FixedKernel)> = simd_backends!(sincos_turns_fixed_slice);
+        let simd = simd_outputs(kernels, x);
         let (mut s_pub, mut c_pub) = (vec![0.0_f32; len], vec![0.0_f32; len]);
         sincos_turns_fixed_slice(x, &mut s_pub, &mut c_pub).unwrap();
         let mut worst = 0.0_f64;
         for (i, &v) in x.iter().enumerate() {
             let (s, c) = scalar::sincos_turns_u32(v);
-            assert_eq!(s.to_bits(), s_simd[i].to_bits(), "sin simd h={v:#x}");
-            assert_eq!(c.to_bits(), c_simd[i].to_bits(), "cos simd h={v:#x}");
+            for (name, s_simd, c_simd) in &simd {
+                assert_eq!(s.to_bits(), s_simd[i].to_bits(), "sin {name} h={v:#x}");
+                assert_eq!(c.to_bits(), c_simd[i].to_bits(), "cos {name} h={v:#x}");
+            }
             assert_eq!((s, c), (s_pub[i], c_pub[i]), "public h={v:#x}");
             let a = core::f64::consts::TAU * (v as i32) as f64 / 4_294_967_296.0;
             worst = worst.max((s as f64 - a.sin()).abs().max((c as f64 - a.cos()).abs()));

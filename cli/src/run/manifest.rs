@@ -1,5 +1,5 @@
 //! `manifest.json`: the resolved configuration, seed, version, synthesis
-//! choice and bound, ADC figures, file shapes with axis order and units,
+//! choice, bound and kernels backend, ADC figures, file shapes with axis order and units,
 //! and the timings per stage (the last entry: the only part that changes
 //! from run to run).
 
@@ -81,6 +81,9 @@ pub fn build(i: Inputs<'_>) -> Value {
     let bound = i.choices.iter().map(|c| c.error_bound).fold(0.0, f64::max);
     let mut synthesis = choice_json(&i.choices[0]);
     synthesis["error_bound_all_frames"] = json!(bound);
+    // The SIMD backend the kernels chose at run time on this CPU (the
+    // fused multiply-adds of some backends change the last bits).
+    synthesis["kernels_backend"] = json!(beatsim_kernels::backend());
     if i.choices.iter().any(|c| c.method != i.choices[0].method) {
         synthesis["per_frame"] = Value::Array(i.choices.iter().map(choice_json).collect());
     }

@@ -18,6 +18,14 @@ use num_complex::Complex32;
 use crate::coeffs::{COS, SIN};
 use crate::tone::QuadraticTone;
 
+/// This backend rounds every product and sum separately.
+pub const FUSED: bool = resonator::FUSED;
+
+/// See [`crate::resonator::sum_depth`]: one vector after another.
+pub fn resonator_sum_depth(count: usize) -> usize {
+    resonator::sum_depth(count)
+}
+
 /// `1.5 · 2²³`: adding and subtracting it rounds an `f32` of magnitude below
 /// `2²²` to the nearest integer (ties to even), and the low mantissa bits of
 /// the sum hold that integer modulo `2²²`.

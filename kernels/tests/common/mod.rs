@@ -129,3 +129,22 @@ pub fn random_tone(rng: &mut SplitMix64) -> RefTone {
         amp: Complex32::new((mag * arg.cos()) as f32, (mag * arg.sin()) as f32),
     }
 }
+
+/// Every SIMD backend this CPU runs, as `(name, that backend's version of
+/// the kernel at the given path)`: `portable`, and `avx2` where the CPU has
+/// AVX2 and FMA. The caller names the element type (a fn pointer).
+#[macro_export]
+macro_rules! simd_backends {
+    ($($path:ident)::+) => {{
+        #[allow(unused_mut)]
+        let mut v = vec![(
+            "portable",
+            beatsim_kernels::backends::portable::$($path)::+ as _,
+        )];
+        #[cfg(target_arch = "x86_64")]
+        if beatsim_kernels::backends::avx2::supported() {
+            v.push(("avx2", beatsim_kernels::backends::avx2::$($path)::+ as _));
+        }
+        v
+    }};
+}

@@ -1,5 +1,5 @@
-//! SIMD resonator bank on `wide` (8 lanes of `f32`, fused multiply-add
-//! where the target has it).
+//! SIMD resonator bank on 8-lane `f32` vectors (fused multiply-add where
+//! the backend has it).
 //!
 //! Tile by tile (8 samples), groups of up to `G = 3` vectors (4 as 2 + 2:
 //! a lone vector's two chains would leave the multiply-add pipes waiting
@@ -16,8 +16,8 @@
 //! agree with the scalar backend to f32 rounding (FMA rounds once; the sum
 //! over vectors is grouped differently).
 
+use super::lanes::f32x8;
 use num_complex::Complex32;
-use wide::f32x8;
 
 use super::oscillator::weigh_steps;
 use crate::factored::{TILE, tiles};
@@ -26,8 +26,8 @@ use crate::resonator::{ResonatorBank, Successors};
 
 use super::{load8 as load, store8 as store};
 
-/// Whether `f32x8`'s multiply-adds are fused on this target.
-pub const FUSED: bool = cfg!(all(target_feature = "avx", target_feature = "fma"));
+/// Whether this backend's multiply-adds are fused.
+pub const FUSED: bool = super::lanes::FUSED;
 
 /// The group of up to three vectors that starts at vector `v0` of `count`:
 /// 3, but 4 as 2 + 2 (a lone vector's two chains would leave the
@@ -41,6 +41,7 @@ const fn group_size(count: usize, v0: usize) -> usize {
 }
 
 /// See [`crate::resonator::sum_depth`]: two roundings per group.
+#[inline(always)]
 pub fn sum_depth(count: usize) -> usize {
     let (mut v0, mut groups) = (0, 0);
     while v0 < count {
@@ -52,6 +53,7 @@ pub fn sum_depth(count: usize) -> usize {
 
 /// See [`crate::resonator::advance`]; lengths already checked.
 #[allow(clippy::too_many_arguments)] // the public kernel's arguments
+#[inline(always)]
 pub fn advance(
     bank: ResonatorBank<'_>,
     steps: usize,
@@ -249,27 +251,14 @@ fn group<const G: usize, const MASK: u8, const BACK: bool, const FIRST: bool, co
             None => (load(&nre[g * TILE..]), load(&nim[g * TILE..])),
         };
     }
-    let emit = |xr: &[f32x8; G], xi: &[f32x8; G], or: &mut [f32], oi: &mut [f32]| {
-        let (pr, pi) = if FIRST {
-            (None, None)
-        } else {
-            (Some(load(or)), Some(load(oi)))
-        };
-        let (br, bi) = if LAST {
-            (Some(load(base_re)), Some(load(base_im)))
-        } else {
-            (None, None)
-        };
-        store(tree(xr, pr, br), or);
-        store(tree(xi, pi, bi), oi);
-    };
+    let base = (base_re, base_im);
     let steps = sums_re.len() / TILE;
     let mut out = sums_re
         .chunks_exact_mut(TILE)
         .zip(sums_im.chunks_exact_mut(TILE));
     for _ in 0..steps / 2 {
         let (or, oi) = out.next().expect("step tile");
-        emit(&ar, &ai, or, oi);
+        emit::<G, FIRST, LAST>((&ar, &ai), (or, oi), base);
         for g in 0..G {
             let cg = load(&c[g * TILE..]);
             step(
@@ -281,7 +270,7 @@ fn group<const G: usize, const MASK: u8, const BACK: bool, const FIRST: bool, co
             );
         }
         let (or, oi) = out.next().expect("step tile");
-        emit(&br, &bi, or, oi);
+        emit::<G, FIRST, LAST>((&br, &bi), (or, oi), base);
         for g in 0..G {
             let cg = load(&c[g * TILE..]);
             step(
@@ -295,7 +284,7 @@ fn group<const G: usize, const MASK: u8, const BACK: bool, const FIRST: bool, co
     }
     if steps % 2 == 1 {
         let (or, oi) = out.next().expect("step tile");
-        emit(&ar, &ai, or, oi);
+        emit::<G, FIRST, LAST>((&ar, &ai), (or, oi), base);
         for g in 0..G {
             let cg = load(&c[g * TILE..]);
             step(
@@ -317,4 +306,27 @@ fn group<const G: usize, const MASK: u8, const BACK: bool, const FIRST: bool, co
         store(bi[g], &mut nim[g * TILE..]);
     }
     G
+}
+
+/// Writes one step's sums tile `(or, oi)` from the group's vectors `x`:
+/// the tree of [`tree`] over them, the tile's partial sum unless `FIRST`
+/// and the `base` tile if `LAST`.
+#[inline(always)]
+fn emit<const G: usize, const FIRST: bool, const LAST: bool>(
+    (xr, xi): (&[f32x8; G], &[f32x8; G]),
+    (or, oi): (&mut [f32], &mut [f32]),
+    (base_re, base_im): (&[f32], &[f32]),
+) {
+    let (pr, pi) = if FIRST {
+        (None, None)
+    } else {
+        (Some(load(or)), Some(load(oi)))
+    };
+    let (br, bi) = if LAST {
+        (Some(load(base_re)), Some(load(base_im)))
+    } else {
+        (None, None)
+    };
+    store(tree(xr, pr, br), or);
+    store(tree(xi, pi, bi), oi);
 }

@@ -1,8 +1,9 @@
-//! SIMD complex Gaussian transform on `wide`, bit-identical to the scalar one.
+//! SIMD complex Gaussian transform on 8-lane vectors, bit-identical to the
+//! scalar one.
 
+use super::lanes::{f32x8, i32x8, u32x8};
 use bytemuck::cast;
 use num_complex::Complex32;
-use wide::{f32x8, i32x8, u32x8};
 
 use crate::simd::scalar::noise::{
     COS_COEFFS, LN_EXPONENT_BIAS, LN_OFFSET, NEG_LN_2, NEG_LN_COEFFS, SAMPLE_LANE, SIGN,
@@ -80,10 +81,12 @@ fn rotl<const K: u32>(x: u32x8) -> u32x8 {
 struct Lanes([u32x8; 4]);
 
 impl Lanes {
+    #[inline(always)]
     fn load(state: &[[u32; 8]; 4]) -> Self {
         Lanes(state.map(u32x8::from))
     }
 
+    #[inline(always)]
     fn store(self, state: &mut [[u32; 8]; 4]) {
         for (dst, v) in state.iter_mut().zip(self.0) {
             *dst = v.to_array();
@@ -107,6 +110,7 @@ impl Lanes {
 }
 
 /// See [`crate::noise::add_complex_gaussian_lanes`].
+#[inline(always)]
 pub fn add_complex_gaussian_lanes(state: &mut [[u32; 8]; 4], sigma: f32, out: &mut [Complex32]) {
     let mut lanes = Lanes::load(state);
     // Two blocks per pass: their transforms are independent chains (the
@@ -152,6 +156,7 @@ pub fn add_complex_gaussian_lanes(state: &mut [[u32; 8]; 4], sigma: f32, out: &m
 }
 
 /// See [`crate::noise::add_complex_gaussian`]; lengths already checked.
+#[inline(always)]
 pub fn add_complex_gaussian(bits: &[u32], sigma: f32, out: &mut [Complex32]) {
     let whole = out.len() / LANES * LANES;
     let (head, tail) = out.split_at_mut(whole);
@@ -167,5 +172,5 @@ pub fn add_complex_gaussian(bits: &[u32], sigma: f32, out: &mut [Complex32]) {
             add_lanes(re, im, o);
         }
     }
-    super::super::scalar::noise::add_complex_gaussian(&bits[2 * whole..], sigma, tail);
+    crate::simd::scalar::noise::add_complex_gaussian(&bits[2 * whole..], sigma, tail);
 }

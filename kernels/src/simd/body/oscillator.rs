@@ -1,5 +1,5 @@
-//! SIMD oscillator bank on `wide` (8 lanes of `f32`, fused multiply-add
-//! where the target has it).
+//! SIMD oscillator bank on 8-lane `f32` vectors (fused multiply-add where
+//! the backend has it).
 //!
 //! Tile by tile (8 samples), groups of up to `G = 4` vectors (the last
 //! group of a tile holds the remaining 1–3) stay in
@@ -11,8 +11,8 @@
 //! with the scalar backend to f32 rounding (FMA rounds once; the sum over
 //! vectors is grouped differently).
 
+use super::lanes::f32x8;
 use num_complex::Complex32;
-use wide::f32x8;
 
 use crate::factored::{TILE, tiles};
 use crate::oscillator::{Bank, RowUpdate, tile_stride};
@@ -20,6 +20,7 @@ use crate::oscillator::{Bank, RowUpdate, tile_stride};
 use super::{load8 as load, store8 as store};
 
 /// See [`crate::oscillator::advance_sum`]; lengths already checked.
+#[inline(always)]
 pub fn advance_sum(
     bank: Bank<'_>,
     steps: usize,
@@ -138,9 +139,10 @@ fn group<const G: usize>(
     G
 }
 
-/// See [`super::super::scalar::oscillator::tiles_to_row`]: whole tiles are
+/// See [`crate::simd::scalar::oscillator::tiles_to_row`]: whole tiles are
 /// scaled as vectors and interleaved by lane shuffles (multiply, then add,
 /// as the scalar version, so the rows agree bit for bit).
+#[inline(always)]
 pub fn tiles_to_row(
     re: &[f32],
     im: &[f32],
@@ -175,6 +177,6 @@ pub fn tiles_to_row(
     let rest = tiles.into_remainder();
     if !rest.is_empty() {
         let at = whole * tile_stride(steps) + j * TILE;
-        super::super::scalar::oscillator::scale_tile(&re[at..], &im[at..], update, scale, rest);
+        crate::simd::scalar::oscillator::scale_tile(&re[at..], &im[at..], update, scale, rest);
     }
 }

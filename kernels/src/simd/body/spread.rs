@@ -2,14 +2,15 @@
 //! values of a cell's group per spreading vector; the scalar operations in
 //! the same order, so bit-identical to [`crate::simd::scalar::spread`].
 
+use super::lanes::f32x8;
 use num_complex::Complex32;
-use wide::f32x8;
 
 use crate::spread::{MAX_WIDTH, PlanarShape};
 
 use super::load8 as load;
 
 /// See [`crate::simd::scalar::spread::horner`].
+#[inline(always)]
 pub fn horner(coefficients: &[[f32; MAX_WIDTH]], width: usize, s: f32, out: &mut [f32; MAX_WIDTH]) {
     let Some((top, rest)) = coefficients.split_last() else {
         return;
@@ -29,6 +30,7 @@ pub fn horner(coefficients: &[[f32; MAX_WIDTH]], width: usize, s: f32, out: &mut
 
 /// See [`crate::simd::scalar::spread::horner_pair`]: both chains in one
 /// loop, sharing the coefficient loads.
+#[inline(always)]
 pub fn horner_pair(
     coefficients: &[[f32; MAX_WIDTH]],
     width: usize,
@@ -56,6 +58,7 @@ pub fn horner_pair(
 
 /// See [`crate::simd::scalar::spread::horner_batch`]: eight offsets per
 /// vector, the same operations per lane.
+#[inline(always)]
 pub fn horner_batch(coefficients: &[[f32; MAX_WIDTH]], width: usize, out: &mut [f32]) {
     let Some((top, rest)) = coefficients.split_last() else {
         return;
@@ -86,6 +89,7 @@ pub fn horner_batch(coefficients: &[[f32; MAX_WIDTH]], width: usize, out: &mut [
 
 /// See [`crate::spread::spread_point_planar`]: four cells (one complex pair
 /// of weights per cell) per vector, the scalar operations per lane.
+#[inline(always)]
 pub fn spread_point_planar(
     grid: &mut [f32],
     shape: PlanarShape,

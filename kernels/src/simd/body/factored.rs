@@ -1,5 +1,5 @@
-//! SIMD factored synthesis on `wide` (8 lanes of `f32`, fused multiply-add
-//! where the target has it).
+//! SIMD factored synthesis on 8-lane `f32` vectors (fused multiply-add
+//! where the backend has it).
 //!
 //! Work goes tile by tile (8 consecutive samples, the tiled layout's unit):
 //! for each group of `RT` rows, `RT·Q` complex accumulators (two `f32x8`
@@ -10,8 +10,8 @@
 //! Results agree with the scalar backend to f32 rounding (not bit for bit:
 //! FMA rounds once).
 
+use super::lanes::f32x8;
 use num_complex::Complex32;
-use wide::f32x8;
 
 use crate::factored::{PairVectors, Shared, TILE, basis, tiled_len};
 
@@ -43,6 +43,7 @@ fn rotate_tile(g_re: &mut [f32], g_im: &mut [f32], w_re: &[f32], w_im: &[f32]) {
 }
 
 /// See [`crate::factored::accumulate_taylor`]; lengths already checked.
+#[inline(always)]
 pub fn taylor(g: Shared<'_>, coef: &[Complex32], order: usize, out: &mut [Complex32]) {
     match order {
         1 => taylor_q::<1>(g, coef, out),
@@ -52,6 +53,7 @@ pub fn taylor(g: Shared<'_>, coef: &[Complex32], order: usize, out: &mut [Comple
     }
 }
 
+#[inline(always)]
 fn taylor_q<const Q: usize>(g: Shared<'_>, coef: &[Complex32], out: &mut [Complex32]) {
     let (paths, samples) = (g.paths, g.samples);
     let rows = out.len() / samples;
@@ -153,6 +155,7 @@ fn taylor_rows<const RT: usize, const Q: usize>(
 }
 
 /// See [`crate::factored::accumulate_pairs`]; lengths already checked.
+#[inline(always)]
 pub fn pairs(
     g: Shared<'_>,
     e: PairVectors<'_>,
@@ -289,10 +292,11 @@ fn pair_rows<const RT: usize>(
 }
 
 /// See [`crate::factored::rotate_planes`]; lengths already checked.
+#[inline(always)]
 pub fn rotate(g_re: &mut [f32], g_im: &mut [f32], w_re: &[f32], w_im: &[f32]) {
     let whole = g_re.len() / TILE * TILE;
     let (a, a_tail) = g_re.split_at_mut(whole);
     let (b, b_tail) = g_im.split_at_mut(whole);
     rotate_tile(a, b, &w_re[..whole], &w_im[..whole]);
-    super::super::scalar::factored::rotate(a_tail, b_tail, &w_re[whole..], &w_im[whole..]);
+    crate::simd::scalar::factored::rotate(a_tail, b_tail, &w_re[whole..], &w_im[whole..]);
 }
