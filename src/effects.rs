@@ -14,14 +14,26 @@
 //! | range migration | the beat frequency follows `R(t_chirp)` across the frame | `2π μ (t̃_max + τ_max)·2\|v\|T_last/c` |
 //! | TDM slot timing | Tx `m` radiates `m·Tp` after its block starts | `2π (2\|v\|(M−1)Tp/c)(f + μ(t̃_max + τ_max))` |
 //! | aperture delay | the pair offset `δ` shifts the beat frequency, not only the carrier phase | `2π μ (t̃_max + τ_max)·2\|δ\|_max/c` |
+//! | range acceleration | `½R̈t²` in every pair's range, `R̈t_chirp` in the chirp's rate | `2π[(f + μ t̃ + μ τ)·δτ + ½ μ δτ²]`, δτ = \|R̈\|T²/c |
+//! | pair range rates | each pair's own range rate `Ṙ + δ̇_mn` (offsets move with the target) | the same with δτ = 2\|δ̇\|_max T/c |
 //!
 //! `f` is the highest carrier, `t̃_max` the last sample time after ramp start,
-//! `T_last` the start of the last chirp, `τ_max` the largest delay over the
-//! frame. Each bound includes its cross terms with the others, so the error
-//! with several effects off is at most the sum of their bounds. The phase
-//! error `ε` of a path changes its samples by at most `|e^{jε} − 1| ≤ ε`
-//! relative to its amplitude, so the bounds are also relative-error bounds
-//! per path.
+//! `T_last` the start of the last chirp, `T = T_last + t̃_max` the last
+//! sample time of the frame, `τ_max` the largest delay over the frame; the
+//! speed `|v|` in the first rows is the largest pair range rate over the
+//! frame, `|Ṙ| + |R̈|T + |δ̇|_max`. Each bound includes its cross terms with
+//! the others, so the error with several effects off is at most the sum of
+//! their bounds. The phase error `ε` of a path changes its samples by at
+//! most `|e^{jε} − 1| ≤ ε` relative to its amplitude, so the bounds are
+//! also relative-error bounds per path.
+//!
+//! Even with every effect on, the second-order model of the pair ranges
+//! ([`PathMotion`](crate::path::PathMotion)) neglects the pairs' own
+//! accelerations, the third-order terms and `½R̈t̃²` within a chirp: the
+//! half path errs by at most `ΔL = ½ s T² + J T³/6 + ½|R̈|t̃_max²` (`s` the
+//! pair acceleration spread, `J` the jerk bound), which the same formula
+//! with δτ = 2ΔL/c turns into [`EffectBounds::model_truncation_rad`]: it is
+//! part of every reported bound and of [`Fidelity::Auto`]'s budget.
 
 use crate::config::RadarConfig;
 use crate::error::{Error, positive};
@@ -41,6 +53,12 @@ pub struct Effects {
     pub tdm_slot_timing: bool,
     /// Per-element path offsets in the beat frequency (wideband array).
     pub aperture_delay: bool,
+    /// The range acceleration `R̈` (tangential motion, accelerating target
+    /// or platform): ranges quadratic in time.
+    pub range_acceleration: bool,
+    /// Every Tx–Rx pair at its own range rate (the per-pair offsets drift
+    /// with the target) instead of the reference pair's.
+    pub pair_range_rates: bool,
 }
 
 impl Effects {
@@ -51,6 +69,8 @@ impl Effects {
         range_migration: true,
         tdm_slot_timing: true,
         aperture_delay: true,
+        range_acceleration: true,
+        pair_range_rates: true,
     };
 
     /// Every effect off: S2 eq 2.66 / S1 eq 21 (plus the exact carrier phase
@@ -61,6 +81,8 @@ impl Effects {
         range_migration: false,
         tdm_slot_timing: false,
         aperture_delay: false,
+        range_acceleration: false,
+        pair_range_rates: false,
     };
 
     /// True when no effect couples fast time, slow time and the array, so
@@ -69,7 +91,9 @@ impl Effects {
         !(self.range_doppler_coupling
             || self.residual_video_phase
             || self.range_migration
-            || self.aperture_delay)
+            || self.aperture_delay
+            || self.range_acceleration
+            || self.pair_range_rates)
     }
 }
 
@@ -81,9 +105,11 @@ pub enum Fidelity {
     /// The given effects.
     Custom(Effects),
     /// Model only what the scene needs: switch effects off, smallest bound
-    /// first, while the sum of the bounds of the switched-off effects stays
-    /// within `tolerance` (radians of phase, equivalently relative error per
-    /// path). An effect whose bound alone exceeds the tolerance is always on.
+    /// first, while the model's truncation plus the sum of the bounds of the
+    /// switched-off effects stays within `tolerance` (radians of phase,
+    /// equivalently relative error per path). An effect whose bound alone
+    /// exceeds the tolerance is always on; a truncation above the tolerance
+    /// keeps every effect on (and the reported bound exceeds the tolerance).
     Auto {
         /// Phase-error tolerance, rad (> 0).
         tolerance: f64,
@@ -104,6 +130,13 @@ pub struct EffectBounds {
     pub tdm_slot_timing_rad: f64,
     /// Bound for keeping the pair offsets out of the beat frequency.
     pub aperture_delay_rad: f64,
+    /// Bound for ranges linear in time (no `R̈`).
+    pub range_acceleration_rad: f64,
+    /// Bound for giving every pair the reference pair's range rate.
+    pub pair_range_rates_rad: f64,
+    /// Bound on the truncation of the second-order range model, kept with
+    /// every effect on (not a switch): part of every reported bound.
+    pub model_truncation_rad: f64,
 }
 
 impl EffectBounds {
@@ -132,6 +165,9 @@ impl EffectBounds {
         b.range_migration_rad = b.range_migration_rad.max(other.range_migration_rad);
         b.tdm_slot_timing_rad = b.tdm_slot_timing_rad.max(other.tdm_slot_timing_rad);
         b.aperture_delay_rad = b.aperture_delay_rad.max(other.aperture_delay_rad);
+        b.range_acceleration_rad = b.range_acceleration_rad.max(other.range_acceleration_rad);
+        b.pair_range_rates_rad = b.pair_range_rates_rad.max(other.pair_range_rates_rad);
+        b.model_truncation_rad = b.model_truncation_rad.max(other.model_truncation_rad);
     }
 
     /// Bounds for one (valid) path.
@@ -140,9 +176,10 @@ impl EffectBounds {
         screen.bounds(path, screen.offsets(path))
     }
 
-    /// The bound of the effects switched off in `effects`, rad.
+    /// The bound of the effects switched off in `effects` plus the model's
+    /// truncation, rad.
     pub fn error_bound_rad(&self, effects: Effects) -> f64 {
-        let mut sum = 0.0;
+        let mut sum = self.model_truncation_rad;
         for (on, bound) in self.pairs(effects) {
             if !on {
                 sum += bound;
@@ -151,22 +188,25 @@ impl EffectBounds {
         sum
     }
 
-    fn pairs(&self, e: Effects) -> [(bool, f64); 5] {
+    fn pairs(&self, e: Effects) -> [(bool, f64); SWITCHES] {
         [
             (e.range_doppler_coupling, self.range_doppler_coupling_rad),
             (e.residual_video_phase, self.residual_video_phase_rad),
             (e.range_migration, self.range_migration_rad),
             (e.tdm_slot_timing, self.tdm_slot_timing_rad),
             (e.aperture_delay, self.aperture_delay_rad),
+            (e.range_acceleration, self.range_acceleration_rad),
+            (e.pair_range_rates, self.pair_range_rates_rad),
         ]
     }
 
-    /// The effects [`Fidelity::Auto`] keeps for `tolerance`.
+    /// The effects [`Fidelity::Auto`] keeps for `tolerance` (the model's
+    /// truncation is spent first).
     pub fn auto(&self, tolerance: f64) -> Effects {
         let mut order = self.pairs(Effects::ALL).map(|(_, b)| b);
-        let mut index = [0usize, 1, 2, 3, 4];
-        // Insertion sort of the five effect indices by bound, ascending.
-        for i in 1..5 {
+        let mut index: [usize; SWITCHES] = core::array::from_fn(|i| i);
+        // Insertion sort of the effect indices by bound, ascending.
+        for i in 1..SWITCHES {
             let mut j = i;
             while j > 0 && order[j - 1] > order[j] {
                 order.swap(j - 1, j);
@@ -174,8 +214,8 @@ impl EffectBounds {
                 j -= 1;
             }
         }
-        let mut on = [true; 5];
-        let mut spent = 0.0;
+        let mut on = [true; SWITCHES];
+        let mut spent = self.model_truncation_rad;
         for (k, &i) in index.iter().enumerate() {
             if spent + order[k] <= tolerance {
                 spent += order[k];
@@ -190,9 +230,14 @@ impl EffectBounds {
             range_migration: on[2],
             tdm_slot_timing: on[3],
             aperture_delay: on[4],
+            range_acceleration: on[5],
+            pair_range_rates: on[6],
         }
     }
 }
+
+/// Number of switchable effects.
+const SWITCHES: usize = 7;
 
 impl Fidelity {
     /// The effects this fidelity setting selects for `paths`, and the bound
@@ -228,20 +273,37 @@ mod tests {
             range_migration_rad: 4e-6,
             tdm_slot_timing_rad: 0.0,
             aperture_delay_rad: 5e-6,
+            range_acceleration_rad: 0.3,
+            pair_range_rates_rad: 2e-6,
+            model_truncation_rad: 0.0,
         };
-        let e = b.auto(1e-5);
+        let e = b.auto(1.2e-5);
         assert!(
             !e.residual_video_phase
                 && !e.tdm_slot_timing
                 && !e.range_migration
                 && !e.aperture_delay
+                && !e.pair_range_rates
         );
-        assert!(e.range_doppler_coupling);
-        assert!(b.error_bound_rad(e) <= 1e-5);
-        // A tighter budget keeps the aperture delay on: 1e-9 + 4e-6 + 5e-6 > 8e-6.
-        let e = b.auto(8e-6);
-        assert!(e.aperture_delay && !e.range_migration);
+        assert!(e.range_doppler_coupling && e.range_acceleration);
+        assert!(b.error_bound_rad(e) <= 1.2e-5);
+        // A tighter budget keeps the aperture delay on: 1e-9 + 2e-6 + 4e-6 + 5e-6 > 1e-5.
+        let e = b.auto(1e-5);
+        assert!(e.aperture_delay && !e.range_migration && !e.pair_range_rates);
         assert_eq!(b.error_bound_rad(Effects::ALL), 0.0);
+    }
+
+    #[test]
+    fn truncation_is_in_every_bound_and_spent_first() {
+        let b = EffectBounds {
+            residual_video_phase_rad: 4e-6,
+            model_truncation_rad: 7e-6,
+            ..EffectBounds::default()
+        };
+        assert_eq!(b.error_bound_rad(Effects::ALL), 7e-6);
+        // 7e-6 + 4e-6 > 1e-5: the residual video phase stays on.
+        assert!(b.auto(1e-5).residual_video_phase);
+        assert!(!b.auto(1.2e-5).residual_video_phase);
     }
 
     #[test]
@@ -255,5 +317,17 @@ mod tests {
             .is_separable()
         );
         assert!(!Effects::ALL.is_separable());
+        for e in [
+            Effects {
+                range_acceleration: true,
+                ..Effects::NONE
+            },
+            Effects {
+                pair_range_rates: true,
+                ..Effects::NONE
+            },
+        ] {
+            assert!(!e.is_separable());
+        }
     }
 }

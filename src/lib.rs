@@ -76,7 +76,7 @@ pub use error::Error;
 pub use frontend::{FrontEnd, FrontEndSpec};
 pub use geometry::{Orientation, Vec3};
 pub use mimo::{CubeShape, MimoScheme, TdmCompensation};
-pub use path::{Path, PathGeometry};
+pub use path::{PairOffset, Path, PathGeometry, PathMotion};
 pub use pattern::{FieldOfView, GainPattern, Isotropic, Patch, TabulatedPattern};
 pub use rcs::RcsModel;
 pub use reference::{OutOfBand, SynthesisOptions, SynthesisReport};

@@ -14,6 +14,11 @@
 //!   `|a|² / R_load` is the received power (S2 eq 2.67).
 //! - `direction` is the unit vector, in the radar frame, from the radar
 //!   towards where the echo arrives from (the last scatterer).
+//! - `motion` holds the second-order kinematics ([`PathMotion`]): the range
+//!   acceleration, so that the range at `t` is `R₀ + Ṙt + ½R̈t²`, the rates
+//!   of the per-pair offsets, and bounds on the higher-order terms the
+//!   synthesizers neglect. [`PathMotion::NONE`] (all zero) is a range linear
+//!   in time with frozen pair offsets.
 
 use num_complex::Complex;
 
@@ -45,6 +50,100 @@ pub enum PathGeometry {
     },
 }
 
+/// Second-order kinematics of a [`Path`] over one frame, in the radar frame.
+///
+/// The half path of the pair (Tx `m`, Rx `n`) is modelled as
+/// `L_mn(t) = R₀ + δ_mn + (Ṙ + δ̇_mn)·t + ½R̈·t²` with `δ̇_mn` the
+/// [offset rate](Path::half_path_offset_rate_mps) these fields give. The
+/// truth differs from it by at most
+/// `½·pair_acceleration_spread_mps2·t² + range_jerk_bound_mps3·t³/6`
+/// (Taylor's theorem with the Lagrange remainder), which the reported error
+/// bound includes (see [`crate::effects`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathMotion {
+    /// Second derivative of the reference pair's half path at the reference
+    /// time, m/s² (positive: the range rate grows).
+    pub range_acceleration_mps2: f64,
+    /// Time derivative of the geometry's departure vector, radar frame: of
+    /// the departure direction for plane-wave geometries, 1/s (unused by
+    /// [`PathGeometry::FarField`], whose departure is `direction`); of
+    /// `first_point_m` for [`PathGeometry::NearField`], m/s (the point's
+    /// velocity).
+    pub departure_rate: Vec3,
+    /// Time derivative of the geometry's arrival vector, radar frame: of
+    /// `direction` for plane-wave geometries, 1/s (perpendicular to it); of
+    /// `last_point_m` for [`PathGeometry::NearField`], m/s.
+    pub arrival_rate: Vec3,
+    /// Largest `|L̈_mn(0) − R̈|` over the pairs, m/s² (≥ 0): how far the
+    /// pairs' own accelerations differ from the reference pair's.
+    pub pair_acceleration_spread_mps2: f64,
+    /// Bound on `|d³L_mn/dt³|` over the frame and every pair, m/s³ (≥ 0;
+    /// `+∞` when no finite bound exists, e.g. the point passes through an
+    /// antenna within the frame).
+    pub range_jerk_bound_mps3: f64,
+}
+
+impl PathMotion {
+    /// No second-order motion: range linear in time, pair offsets frozen,
+    /// nothing neglected.
+    pub const NONE: PathMotion = PathMotion {
+        range_acceleration_mps2: 0.0,
+        departure_rate: Vec3::ZERO,
+        arrival_rate: Vec3::ZERO,
+        pair_acceleration_spread_mps2: 0.0,
+        range_jerk_bound_mps3: 0.0,
+    };
+
+    /// Checks every field: finite values, non-negative bounds (the jerk
+    /// bound may be `+∞`).
+    ///
+    /// # Errors
+    /// [`Error::NotFinite`] or [`Error::Negative`].
+    pub fn validate(&self) -> Result<(), Error> {
+        finite("path.motion.range_acceleration_mps2", self.range_acceleration_mps2)?;
+        self.departure_rate
+            .check_finite("path.motion.departure_rate")?;
+        self.arrival_rate.check_finite("path.motion.arrival_rate")?;
+        non_negative(
+            "path.motion.pair_acceleration_spread_mps2",
+            self.pair_acceleration_spread_mps2,
+        )?;
+        if self.range_jerk_bound_mps3 != f64::INFINITY {
+            non_negative(
+                "path.motion.range_jerk_bound_mps3",
+                self.range_jerk_bound_mps3,
+            )?;
+        }
+        Ok(())
+    }
+}
+
+impl Default for PathMotion {
+    fn default() -> Self {
+        PathMotion::NONE
+    }
+}
+
+/// The half-path offset of one Tx–Rx pair relative to the reference pair
+/// and its rate ([`Path::pair_offset`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PairOffset {
+    /// Offset at the reference time, m (the pair's range is `range_m + offset_m`).
+    pub offset_m: f64,
+    /// Its rate, m/s (the pair's range rate is `range_rate_mps + rate_mps`).
+    pub rate_mps: f64,
+}
+
+impl PairOffset {
+    /// A frozen offset (zero rate), m.
+    pub const fn frozen(offset_m: f64) -> Self {
+        PairOffset {
+            offset_m,
+            rate_mps: 0.0,
+        }
+    }
+}
+
 /// One propagation path (see the [module docs](self) for units and signs).
 ///
 /// # Examples
@@ -66,6 +165,9 @@ pub struct Path {
     pub direction: Vec3,
     /// Element-dependent geometry.
     pub geometry: PathGeometry,
+    /// Second-order kinematics ([`PathMotion::NONE`] for a range linear in
+    /// time).
+    pub motion: PathMotion,
 }
 
 impl Path {
@@ -85,6 +187,7 @@ impl Path {
             amplitude_v,
             direction,
             geometry: PathGeometry::FarField,
+            motion: PathMotion::NONE,
         };
         p.validate()?;
         Ok(p)
@@ -115,7 +218,13 @@ impl Path {
                 last_point_m.check_finite("path.last_point_m")?;
             }
         }
-        Ok(())
+        self.motion.validate()
+    }
+
+    /// True when the path neither moves nor has second-order motion: its
+    /// phase is the same in every chirp.
+    pub fn is_static(&self) -> bool {
+        self.range_rate_mps == 0.0 && self.motion == PathMotion::NONE
     }
 
     /// Range at `t_s` seconds after the reference time, m.
@@ -149,6 +258,88 @@ impl Path {
         }
     }
 
+    /// The [offset](Self::half_path_offset_m) and [offset
+    /// rate](Self::half_path_offset_rate_mps) of the pair (Tx `tx`, Rx `rx`).
+    pub fn pair_offset(&self, array: &AntennaArray, tx: usize, rx: usize) -> PairOffset {
+        PairOffset {
+            offset_m: self.half_path_offset_m(array, tx, rx),
+            rate_mps: self.half_path_offset_rate_mps(array, tx, rx),
+        }
+    }
+
+    /// Time derivative of the [half-path offset](Self::half_path_offset_m)
+    /// of the pair (Tx `tx`, Rx `rx`), m/s: the pair's range rate is
+    /// `range_rate_mps + rate`.
+    ///
+    /// Plane wave: `−½ (u̇_dep·(p_tx − p_tx0) + u̇_arr·(p_rx − p_rx0))`.
+    /// Near field: half the difference of the element distances' rates
+    /// `û·v` of the interaction points. Zero for [`PathMotion::NONE`].
+    pub fn half_path_offset_rate_mps(&self, array: &AntennaArray, tx: usize, rx: usize) -> f64 {
+        self.tx_offset_rate_mps(array, tx) + self.rx_offset_rate_mps(array, rx)
+    }
+
+    /// The transmitter's share of the [offset
+    /// rate](Self::half_path_offset_rate_mps), m/s.
+    pub fn tx_offset_rate_mps(&self, array: &AntennaArray, tx: usize) -> f64 {
+        let txs = array.tx_positions_m();
+        let t0 = txs[0];
+        let t = txs.get(tx).copied().unwrap_or(t0);
+        match self.plane_wave_rates() {
+            Some((departure_rate, _)) => plane_wave_offset_m(departure_rate, t - t0),
+            None => {
+                let PathGeometry::NearField { first_point_m, .. } = self.geometry else {
+                    return 0.0;
+                };
+                let v = self.motion.departure_rate;
+                0.5 * (distance_rate_mps(first_point_m, v, t)
+                    - distance_rate_mps(first_point_m, v, t0))
+            }
+        }
+    }
+
+    /// The receiver's share of the [offset
+    /// rate](Self::half_path_offset_rate_mps), m/s.
+    pub fn rx_offset_rate_mps(&self, array: &AntennaArray, rx: usize) -> f64 {
+        let rxs = array.rx_positions_m();
+        let r0 = rxs[0];
+        let r = rxs.get(rx).copied().unwrap_or(r0);
+        match self.plane_wave_rates() {
+            Some((_, arrival_rate)) => plane_wave_offset_m(arrival_rate, r - r0),
+            None => {
+                let PathGeometry::NearField { last_point_m, .. } = self.geometry else {
+                    return 0.0;
+                };
+                let v = self.motion.arrival_rate;
+                0.5 * (distance_rate_mps(last_point_m, v, r)
+                    - distance_rate_mps(last_point_m, v, r0))
+            }
+        }
+    }
+
+    /// Rates of the departure and arrival directions of a plane-wave path
+    /// (as [`plane_wave_directions`](Self::plane_wave_directions)), 1/s;
+    /// `None` for a near-field path.
+    pub(crate) fn plane_wave_rates(&self) -> Option<(Vec3, Vec3)> {
+        let m = &self.motion;
+        match self.geometry {
+            PathGeometry::FarField => Some((m.arrival_rate, m.arrival_rate)),
+            PathGeometry::Bistatic { .. } => Some((m.departure_rate, m.arrival_rate)),
+            PathGeometry::NearField { .. } => None,
+        }
+    }
+
+    /// Smallest and largest [offset rate](Self::half_path_offset_rate_mps)
+    /// over every Tx–Rx pair of `array`, m/s.
+    pub fn half_path_offset_rate_range(&self, array: &AntennaArray) -> (f64, f64) {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for e in array.virtual_elements() {
+            let d = self.half_path_offset_rate_mps(array, e.tx, e.rx);
+            lo = lo.min(d);
+            hi = hi.max(d);
+        }
+        (lo, hi)
+    }
+
     /// Departure and arrival directions of a far-field or bistatic path,
     /// whose element offsets are plane-wave ([`plane_wave_offset_m`]);
     /// `None` for a near-field path.
@@ -175,6 +366,15 @@ impl Path {
             }
         }
     }
+}
+
+/// Rate of the distance from `element_m` to a point at `point_m` moving at
+/// `velocity_mps`, m/s: `û·v` (zero when they coincide).
+#[inline]
+fn distance_rate_mps(point_m: Vec3, velocity_mps: Vec3, element_m: Vec3) -> f64 {
+    (point_m - element_m)
+        .normalized()
+        .map_or(0.0, |u| u.dot(velocity_mps))
 }
 
 /// The plane-wave share `−½u·Δp` of the half-path offset, m, for an element
@@ -305,6 +505,93 @@ mod tests {
                 p.geometry
             );
         }
+    }
+
+    /// A near-field path whose points sit at `x + v·t`.
+    fn moving_point(x: Vec3, v: Vec3, t: f64) -> Path {
+        Path {
+            geometry: PathGeometry::NearField {
+                first_point_m: x + v * t,
+                last_point_m: x + v * t,
+            },
+            motion: PathMotion {
+                departure_rate: v,
+                arrival_rate: v,
+                ..PathMotion::NONE
+            },
+            ..Path::far_field(1.0, 0.0, amp(), Vec3::X).unwrap()
+        }
+    }
+
+    #[test]
+    fn near_field_offset_rate_is_the_derivative_of_the_offset() {
+        let a = AntennaArray::ula(2, 4, 0.004).unwrap();
+        let (x, v) = (Vec3::new(0.3, 0.1, -0.05), Vec3::new(-2.0, 5.0, 1.0));
+        let h = 1e-6;
+        let mut largest: f64 = 0.0;
+        for e in a.virtual_elements() {
+            let numeric = (moving_point(x, v, h).half_path_offset_m(&a, e.tx, e.rx)
+                - moving_point(x, v, -h).half_path_offset_m(&a, e.tx, e.rx))
+                / (2.0 * h);
+            let rate = moving_point(x, v, 0.0).half_path_offset_rate_mps(&a, e.tx, e.rx);
+            largest = largest.max(rate.abs());
+            assert!((rate - numeric).abs() < 1e-7, "{rate} vs {numeric}");
+        }
+        // The rates are not trivially zero: ~aperture·|v|/R.
+        assert!(largest > 0.05, "{largest}");
+    }
+
+    #[test]
+    fn plane_wave_offset_rate_tends_to_the_near_field_one() {
+        let a = AntennaArray::planar(2, 2, 4, 2, 0.004).unwrap();
+        let (u, v) = (Vec3::from_az_el(0.4, -0.2), Vec3::new(3.0, -4.0, 2.0));
+        let r = 1e3;
+        let near = moving_point(u * r, v, 0.0);
+        let u_dot = (v - u * u.dot(v)) * (1.0 / r);
+        let far = Path {
+            motion: PathMotion {
+                arrival_rate: u_dot,
+                ..PathMotion::NONE
+            },
+            ..Path::far_field(r, u.dot(v), amp(), u).unwrap()
+        };
+        let (lo, hi) = far.half_path_offset_rate_range(&a);
+        assert!(hi - lo > 1e-5, "rates spread: {lo} .. {hi}");
+        for e in a.virtual_elements() {
+            let d = near.half_path_offset_rate_mps(&a, e.tx, e.rx)
+                - far.half_path_offset_rate_mps(&a, e.tx, e.rx);
+            // Second order in aperture/R: |v|·(0.014 m)²/R² ≈ 1e-9 m/s.
+            assert!(d.abs() < 1e-8, "{d}");
+        }
+    }
+
+    #[test]
+    fn motion_validation_rejects_nan_and_negative_bounds() {
+        let p = Path::far_field(1.0, 0.0, amp(), Vec3::X).unwrap();
+        let nan = Path {
+            motion: PathMotion {
+                range_acceleration_mps2: f64::NAN,
+                ..PathMotion::NONE
+            },
+            ..p
+        };
+        assert!(matches!(nan.validate(), Err(Error::NotFinite { .. })));
+        let negative = Path {
+            motion: PathMotion {
+                range_jerk_bound_mps3: -1.0,
+                ..PathMotion::NONE
+            },
+            ..p
+        };
+        assert!(matches!(negative.validate(), Err(Error::Negative { .. })));
+        let unbounded = Path {
+            motion: PathMotion {
+                range_jerk_bound_mps3: f64::INFINITY,
+                ..PathMotion::NONE
+            },
+            ..p
+        };
+        assert!(unbounded.validate().is_ok());
     }
 
     #[test]

@@ -6,8 +6,11 @@
 //! Tx `m` radiates chirp `l` (if its MIMO weight `w[m][l]` is non-zero)
 //! starting at `t_l`; its phase is `2π(f_m t̃ + ½ μ t̃²)` with `t̃` the time
 //! since ramp start and `f_m = f₀ + Δf_m` (FDM offset). A path of range
-//! `R(t) = R₀ + v·t` reaches Rx `n` with delay `τ = 2(R(t) + δ_mn)/c`, `δ_mn`
-//! the pair's half-path offset ([`Path::half_path_offset_m`]). Dechirping
+//! `R(t) = R₀ + v·t + ½R̈t²` reaches Rx `n` with delay
+//! `τ = 2(R(t) + δ_mn + δ̇_mn·t)/c`, `δ_mn` the pair's half-path offset and
+//! `δ̇_mn` its rate ([`Path::pair_offset`]). Within a chirp starting at
+//! `t_c` the delay is linear, `τ(t_c) + 2(Ṙ + R̈t_c + δ̇_mn)t̃/c` (the
+//! neglected `R̈t̃²/c` is in the model's truncation bound). Dechirping
 //! (Tx times conjugate Rx) gives the sample
 //!
 //! `x = √G · Σ_paths Σ_m w[m][l] · a · exp(j2π(f_m τ + μ t̃ τ − ½ μ τ²))`
@@ -21,8 +24,12 @@ use crate::config::RadarConfig;
 use crate::effects::{Effects, Fidelity};
 use crate::error::{Error, buffer_len};
 use crate::mimo::MimoScheme;
-use crate::path::Path;
+use crate::path::{PairOffset, Path};
 use crate::turns::frac;
+
+mod geometric;
+
+pub use geometric::{GeometricPoint, synthesize_geometric_raw};
 
 /// What to do with a path whose beat frequency leaves the ADC band `[0, fs)`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -85,26 +92,27 @@ pub(crate) struct PairDelays {
 }
 
 impl PairDelays {
-    /// Delays of `path` through Tx `tx` with pair offset `half_path_offset_m`
-    /// for a chirp starting at `chirp_start_s`; `block_start_s` is the start
-    /// of the chirp's TDM block, used instead when TDM slot timing is off.
+    /// Delays of `path` through Tx `tx` with pair offset `offset` for a
+    /// chirp starting at `chirp_start_s`; `block_start_s` is the start of
+    /// the chirp's TDM block, used instead when TDM slot timing is off.
     pub(crate) fn new(
         config: &RadarConfig,
         effects: Effects,
         path: &Path,
         tx: usize,
-        half_path_offset_m: f64,
+        offset: PairOffset,
         chirp_start_s: f64,
         block_start_s: f64,
     ) -> Self {
         let w = config.waveform();
         let c = w.wave_speed_mps();
+        let half_path_offset_m = offset.offset_m;
         let t_chirp = if effects.tdm_slot_timing {
             chirp_start_s
         } else {
             block_start_s
         };
-        let range_chirp = path.range_at_m(t_chirp);
+        let (range_chirp, rate_chirp) = pair_motion_at(effects, path, offset.rate_mps, t_chirp);
         let range_beat = if effects.range_migration {
             range_chirp
         } else {
@@ -120,13 +128,34 @@ impl PairDelays {
             tau_carrier_s: 2.0 * (range_chirp + half_path_offset_m) / c,
             tau_beat_s: 2.0 * (range_beat + delta_beat) / c,
             delay_rate: if effects.range_doppler_coupling {
-                2.0 * path.range_rate_mps / c
+                2.0 * rate_chirp / c
             } else {
                 0.0
             },
             residual_video_phase: effects.residual_video_phase,
         }
     }
+}
+
+/// Range and range rate of `path` through a pair of offset rate
+/// `offset_rate_mps` at `t_s` after the reference time, as `effects` model
+/// them (the pair's offset itself not included): `R₀ + (Ṙ + δ̇)t + ½R̈t²`
+/// and `Ṙ + δ̇ + R̈t`. Terms of switched-off or zero motion are not added,
+/// so a path without them gives `range_at_m(t)` and `range_rate_mps`
+/// exactly.
+fn pair_motion_at(effects: Effects, path: &Path, offset_rate_mps: f64, t_s: f64) -> (f64, f64) {
+    let mut range = path.range_at_m(t_s);
+    let mut rate = path.range_rate_mps;
+    if effects.pair_range_rates && offset_rate_mps != 0.0 {
+        range += offset_rate_mps * t_s;
+        rate += offset_rate_mps;
+    }
+    let acceleration = path.motion.range_acceleration_mps2;
+    if effects.range_acceleration && acceleration != 0.0 {
+        range += 0.5 * acceleration * t_s * t_s;
+        rate += acceleration * t_s;
+    }
+    (range, rate)
 }
 
 /// The exact or approximated beat phase, in turns, of one path through one
@@ -142,7 +171,7 @@ pub fn beat_phase_turns(
     effects: Effects,
     path: &Path,
     tx: usize,
-    half_path_offset_m: f64,
+    offset: PairOffset,
     chirp_start_s: f64,
     block_start_s: f64,
     fast_time_s: f64,
@@ -152,7 +181,7 @@ pub fn beat_phase_turns(
         effects,
         path,
         tx,
-        half_path_offset_m,
+        offset,
         chirp_start_s,
         block_start_s,
     );
@@ -311,7 +340,7 @@ fn accumulate_path(config: &RadarConfig, effects: Effects, path: &Path, out: &mu
                     MimoScheme::Fdm { .. } => m * num_rx + n,
                     _ => n,
                 };
-                let delta = path.half_path_offset_m(array, m, n);
+                let delta = path.pair_offset(array, m, n);
                 let base = shape.index(chirp, channel, 0);
                 for s in 0..shape.samples {
                     let psi = beat_phase_turns(
@@ -364,7 +393,7 @@ pub fn synthesize_ideal_virtual(
                 };
                 let (start, block) = chirp_times(config, raw_chirp);
                 for n in 0..num_rx {
-                    let delta = path.half_path_offset_m(array, m, n);
+                    let delta = path.pair_offset(array, m, n);
                     let base = shape.index(lv, m * num_rx + n, 0);
                     for s in 0..shape.samples {
                         let psi = beat_phase_turns(
@@ -437,7 +466,7 @@ pub fn synthesize_raw_at(
                 if code.re == 0.0 && code.im == 0.0 {
                     continue;
                 }
-                let delta = path.half_path_offset_m(array, m, rx);
+                let delta = path.pair_offset(array, m, rx);
                 let psi = beat_phase_turns(
                     config,
                     effects,

@@ -74,12 +74,14 @@ impl S2Localization {
         let platform = Platform {
             position_m: Vec3::new(3.0, -2.0, 0.5),
             velocity_mps: Vec3::new(1.0, 2.0, 0.0),
+            acceleration_mps2: Vec3::ZERO,
             orientation: Orientation::IDENTITY,
         };
         let rcs = RcsModel::trihedral(0.2)?;
         let mut reflectors = [PointTarget {
             position_m: Vec3::ZERO,
             velocity_mps: Vec3::ZERO,
+            acceleration_mps2: Vec3::ZERO,
             orientation: Orientation::IDENTITY,
             rcs,
             scattering_phase_rad: 0.0,

@@ -11,7 +11,7 @@ use crate::effects::{EffectBounds, Effects};
 use crate::error::Error;
 use crate::geometry::Vec3;
 use crate::mimo::MimoScheme;
-use crate::path::{Path, plane_wave_offset_m};
+use crate::path::{Path, PathMotion, plane_wave_offset_m};
 
 /// Positions relative to the first, padded with zeros.
 fn relative<const N: usize>(positions: &[Vec3]) -> [Vec3; N] {
@@ -82,6 +82,43 @@ impl<'a> Screen<'a> {
     /// computed once).
     #[inline(always)]
     pub(crate) fn offsets(&self, path: &Path) -> (f64, f64) {
+        match path.plane_wave_directions() {
+            Some((departure, arrival)) => self.plane_wave_offset_range(departure, arrival),
+            None => path.half_path_offset_range(self.config.array()),
+        }
+    }
+
+    /// [`EffectBounds::for_path`] with the offset range given.
+    #[inline(always)]
+    pub(crate) fn bounds(&self, path: &Path, offsets: (f64, f64)) -> EffectBounds {
+        let motion = self.motion_terms(path);
+        self.bounds_of(path.range_m, path.range_rate_mps, offsets, motion)
+    }
+
+    /// The [`MotionTerms`] of `path` (all zero for [`PathMotion::NONE`]).
+    pub(crate) fn motion_terms(&self, path: &Path) -> MotionTerms {
+        let m = &path.motion;
+        if *m == PathMotion::NONE {
+            return MotionTerms::default();
+        }
+        let (lo, hi) = match path.plane_wave_rates() {
+            Some((departure_rate, arrival_rate)) => self.plane_wave_offset_range(
+                departure_rate,
+                arrival_rate,
+            ),
+            None => path.half_path_offset_rate_range(self.config.array()),
+        };
+        MotionTerms {
+            acceleration: libm::fabs(m.range_acceleration_mps2),
+            pair_rate: libm::fabs(lo).max(libm::fabs(hi)),
+            spread: m.pair_acceleration_spread_mps2,
+            jerk: m.range_jerk_bound_mps3,
+        }
+    }
+
+    /// Extremes of `−½(u_dep·Δtx + u_arr·Δrx)` over the pairs, for
+    /// directions or direction rates `u`.
+    fn plane_wave_offset_range(&self, departure: Vec3, arrival: Vec3) -> (f64, f64) {
         let side = |relative: &[Vec3], u: Vec3| {
             relative
                 .iter()
@@ -90,26 +127,22 @@ impl<'a> Screen<'a> {
                     (a.min(d), b.max(d))
                 })
         };
-        match path.plane_wave_directions() {
-            Some((departure, arrival)) => {
-                let (t_lo, t_hi) = side(&self.rel_tx[..self.num_tx], departure);
-                let (r_lo, r_hi) = side(&self.rel_rx[..self.num_rx], arrival);
-                (t_lo + r_lo, t_hi + r_hi)
-            }
-            None => path.half_path_offset_range(self.config.array()),
-        }
+        let (t_lo, t_hi) = side(&self.rel_tx[..self.num_tx], departure);
+        let (r_lo, r_hi) = side(&self.rel_rx[..self.num_rx], arrival);
+        (t_lo + r_lo, t_hi + r_hi)
     }
 
-    /// [`EffectBounds::for_path`] with the offset range given.
+    /// [`bounds`](Self::bounds) of a path of range `range_m`, range rate
+    /// `rate_mps` and second-order terms `motion` (branch-free: vectorizes
+    /// over paths).
     #[inline(always)]
-    pub(crate) fn bounds(&self, path: &Path, offsets: (f64, f64)) -> EffectBounds {
-        self.bounds_of(path.range_m, path.range_rate_mps, offsets)
-    }
-
-    /// [`bounds`](Self::bounds) of a path of range `range_m` and range rate
-    /// `rate_mps` (branch-free: vectorizes over paths).
-    #[inline(always)]
-    fn bounds_of(&self, range_m: f64, rate_mps: f64, (d_lo, d_hi): (f64, f64)) -> EffectBounds {
+    fn bounds_of(
+        &self,
+        range_m: f64,
+        rate_mps: f64,
+        (d_lo, d_hi): (f64, f64),
+        motion: MotionTerms,
+    ) -> EffectBounds {
         let (two_over_c, mu, t_fast, t_last, f_max) = (
             self.two_over_c,
             self.mu,
@@ -117,20 +150,38 @@ impl<'a> Screen<'a> {
             self.t_last,
             self.f_max,
         );
-        let speed = libm::fabs(rate_mps);
+        let t_end = t_last + t_fast;
+        // The largest pair range rate over the frame.
+        let speed = libm::fabs(rate_mps) + motion.acceleration * t_end + motion.pair_rate;
+        let truncation_m = 0.5 * motion.spread * t_end * t_end
+            + motion.jerk * t_end * t_end * t_end / 6.0
+            + 0.5 * motion.acceleration * t_fast * t_fast;
+        let finite_truncation_m = if truncation_m.is_finite() {
+            truncation_m
+        } else {
+            0.0
+        };
         let delta_max = libm::fabs(d_lo).max(libm::fabs(d_hi));
-        let range_max = range_m + speed * (t_last + t_fast);
+        let range_max = range_m + speed * (t_last + t_fast) + finite_truncation_m;
         let tau_max = (range_max + delta_max) * two_over_c;
+        // Phase error of a delay error up to `dtau` in every term, rad.
+        let delay_error = |dtau: f64| {
+            TAU * ((f_max + mu * t_fast + mu * tau_max) * dtau + 0.5 * mu * dtau * dtau)
+        };
         let dtau = speed * t_fast * two_over_c;
         EffectBounds {
-            range_doppler_coupling_rad: TAU
-                * ((f_max + mu * t_fast + mu * tau_max) * dtau + 0.5 * mu * dtau * dtau),
+            range_doppler_coupling_rad: delay_error(dtau),
             residual_video_phase_rad: 0.5 * TAU * mu * tau_max * tau_max,
             range_migration_rad: TAU * mu * (t_fast + tau_max) * speed * t_last * two_over_c,
             tdm_slot_timing_rad: TAU
                 * (speed * self.slot_shift * two_over_c)
                 * (f_max + mu * (t_fast + tau_max)),
             aperture_delay_rad: TAU * mu * (t_fast + tau_max) * delta_max * two_over_c,
+            range_acceleration_rad: delay_error(
+                0.5 * motion.acceleration * t_end * t_end * two_over_c,
+            ),
+            pair_range_rates_rad: delay_error(motion.pair_rate * t_end * two_over_c),
+            model_truncation_rad: delay_error(truncation_m * two_over_c),
         }
     }
 
@@ -176,12 +227,37 @@ impl<'a> Screen<'a> {
     /// Hz.
     #[inline(always)]
     pub(crate) fn in_band(&self, path: &Path, offsets: (f64, f64)) -> (bool, f64) {
-        self.in_band_of(path.range_m, path.range_rate_mps, offsets)
+        let motion = self.motion_terms(path);
+        if motion == MotionTerms::default() {
+            self.in_band_of(path.range_m, path.range_rate_mps, offsets)
+        } else {
+            self.moving_in_band_of(path.range_m, path.range_rate_mps, offsets, motion)
+        }
     }
 
     #[inline(always)]
     fn in_band_of(&self, range_m: f64, rate_mps: f64, offsets: (f64, f64)) -> (bool, f64) {
         let (lo, hi) = self.band_of(range_m, rate_mps, offsets);
+        ((lo >= 0.0) & (hi < self.fs), if lo < 0.0 { lo } else { hi })
+    }
+
+    /// [`in_band_of`](Self::in_band_of) of a path whose pair range rates
+    /// range over `rate_mps ± (|R̈|T + |δ̇|_max)` during the frame: the band
+    /// of the slowest and of the fastest rate together (each also holds the
+    /// range at every chirp between its bounds, the beat frequency grows
+    /// with both).
+    #[inline(always)]
+    fn moving_in_band_of(
+        &self,
+        range_m: f64,
+        rate_mps: f64,
+        offsets: (f64, f64),
+        motion: MotionTerms,
+    ) -> (bool, f64) {
+        let spread = motion.acceleration * (self.t_last + self.t_fast) + motion.pair_rate;
+        let (lo_slow, hi_slow) = self.band_of(range_m, rate_mps - spread, offsets);
+        let (lo_fast, hi_fast) = self.band_of(range_m, rate_mps + spread, offsets);
+        let (lo, hi) = (lo_slow.min(lo_fast), hi_slow.max(hi_fast));
         ((lo >= 0.0) & (hi < self.fs), if lo < 0.0 { lo } else { hi })
     }
 
@@ -221,6 +297,20 @@ impl<'a> Screen<'a> {
     }
 }
 
+/// The second-order motion of one path as the bounds use it
+/// ([`PathMotion`] reduced over the pairs).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct MotionTerms {
+    /// `|R̈|`, m/s².
+    acceleration: f64,
+    /// Largest `|δ̇_mn|` over the pairs, m/s.
+    pair_rate: f64,
+    /// Pair acceleration spread, m/s².
+    spread: f64,
+    /// Jerk bound, m/s³ (may be `+∞`).
+    jerk: f64,
+}
+
 /// Paths [`prepare`] screens together (its per-path arrays stay small on the
 /// stack: 16 paths take 1.9 KiB).
 const PREPARE_CHUNK: usize = 16;
@@ -239,6 +329,22 @@ pub(crate) fn prepare(
     paths: &[Path],
     options: SynthesisOptions,
 ) -> Result<(Effects, f64, usize), Error> {
+    prepare_capable(config, paths, options, Effects::ALL)
+}
+
+/// [`prepare`] for a method that models only the effects on in `capable`:
+/// an effect the options select, the method cannot model and some path
+/// needs (its bound is not zero) is reported off, and its bound is in the
+/// returned error bound.
+///
+/// # Errors
+/// As [`prepare`].
+pub(crate) fn prepare_capable(
+    config: &RadarConfig,
+    paths: &[Path],
+    options: SynthesisOptions,
+    capable: Effects,
+) -> Result<(Effects, f64, usize), Error> {
     let screen = Screen::new(config);
     let mut bounds = EffectBounds::default();
     let mut first_out: Option<(usize, f64)> = None;
@@ -251,10 +357,16 @@ pub(crate) fn prepare(
         let (mut departure, mut arrival) = ([[0.0; N]; 3], [[0.0; N]; 3]);
         let (mut lo, mut hi) = ([0.0; N], [0.0; N]);
         let mut near = [false; N];
+        let mut motion = [MotionTerms::default(); N];
+        let mut moving = false;
         for (i, p) in chunk.iter().enumerate() {
             p.validate()?;
             range[i] = p.range_m;
             rate[i] = p.range_rate_mps;
+            if p.motion != PathMotion::NONE {
+                motion[i] = screen.motion_terms(p);
+                moving = true;
+            }
             match p.plane_wave_directions() {
                 Some((d, a)) => {
                     for (axis, (v, w)) in
@@ -280,8 +392,16 @@ pub(crate) fn prepare(
         for i in 0..N {
             lo[i] = if near[i] { lo[i] } else { plane_lo[i] };
             hi[i] = if near[i] { hi[i] } else { plane_hi[i] };
-            each[i] = screen.bounds_of(range[i], rate[i], (lo[i], hi[i]));
+            each[i] = screen.bounds_of(range[i], rate[i], (lo[i], hi[i]), motion[i]);
             (inside[i], extreme[i]) = screen.in_band_of(range[i], rate[i], (lo[i], hi[i]));
+        }
+        if moving {
+            for i in 0..chunk.len() {
+                if motion[i] != MotionTerms::default() {
+                    (inside[i], extreme[i]) =
+                        screen.moving_in_band_of(range[i], rate[i], (lo[i], hi[i]), motion[i]);
+                }
+            }
         }
         for i in 0..chunk.len() {
             bounds.include(&each[i]);
@@ -291,7 +411,9 @@ pub(crate) fn prepare(
             }
         }
     }
-    let (effects, error_bound_rad) = options.fidelity.select(&bounds)?;
+    let (selected, _) = options.fidelity.select(&bounds)?;
+    let effects = restrict(selected, capable, &bounds);
+    let error_bound_rad = bounds.error_bound_rad(effects);
     match (options.out_of_band, first_out) {
         (OutOfBand::Reject, Some((path, beat_frequency_hz))) => {
             Err(Error::BeatFrequencyOutOfBand {
@@ -303,6 +425,14 @@ pub(crate) fn prepare(
         (OutOfBand::Skip, _) => Ok((effects, error_bound_rad, outside)),
         _ => Ok((effects, error_bound_rad, 0)),
     }
+}
+
+/// `effects` with the second-order motion effects a method cannot model
+/// (off in `capable`) switched off where `bounds` says a path needs them.
+fn restrict(mut effects: Effects, capable: Effects, bounds: &EffectBounds) -> Effects {
+    effects.range_acceleration &= capable.range_acceleration || bounds.range_acceleration_rad == 0.0;
+    effects.pair_range_rates &= capable.pair_range_rates || bounds.pair_range_rates_rad == 0.0;
+    effects
 }
 
 #[cfg(test)]

@@ -13,6 +13,19 @@
 //! negative when approaching. S2 eq 3.4 projects the *robot's* velocity on
 //! the line of sight, which is the same magnitude with the opposite sign.
 //!
+//! # Second-order motion
+//! With the relative acceleration `a = O⁻¹(a_t − a_r)` (both constant over
+//! the frame), the distance `r = |d − e|` to an element `e` has
+//! `r̈ = (|v|² − (û·v)²)/r + û·a` (tangential motion curves the range even at
+//! constant velocity), and `r⃛ = 3(ẏ_⊥·a_⊥ − ṙ|ẏ_⊥|²/r)/r` is bounded over
+//! the frame from the tangential speed and acceleration
+//! ([`Relative::distance_jerk_bound`]; `T` the frame's last sample time,
+//! `ρ = r − |v|T − ½|a|T²` the closest the point can come). The path's [`PathMotion`] holds the reference
+//! pair's `R̈ = ½(r̈_tx + r̈_rx)`, the direction rates `(v − (û·v)û)/r`
+//! (plane wave) or the point velocity `v` (near field), the largest
+//! difference of a pair's `½(r̈_m + r̈_n)` from `R̈`, and the largest jerk
+//! bound over the elements.
+//!
 //! # Amplitude (S2 eqs 2.5, 2.45, 2.67; S1 eq 3)
 //! `P_r = P_t·G_t(û_tx)·G_r(û_rx)·λ²·σ / ((4π)³·R_tx²·R_rx²)`, the bistatic
 //! radar equation, which is S2 eq 2.45's `r⁴` law when Tx and Rx coincide;
@@ -26,7 +39,8 @@ use num_complex::Complex;
 use crate::config::RadarConfig;
 use crate::error::{Error, finite};
 use crate::geometry::{Orientation, Vec3};
-use crate::path::{Path, PathGeometry};
+use crate::array::AntennaArray;
+use crate::path::{Path, PathGeometry, PathMotion};
 use crate::pattern::GainPattern;
 use crate::rcs::RcsModel;
 
@@ -37,6 +51,9 @@ pub struct Platform {
     pub position_m: Vec3,
     /// Platform velocity in scene coordinates, m/s.
     pub velocity_mps: Vec3,
+    /// Platform acceleration in scene coordinates, m/s² (constant over a
+    /// frame).
+    pub acceleration_mps2: Vec3,
     /// Radar frame axes in the scene.
     pub orientation: Orientation,
 }
@@ -48,6 +65,8 @@ pub struct PointTarget {
     pub position_m: Vec3,
     /// Velocity in scene coordinates, m/s.
     pub velocity_mps: Vec3,
+    /// Acceleration in scene coordinates, m/s² (constant over a frame).
+    pub acceleration_mps2: Vec3,
     /// Body axes of the target in the scene (the frame its RCS model uses).
     pub orientation: Orientation,
     /// Radar cross-section model.
@@ -99,7 +118,7 @@ impl PointTarget {
     ///     FrontEnd::new(FrontEndSpec::default()).unwrap()).unwrap();
     /// let radar = Platform { velocity_mps: Vec3::new(1.0, 0.0, 0.0), ..Platform::default() };
     /// let t = PointTarget { position_m: Vec3::new(5.0, 0.0, 0.0), velocity_mps: Vec3::ZERO,
-    ///     orientation: Default::default(), rcs: RcsModel::constant(1.0).unwrap(), scattering_phase_rad: 0.0 };
+    ///     acceleration_mps2: Vec3::ZERO, orientation: Default::default(), rcs: RcsModel::constant(1.0).unwrap(), scattering_phase_rad: 0.0 };
     /// let p = t.path(&radar, &cfg, &Isotropic, &Isotropic, NearField::Never).unwrap();
     /// assert_eq!(p.range_m, 5.0);
     /// assert_eq!(p.range_rate_mps, -1.0); // the radar drives towards it
@@ -114,14 +133,20 @@ impl PointTarget {
     ) -> Result<Path, Error> {
         self.position_m.check_finite("target.position_m")?;
         self.velocity_mps.check_finite("target.velocity_mps")?;
+        self.acceleration_mps2
+            .check_finite("target.acceleration_mps2")?;
         platform.position_m.check_finite("platform.position_m")?;
         platform
             .velocity_mps
             .check_finite("platform.velocity_mps")?;
+        platform
+            .acceleration_mps2
+            .check_finite("platform.acceleration_mps2")?;
         finite("target.scattering_phase_rad", self.scattering_phase_rad)?;
         let o = &platform.orientation;
         let d = o.to_body(self.position_m - platform.position_m);
         let v = o.to_body(self.velocity_mps - platform.velocity_mps);
+        let accel = o.to_body(self.acceleration_mps2 - platform.acceleration_mps2);
         let array = config.array();
         let (a_tx, a_rx) = (array.tx_positions_m()[0], array.rx_positions_m()[0]);
         let (r_tx, r_rx) = (d.distance(a_tx), d.distance(a_rx));
@@ -152,17 +177,30 @@ impl PointTarget {
         let magnitude = config.front_end().amplitude_v(power_w);
         let amplitude_v = Complex::from_polar(magnitude, self.scattering_phase_rad);
 
+        let horizon_s = config.last_chirp_start_s() + w.last_sample_time_s();
+        let kinematics = Relative {
+            position_m: d,
+            velocity_mps: v,
+            acceleration_mps2: accel,
+        };
+        let motion = kinematics.motion(array, horizon_s);
         let far = Path {
             range_m,
             range_rate_mps,
             amplitude_v,
             direction: u_rx,
             geometry: PathGeometry::Bistatic { departure: u_tx },
+            motion,
         };
         let near = Path {
             geometry: PathGeometry::NearField {
                 first_point_m: d,
                 last_point_m: d,
+            },
+            motion: PathMotion {
+                departure_rate: kinematics.velocity_mps,
+                arrival_rate: kinematics.velocity_mps,
+                ..motion
             },
             ..far
         };
@@ -180,7 +218,10 @@ impl PointTarget {
             }
         };
         let mut path = if use_near { near } else { far };
-        if !use_near && (u_tx - u_rx).norm() == 0.0 {
+        if !use_near
+            && (u_tx - u_rx).norm() == 0.0
+            && path.motion.departure_rate == path.motion.arrival_rate
+        {
             path.geometry = PathGeometry::FarField;
         }
         path.validate()?;
@@ -188,10 +229,119 @@ impl PointTarget {
     }
 }
 
+/// A point's position, velocity and (constant) acceleration relative to the
+/// radar, in the radar frame.
+#[derive(Clone, Copy, Debug)]
+struct Relative {
+    position_m: Vec3,
+    velocity_mps: Vec3,
+    acceleration_mps2: Vec3,
+}
+
+impl Relative {
+    /// The [`PathMotion`] of a single-bounce path to this point through
+    /// `array` over a frame whose last sample is `horizon_s` after the
+    /// reference time (see the [module docs](self)); [`PathMotion::NONE`]
+    /// when the point is at rest relative to the radar. The rates are the
+    /// plane-wave direction rates (a near-field path replaces them by the
+    /// point's velocity).
+    fn motion(&self, array: &AntennaArray, horizon_s: f64) -> PathMotion {
+        let (v, a) = (self.velocity_mps, self.acceleration_mps2);
+        if v == Vec3::ZERO && a == Vec3::ZERO {
+            return PathMotion::NONE;
+        }
+        let (txs, rxs) = (array.tx_positions_m(), array.rx_positions_m());
+        let (g_tx0, g_rx0) = (self.distance_acceleration(txs[0]), self.distance_acceleration(rxs[0]));
+        let spread = |elements: &[Vec3], g0: f64| {
+            elements
+                .iter()
+                .map(|e| libm::fabs(self.distance_acceleration(*e) - g0))
+                .fold(0.0_f64, f64::max)
+        };
+        let jerk = txs
+            .iter()
+            .chain(rxs)
+            .map(|e| self.distance_jerk_bound(*e, horizon_s))
+            .fold(0.0_f64, f64::max);
+        PathMotion {
+            range_acceleration_mps2: 0.5 * (g_tx0 + g_rx0),
+            departure_rate: self.direction_rate(txs[0]),
+            arrival_rate: self.direction_rate(rxs[0]),
+            pair_acceleration_spread_mps2: 0.5 * (spread(txs, g_tx0) + spread(rxs, g_rx0)),
+            range_jerk_bound_mps3: jerk,
+        }
+    }
+
+    /// Second derivative of the distance from `element_m`, m/s²:
+    /// `(|v|² − (û·v)²)/r + û·a` (zero at the element itself).
+    fn distance_acceleration(&self, element_m: Vec3) -> f64 {
+        let x = self.position_m - element_m;
+        let r = x.norm();
+        let Some(u) = x.normalized() else {
+            return 0.0;
+        };
+        let v = self.velocity_mps;
+        let radial = u.dot(v);
+        (v.dot(v) - radial * radial) / r + u.dot(self.acceleration_mps2)
+    }
+
+    /// Rate of the unit vector from `element_m` towards the point, 1/s:
+    /// `(v − (û·v)û)/r`.
+    fn direction_rate(&self, element_m: Vec3) -> Vec3 {
+        let x = self.position_m - element_m;
+        let Some(u) = x.normalized() else {
+            return Vec3::ZERO;
+        };
+        let v = self.velocity_mps;
+        (v - u * u.dot(v)) * (1.0 / x.norm())
+    }
+
+    /// Bound on the third derivative of the distance from `element_m` over
+    /// `[0, horizon_s]`, m/s³ (derivation in docs/MODEL.md, "Second-order
+    /// motion"): with `y = p − e`, `r = |y|`, `W = |ẏ_⊥|²` the squared
+    /// tangential speed and `a_⊥` the acceleration across the line of sight,
+    /// `r⃛ = 3(ẏ_⊥·a_⊥ − ṙW/r)/r` and `d√W/dt ≤ |a_⊥| + V√W/ρ`, so
+    /// `|r⃛| ≤ 3(S·A_⊥ + R₁S²/ρ)/ρ` with `ρ` the closest approach, `V` the top
+    /// speed, `S` the bound on `√W`, `A_⊥` on `|a_⊥|` and `R₁` on `|ṙ|` over
+    /// the frame. `+∞` when the point may reach the element (`ρ ≤ 0`).
+    fn distance_jerk_bound(&self, element_m: Vec3, horizon_s: f64) -> f64 {
+        let (v, a) = (self.velocity_mps, self.acceleration_mps2);
+        let y = self.position_m - element_m;
+        let Some(u) = y.normalized() else {
+            return f64::INFINITY;
+        };
+        let (speed, accel) = (v.norm(), a.norm());
+        let t = horizon_s;
+        let closest = y.norm() - speed * t - 0.5 * accel * t * t;
+        if closest <= 0.0 {
+            return f64::INFINITY;
+        }
+        let top_speed = speed + accel * t;
+        let radial0 = u.dot(v);
+        let tangential0 = libm::sqrt((v.dot(v) - radial0 * radial0).max(0.0));
+        let across0 = (a - u * u.dot(a)).norm();
+        // √W(t) ≤ √W(0) + ∫(A_⊥ + V√W/ρ): the largest √W over the frame.
+        let growth = 1.0 - top_speed * t / closest;
+        let tangential_bound = |across: f64| {
+            if growth > 0.0 {
+                ((tangential0 + across * t) / growth).min(top_speed)
+            } else {
+                top_speed
+            }
+        };
+        // The line of sight turns by at most ∫√W/ρ, which moves a_⊥ by A per radian.
+        let s_crude = tangential_bound(accel);
+        let across = (across0 + accel * s_crude * t / closest).min(accel);
+        let s = tangential_bound(across);
+        let curvature = s * s / closest + accel;
+        let radial = (libm::fabs(radial0) + curvature * t).min(top_speed);
+        3.0 * (s * across + radial * s * s / closest) / closest
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::array::AntennaArray;
     use crate::frontend::{FrontEnd, FrontEndSpec};
     use crate::mimo::MimoScheme;
     use crate::pattern::Isotropic;
@@ -212,6 +362,7 @@ mod tests {
         PointTarget {
             position_m: at,
             velocity_mps: Vec3::ZERO,
+            acceleration_mps2: Vec3::ZERO,
             orientation: Orientation::IDENTITY,
             rcs,
             scattering_phase_rad: 0.0,
@@ -226,6 +377,7 @@ mod tests {
         let robot = Platform {
             position_m: Vec3::new(3.0, -2.0, 0.5),
             velocity_mps: Vec3::new(1.0, 2.0, 0.0),
+            acceleration_mps2: Vec3::ZERO,
             orientation: Orientation::IDENTITY,
         };
         let refl = Vec3::new(9.3, -9.3, 3.5);
@@ -240,6 +392,66 @@ mod tests {
             p.range_rate_mps > 0.0,
             "the robot drives away from this reflector"
         );
+    }
+
+    #[test]
+    fn sideways_motion_curves_the_range_and_platform_acceleration_adds() {
+        // R̈ = (|v|² − Ṙ²)/R + û·a: 1/3.3 m/s² for 1 m/s across at 3.3 m; a
+        // platform accelerating towards the target at 2 m/s² subtracts 2.
+        let c = cfg(AntennaArray::siso());
+        let mut t = target(Vec3::new(3.3, 0.0, 0.0), RcsModel::constant(1.0).unwrap());
+        t.velocity_mps = Vec3::new(0.0, 1.0, 0.0);
+        let still = Platform::default();
+        let p = t
+            .path(&still, &c, &Isotropic, &Isotropic, NearField::Never)
+            .unwrap();
+        assert_eq!(p.range_rate_mps, 0.0);
+        assert!((p.motion.range_acceleration_mps2 - 1.0 / 3.3).abs() < 1e-15);
+        assert!(p.motion.range_jerk_bound_mps3 > 0.0);
+        let pushing = Platform {
+            acceleration_mps2: Vec3::new(2.0, 0.0, 0.0),
+            ..still
+        };
+        let p = t
+            .path(&pushing, &c, &Isotropic, &Isotropic, NearField::Never)
+            .unwrap();
+        assert!((p.motion.range_acceleration_mps2 - (1.0 / 3.3 - 2.0)).abs() < 1e-15);
+        // At rest: no motion at all, the path of a static target.
+        let rest = target(Vec3::new(3.3, 0.0, 0.0), RcsModel::constant(1.0).unwrap())
+            .path(&still, &c, &Isotropic, &Isotropic, NearField::Never)
+            .unwrap();
+        assert_eq!(rest.motion, PathMotion::NONE);
+    }
+
+    #[test]
+    fn jerk_bound_covers_the_distance_third_derivative() {
+        // Finite differences of the exact distance along the trajectory
+        // (step 1 ms over a 40 ms horizon) stay within the bound.
+        let cases = [
+            (Vec3::new(3.3, 0.0, 0.0), Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO),
+            (Vec3::new(2.0, 1.0, 0.0), Vec3::new(-5.0, 3.0, 1.0), Vec3::new(4.0, -9.0, 2.0)),
+            (Vec3::new(1.0, 0.0, 0.0), Vec3::new(8.0, 0.0, 0.0), Vec3::new(-10.0, 0.0, 0.0)),
+        ];
+        for (x, v, a) in cases {
+            let rel = Relative {
+                position_m: x,
+                velocity_mps: v,
+                acceleration_mps2: a,
+            };
+            let horizon = 0.04;
+            let bound = rel.distance_jerk_bound(Vec3::ZERO, horizon);
+            let r = |t: f64| (x + v * t + a * (0.5 * t * t)).norm();
+            let h = 1e-3;
+            let mut largest: f64 = 0.0;
+            let mut t = 2.0 * h;
+            while t <= horizon - 2.0 * h {
+                let third = (r(t + 2.0 * h) - 2.0 * r(t + h) + 2.0 * r(t - h) - r(t - 2.0 * h))
+                    / (2.0 * h * h * h);
+                largest = largest.max(third.abs());
+                t += h;
+            }
+            assert!(largest <= bound, "{largest} > {bound}");
+        }
     }
 
     #[test]

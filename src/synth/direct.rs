@@ -140,7 +140,7 @@ pub(crate) fn add_chirp<'a, I>(
                     if code == Complex::new(0.0, 0.0) {
                         continue;
                     }
-                    let delta = path.half_path_offset_m(array, m, rx);
+                    let delta = path.pair_offset(array, m, rx);
                     let (p0, p1, p2) =
                         quadratic_phase_turns(config, effects, path, m, delta, start, block);
                     let a = path.amplitude_v * code * gain;

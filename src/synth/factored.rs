@@ -50,7 +50,8 @@ use crate::config::RadarConfig;
 use crate::effects::Effects;
 use crate::error::{Error, buffer_len};
 use crate::path::Path;
-use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept, prepare};
+use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept};
+use crate::screen::prepare_capable;
 
 /// Paths whose shared vectors are held at once.
 pub const PATH_CHUNK: usize = 32;
@@ -299,7 +300,8 @@ pub fn synthesize_with_scratch(
         lengths.coefficients,
         scratch.coefficients.len(),
     )?;
-    let (effects, error_bound_rad, _) = prepare(config, paths, options)?;
+    let (effects, error_bound_rad, _) =
+        prepare_capable(config, paths, options, super::LINEAR_MOTION)?;
     out.fill(Complex32::new(0.0, 0.0));
     let (gain, multiplier) = scaled_gain(config, paths);
     let mut frame = Frame {
@@ -365,6 +367,7 @@ const EMPTY_PATH: Path = Path {
     amplitude_v: Complex::new(0.0, 0.0),
     direction: crate::geometry::Vec3::X,
     geometry: crate::path::PathGeometry::FarField,
+    motion: crate::path::PathMotion::NONE,
 };
 
 const UNIT_TONE: QuadraticTone = QuadraticTone {
@@ -604,8 +607,15 @@ mod tests {
                 } else {
                     block
                 };
-                let (p0, p1, p2) =
-                    super::super::quadratic_phase_turns(&cfg, effects, &p, 1, delta, start, block);
+                let (p0, p1, p2) = super::super::quadratic_phase_turns(
+                    &cfg,
+                    effects,
+                    &p,
+                    1,
+                    crate::path::PairOffset::frozen(delta),
+                    start,
+                    block,
+                );
                 let (q0, q1, c2, phase) =
                     super::super::phase::rate_terms(&cfg, effects, &p, 1, delta);
                 assert!(frac(phase.constant_turns(t) - p0).abs() < 1e-9);

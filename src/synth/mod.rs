@@ -4,8 +4,9 @@
 //!
 //! Along one chirp's fast-time samples `k` the phase of a path through one
 //! Tx–Rx pair is exactly a quadratic polynomial, `ψ(k) = p₀ + p₁k + p₂k²`
-//! (turns): the delay is linear in time, so every term of
-//! `f τ + μ t̃ τ − ½ μ τ²` is at most quadratic in `t̃ = t_adc + k/fs`
+//! (turns): the delay is linear in time within a chirp (the range
+//! acceleration enters through the chirp's start range and rate), so every
+//! term of `f τ + μ t̃ τ − ½ μ τ²` is at most quadratic in `t̃ = t_adc + k/fs`
 //! ([`quadratic_phase_turns`]). The coefficients are formed in f64 (set-up
 //! work, outside every inner loop); the methods differ in how they evaluate
 //! the sum over paths:
@@ -16,6 +17,9 @@
 //! | factored | [`factored`] | per chirp, one fast-time vector per path shared by all rows, advanced from chirp to chirp by a rotating phasor with periodic exact re-seeding; rows are complex matrix products over paths with exact per-pair offset vectors or a Taylor correction |
 //! | oscillator | [`oscillator`] | per pair, one fast-time vector per path carried from chirp to chirp by a fixed per-sample phasor (one complex multiplication per path and sample), exact seeds every `R` chirps; static paths summed once |
 //! | NUFFT | `nufft` (`std`) | the cube as a batched 2-D type-1 non-uniform FFT (exponential-of-semicircle kernel), for paths without migration and coupling curvature |
+//!
+//! Only the direct method (and the stream) model the range acceleration
+//! and the pair range rates; the others report them off (`LINEAR_MOTION`).
 //!
 //! [`plan`] picks the fastest method that meets a tolerance and reports
 //! its choice and error bound; [`stream`] produces a frame chirp by chirp
@@ -35,14 +39,44 @@ use core::ops::Range;
 use crate::config::RadarConfig;
 use crate::effects::Effects;
 use crate::mimo::MimoScheme;
-use crate::path::Path;
+use crate::path::{PairOffset, Path};
 use crate::reference::PairDelays;
 
 pub use direct::synthesize_raw_f32;
 
+/// The effects the factored, oscillator and NUFFT methods model: all but
+/// the second-order motion (their phase is linear in chirp time, with one
+/// range rate per path). Through [`prepare_capable`](crate::screen) they
+/// report the motion effects a path needs as off, with their bound.
+pub(crate) const LINEAR_MOTION: Effects = Effects {
+    range_acceleration: false,
+    pair_range_rates: false,
+    ..Effects::ALL
+};
+
+/// True when a path needs a second-order motion effect that `effects`
+/// keeps on: only the direct method (and the stream) model them.
+pub(crate) fn needs_second_order_motion(
+    config: &RadarConfig,
+    effects: Effects,
+    paths: &[Path],
+) -> bool {
+    if !(effects.range_acceleration || effects.pair_range_rates) {
+        return false;
+    }
+    let screen = crate::screen::Screen::new(config);
+    paths
+        .iter()
+        .filter(|p| p.motion != crate::path::PathMotion::NONE)
+        .any(|p| {
+            let b = screen.bounds(p, screen.offsets(p));
+            (effects.range_acceleration && b.range_acceleration_rad > 0.0)
+                || (effects.pair_range_rates && b.pair_range_rates_rad > 0.0)
+        })
+}
+
 /// Quadratic phase coefficients `(p₀, p₁, p₂)` in turns, per sample and per
-/// sample², of one path through Tx `tx` with pair offset
-/// `half_path_offset_m`, for a chirp starting at `chirp_start_s` (block start
+/// sample², of one path through Tx `tx` with pair offset `offset`, for a chirp starting at `chirp_start_s` (block start
 /// `block_start_s`, used when TDM slot timing is off). Equal, sample for
 /// sample, to [`beat_phase_turns`](crate::reference::beat_phase_turns) up to
 /// f64 rounding.
@@ -52,7 +86,7 @@ pub fn quadratic_phase_turns(
     effects: Effects,
     path: &Path,
     tx: usize,
-    half_path_offset_m: f64,
+    offset: PairOffset,
     chirp_start_s: f64,
     block_start_s: f64,
 ) -> (f64, f64, f64) {
@@ -61,7 +95,7 @@ pub fn quadratic_phase_turns(
         effects,
         path,
         tx,
-        half_path_offset_m,
+        offset,
         chirp_start_s,
         block_start_s,
     );
@@ -156,7 +190,7 @@ mod tests {
         let u = crate::Vec3::from_az_el(0.4, 0.1);
         let p = Path::far_field(17.3, -4.2, Complex::new(1.0, 0.0), u).unwrap();
         for effects in [Effects::ALL, Effects::NONE] {
-            let delta = p.half_path_offset_m(cfg.array(), 1, 1);
+            let delta = p.pair_offset(cfg.array(), 1, 1);
             let (start, block) = chirp_times(&cfg, 31);
             let (p0, p1, p2) = quadratic_phase_turns(&cfg, effects, &p, 1, delta, start, block);
             for k in [0usize, 1, 100, 255] {

@@ -74,7 +74,8 @@ use crate::effects::Effects;
 use crate::error::{Error, buffer_len};
 use crate::mimo::MimoScheme;
 use crate::path::Path;
-use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept, prepare};
+use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept};
+use crate::screen::prepare_capable;
 
 /// Relative error of a seed's successor, the seed times its step phasor
 /// (the resonator's second starting value):
@@ -618,7 +619,8 @@ fn run(
         lengths.codes,
         scratch.codes.len(),
     )?;
-    let (effects, error_bound_rad, skipped_paths) = prepare(config, paths, options)?;
+    let (effects, error_bound_rad, skipped_paths) =
+        prepare_capable(config, paths, options, super::LINEAR_MOTION)?;
     let (gain, multiplier) = scaled_gain(config, paths);
     let kept = |p: &&Path| skipped_paths == 0 || is_kept(config, p, options.out_of_band);
     if shape.samples == 0 || !paths.iter().any(|p| kept(&p)) {

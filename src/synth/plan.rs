@@ -160,6 +160,11 @@ pub fn candidates(
         error_bound: DIRECT_ERROR * cdm,
         predicted_s: DIRECT_PER_PATH_SAMPLE * (paths.len() * shape.len()) as f64 * cdm,
     });
+    if super::needs_second_order_motion(config, effects, paths) {
+        // Only the direct method models the range acceleration and the
+        // pair range rates.
+        return out;
+    }
     let analysis = Analysis::new(config, effects, paths);
     if let Some(c) = factored_candidate(config, &analysis, paths.len(), method_tolerance) {
         let _ = out.push(c);

@@ -2,7 +2,7 @@
 //! the truth the detections are compared with.
 
 use beatsim::target::{NearField, PointTarget};
-use beatsim::{Path, PathGeometry};
+use beatsim::{Path, PathGeometry, PathMotion};
 use serde::Serialize;
 
 use crate::error::CliError;
@@ -58,6 +58,7 @@ pub fn frame_paths(r: &Resolved, frame: u64) -> Result<Vec<(String, Path)>, CliE
             amplitude_v: p.amplitude_v,
             direction: p.direction,
             geometry: PathGeometry::FarField,
+            motion: PathMotion::NONE,
         };
         path.validate()
             .map_err(|e| CliError::run(&format!("{} (frame {frame})", p.name), e))?;

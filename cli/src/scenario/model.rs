@@ -253,6 +253,7 @@ impl Resolved {
         Platform {
             position_m,
             velocity_mps,
+            acceleration_mps2: Vec3::ZERO,
             orientation: self.orientation,
         }
     }

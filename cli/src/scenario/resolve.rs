@@ -444,6 +444,7 @@ pub fn resolve(ctx: &Ctx<'_>, s: &file::Scenario) -> Result<Resolved, ScenarioEr
             target: PointTarget {
                 position_m: Vec3::from_array(position),
                 velocity_mps: Vec3::from_array(velocity),
+                acceleration_mps2: Vec3::ZERO,
                 orientation: o,
                 rcs,
                 scattering_phase_rad: phase.to_radians(),
@@ -946,6 +947,8 @@ fn fidelity(
                 range_migration: on(f.range_migration),
                 tdm_slot_timing: on(f.tdm_slot_timing),
                 aperture_delay: on(f.aperture_delay),
+                range_acceleration: true,
+                pair_range_rates: true,
             };
             out.range_doppler_coupling = Some(e.range_doppler_coupling);
             out.residual_video_phase = Some(e.residual_video_phase);

@@ -37,7 +37,8 @@ use crate::error::{Error, buffer_len};
 use crate::geometry::Vec3;
 use crate::mimo::MimoScheme;
 use crate::path::Path;
-use crate::reference::{SynthesisOptions, SynthesisReport, is_kept, prepare};
+use crate::reference::{SynthesisOptions, SynthesisReport, is_kept};
+use crate::screen::prepare_capable;
 use setup::PATH_CHUNK;
 
 /// Highest number of Taylor terms for the per-channel offsets.
@@ -161,7 +162,8 @@ impl Plan {
         let config = &self.config;
         let shape = config.raw_shape();
         buffer_len("raw cube", shape.len(), out.len())?;
-        let (effects, error_bound_rad, skipped_paths) = prepare(config, paths, options)?;
+        let (effects, error_bound_rad, skipped_paths) =
+            prepare_capable(config, paths, options, super::LINEAR_MOTION)?;
         if !is_eligible(effects, paths) {
             return Err(Error::Inconsistent {
                 what: "the NUFFT method needs paths without range migration and coupling curvature",

@@ -1,0 +1,256 @@
+//! Second-order motion (tangential and accelerating targets, accelerating
+//! platforms, moving near-field points): every synthesizer's measured error
+//! against the geometric reference — each sample from the element and
+//! point positions at its own time, no expansion — never exceeds the error
+//! bound it reports.
+
+use beatsim::reference::{
+    GeometricPoint, SynthesisOptions, synthesize_geometric_raw, synthesize_raw,
+};
+use beatsim::synth::plan::{self, Plan};
+use beatsim::synth::stream::ChirpStream;
+use beatsim::synth::synthesize_raw_f32;
+use beatsim::target::{NearField, Platform, PointTarget};
+use beatsim::{
+    AntennaArray, Complex, Effects, Fidelity, FrontEnd, FrontEndSpec, MimoScheme, Orientation,
+    OutOfBand, Path, RadarConfig, Sweep, Vec3, Waveform, WaveformSpec,
+    constants::SPEED_OF_LIGHT_MPS, pattern::Isotropic, rcs::RcsModel,
+};
+use num_complex::Complex32;
+use proptest::prelude::*;
+
+/// A 77 GHz, 30 MHz/µs radar sampling at 10 MHz with `chirps` chirps every
+/// 100 µs and a `num_tx` × `num_rx` TDM ULA at λ/2.
+fn radar(samples: usize, chirps: usize, num_tx: usize, num_rx: usize) -> RadarConfig {
+    let spec = WaveformSpec {
+        start_frequency_hz: 77e9,
+        sweep: Sweep::Slope { hz_per_s: 30e12 },
+        chirp_duration_s: 30e-6,
+        chirp_interval_s: 100e-6,
+        adc_start_delay_s: 4e-6,
+        sample_rate_hz: 10e6,
+        samples_per_chirp: samples,
+        chirps_per_frame: chirps,
+        frame_period_s: 40e-3,
+        wave_speed_mps: SPEED_OF_LIGHT_MPS,
+    };
+    let w = Waveform::new(spec).unwrap();
+    let a = AntennaArray::ula(num_tx, num_rx, w.wavelength_m()).unwrap();
+    RadarConfig::new(w, a, MimoScheme::Tdm, FrontEnd::new(FrontEndSpec::default()).unwrap())
+        .unwrap()
+}
+
+fn point(position: Vec3, velocity: Vec3, acceleration: Vec3) -> PointTarget {
+    PointTarget {
+        position_m: position,
+        velocity_mps: velocity,
+        acceleration_mps2: acceleration,
+        orientation: Orientation::IDENTITY,
+        rcs: RcsModel::constant(1.0).unwrap(),
+        scattering_phase_rad: 0.3,
+    }
+}
+
+/// The target's path and its geometric-reference cube.
+fn path_and_truth(
+    config: &RadarConfig,
+    platform: &Platform,
+    target: &PointTarget,
+    near_field: NearField,
+) -> (Path, Vec<Complex<f64>>) {
+    let path = target
+        .path(platform, config, &Isotropic, &Isotropic, near_field)
+        .unwrap();
+    let geometric = GeometricPoint {
+        position_m: target.position_m,
+        velocity_mps: target.velocity_mps,
+        acceleration_mps2: target.acceleration_mps2,
+        amplitude_v: path.amplitude_v,
+    };
+    let mut truth = vec![Complex::new(0.0, 0.0); config.raw_shape().len()];
+    synthesize_geometric_raw(config, platform, &[geometric], &mut truth).unwrap();
+    (path, truth)
+}
+
+/// Largest `|x − truth|` relative to the path's received amplitude.
+fn relative_error(config: &RadarConfig, path: &Path, x: &[Complex<f64>], truth: &[Complex<f64>]) -> f64 {
+    let scale = path.amplitude_v.norm() * config.front_end().rx_voltage_gain();
+    x.iter()
+        .zip(truth)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max)
+        / scale
+}
+
+fn widen(x: &[Complex32]) -> Vec<Complex<f64>> {
+    x.iter().map(|z| Complex::new(z.re as f64, z.im as f64)).collect()
+}
+
+fn options(fidelity: Fidelity) -> SynthesisOptions {
+    SynthesisOptions {
+        fidelity,
+        out_of_band: OutOfBand::Alias,
+    }
+}
+
+fn reference(config: &RadarConfig, path: &Path, fidelity: Fidelity) -> (Vec<Complex<f64>>, f64) {
+    let mut out = vec![Complex::new(0.0, 0.0); config.raw_shape().len()];
+    let report = synthesize_raw(config, &[*path], options(fidelity), &mut out).unwrap();
+    (out, report.error_bound_rad)
+}
+
+/// S1's walk between sites: a person 3.3 m away moving sideways at 1 m/s
+/// over a 25.6 ms frame. The range curves by `½(|v|²/R)T² ≈ 9.9e-5 m`,
+/// a 0.32 rad phase error for a model linear in time; with the range
+/// acceleration the model's error is its truncation, inside the bound.
+#[test]
+fn sideways_walk_at_3_3_m_is_a_0_32_rad_error_without_the_range_acceleration() {
+    let config = radar(64, 256, 1, 1);
+    let target = point(Vec3::new(3.3, 0.0, 0.0), Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO);
+    let (path, truth) = path_and_truth(&config, &Platform::default(), &target, NearField::Never);
+    assert!((path.motion.range_acceleration_mps2 - 1.0 / 3.3).abs() < 1e-12);
+
+    let linear = Effects {
+        range_acceleration: false,
+        ..Effects::ALL
+    };
+    let (x, bound) = reference(&config, &path, Fidelity::Custom(linear));
+    let error = relative_error(&config, &path, &x, &truth);
+    // 2·sin(ε/2) for ε = 2π·f·2·(½R̈T²)/c at T = 25.51 ms, f = 77.3 GHz: ε = 0.319 rad.
+    assert!((error - 0.3175).abs() < 0.005, "error {error}");
+    assert!(bound >= error, "bound {bound} < error {error}");
+
+    let (x, bound) = reference(&config, &path, Fidelity::Exact);
+    let error = relative_error(&config, &path, &x, &truth);
+    assert!(error <= bound && bound < 1e-4, "error {error}, bound {bound}");
+
+    for tolerance in [1e-3, 1e-1, 1.0] {
+        let (x, bound) = reference(&config, &path, Fidelity::Auto { tolerance });
+        let error = relative_error(&config, &path, &x, &truth);
+        assert!(error <= bound && bound <= tolerance, "{tolerance}: error {error}, bound {bound}");
+    }
+}
+
+/// A 2 Tx × 4 Rx array, target at 1 m moving at 5 m/s across: the pairs'
+/// own range rates differ from the reference pair's by `(û_m − û_0)·v/2`,
+/// which a model with one range rate misses by far more than 1e-3 rad.
+#[test]
+fn pair_range_rates_of_a_close_crossing_target_are_bounded() {
+    let config = radar(64, 64, 2, 4);
+    let target = point(Vec3::new(1.0, 0.1, 0.0), Vec3::new(0.0, 5.0, 0.0), Vec3::ZERO);
+    let (path, truth) = path_and_truth(&config, &Platform::default(), &target, NearField::Always);
+    let frozen = Effects {
+        pair_range_rates: false,
+        ..Effects::ALL
+    };
+    let (x, bound) = reference(&config, &path, Fidelity::Custom(frozen));
+    let error = relative_error(&config, &path, &x, &truth);
+    assert!(error > 1e-3 && error <= bound, "error {error}, bound {bound}");
+    let (x, bound) = reference(&config, &path, Fidelity::Exact);
+    let error = relative_error(&config, &path, &x, &truth);
+    assert!(error <= bound && error < 1e-4, "error {error}, bound {bound}");
+}
+
+/// Every method, run with the effects the tolerance selects (a method that
+/// cannot model the second-order motion reports it off, with its bound).
+fn check_methods(config: &RadarConfig, path: &Path, truth: &[Complex<f64>], tolerance: f64) -> Result<(), TestCaseError> {
+    let paths = [*path];
+    for fidelity in [Fidelity::Exact, Fidelity::Custom(Effects::NONE), Fidelity::Auto { tolerance }] {
+        let (x, bound) = reference(config, path, fidelity);
+        let error = relative_error(config, path, &x, truth);
+        prop_assert!(error <= bound + 1e-9, "reference {fidelity:?}: error {error:e} > bound {bound:e}");
+
+        let mut out = vec![Complex32::new(0.0, 0.0); config.raw_shape().len()];
+        let report = synthesize_raw_f32(config, &paths, options(fidelity), &mut out).unwrap();
+        let error = relative_error(config, path, &widen(&out), truth);
+        let bound = report.error_bound_rad + plan::DIRECT_ERROR;
+        prop_assert!(error <= bound, "direct {fidelity:?}: error {error:e} > bound {bound:e}");
+
+        let mut stream = ChirpStream::new(config, &paths, options(fidelity)).unwrap();
+        let mut streamed = vec![Complex32::new(0.0, 0.0); out.len()];
+        for chunk in streamed.chunks_mut(stream.chirp_len()) {
+            stream.next_chirp(chunk).unwrap();
+        }
+        prop_assert!(streamed == out, "the stream equals the direct method");
+        prop_assert_eq!(stream.report().error_bound_rad, report.error_bound_rad);
+    }
+
+    // Every candidate method at the planner's split of the tolerance.
+    let (effects, model_error_bound) = Fidelity::Auto { tolerance: 0.5 * tolerance }
+        .resolve(config, &paths)
+        .unwrap();
+    let method_tolerance = (tolerance - model_error_bound).max(1e-5);
+    let linear = Effects {
+        range_acceleration: false,
+        pair_range_rates: false,
+        ..effects
+    };
+    for choice in plan::candidates(config, linear, &paths, method_tolerance) {
+        let plan = Plan { effects, model_error_bound, choice };
+        let mut out = vec![Complex32::new(0.0, 0.0); config.raw_shape().len()];
+        let report = plan::run(config, &paths, plan, OutOfBand::Alias, &mut out).unwrap();
+        let error = relative_error(config, path, &widen(&out), truth);
+        let bound = report.error_bound_rad + choice.error_bound;
+        prop_assert!(
+            error <= bound,
+            "{}: error {error:e} > bound {bound:e} ({:?})",
+            choice.method.name(),
+            report.effects
+        );
+    }
+
+    // The planner's own choice.
+    if let Ok(plan) = plan::plan(config, &paths, tolerance) {
+        let mut out = vec![Complex32::new(0.0, 0.0); config.raw_shape().len()];
+        plan::run(config, &paths, plan, OutOfBand::Alias, &mut out).unwrap();
+        let error = relative_error(config, path, &widen(&out), truth);
+        prop_assert!(
+            error <= plan.error_bound() && plan.error_bound() <= tolerance,
+            "planned {}: error {error:e}, bound {:e}",
+            plan.choice.method.name(),
+            plan.error_bound()
+        );
+    }
+    Ok(())
+}
+
+fn vec3(range: f64) -> impl Strategy<Value = Vec3> {
+    (-range..range, -range..range, -range..range).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 40, .. ProptestConfig::default() })]
+
+    /// Random kinematics — tangential, radial, accelerating, near field,
+    /// moving and accelerating platform — never err beyond the reported
+    /// bound, for the f64 reference, the direct method, the stream, every
+    /// method the planner can pick, and the planner's choice.
+    #[test]
+    fn measured_error_never_exceeds_the_reported_bound(
+        range in 0.4f64..8.0,
+        az in -1.0f64..1.0,
+        el in -0.3f64..0.3,
+        velocity in vec3(6.0),
+        acceleration in vec3(15.0),
+        platform_velocity in vec3(3.0),
+        platform_acceleration in vec3(5.0),
+        near in any::<bool>(),
+        tolerance_exponent in -4i32..0,
+    ) {
+        let config = radar(64, 32, 2, 2);
+        let platform = Platform {
+            position_m: Vec3::new(0.5, -0.2, 1.0),
+            velocity_mps: platform_velocity,
+            acceleration_mps2: platform_acceleration,
+            orientation: Orientation::from_yaw_pitch_roll(0.2, -0.1, 0.05),
+        };
+        let position = platform.position_m + platform.orientation.to_parent(Vec3::from_az_el(az, el) * range);
+        let target = point(position, velocity, acceleration);
+        // Plane-wave paths err by their NearField tolerance (1e-6 rad of
+        // carrier phase at the reference time) besides the model: exact
+        // element distances keep the comparison to the model alone.
+        let near_field = if near { NearField::Always } else { NearField::Auto { tolerance_rad: 1e-9 } };
+        let (path, truth) = path_and_truth(&config, &platform, &target, near_field);
+        check_methods(&config, &path, &truth, 10f64.powi(tolerance_exponent))?;
+    }
+}
