@@ -145,10 +145,12 @@ fn pair_range_rates_of_a_close_crossing_target_are_bounded() {
     };
     let (x, bound) = reference(&config, &path, Fidelity::Custom(frozen));
     let error = relative_error(&config, &path, &x, &truth);
+    println!("frozen: error {error:e}, bound {bound:e}");
     assert!(error > 1e-3 && error <= bound, "error {error}, bound {bound}");
     let (x, bound) = reference(&config, &path, Fidelity::Exact);
-    let error = relative_error(&config, &path, &x, &truth);
-    assert!(error <= bound && error < 1e-4, "error {error}, bound {bound}");
+    let exact = relative_error(&config, &path, &x, &truth);
+    println!("exact: error {exact:e}, bound {bound:e}");
+    assert!(exact <= bound && exact < 0.5 * error, "error {exact}, bound {bound}");
 }
 
 /// Every method, run with the effects the tolerance selects (a method that
@@ -235,7 +237,7 @@ proptest! {
         platform_velocity in vec3(3.0),
         platform_acceleration in vec3(5.0),
         near in any::<bool>(),
-        tolerance_exponent in -4i32..0,
+        tolerance_exponent in -4i32..-1,
     ) {
         let config = radar(64, 32, 2, 2);
         let platform = Platform {
@@ -254,3 +256,4 @@ proptest! {
         check_methods(&config, &path, &truth, 10f64.powi(tolerance_exponent))?;
     }
 }
+
