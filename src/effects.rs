@@ -16,6 +16,7 @@
 //! | aperture delay | the pair offset `δ` shifts the beat frequency, not only the carrier phase | `2π μ (t̃_max + τ_max)·2\|δ\|_max/c` |
 //! | range acceleration | `½R̈t²` in every pair's range, `R̈t_chirp` in the chirp's rate | `2π[(f + μ t̃ + μ τ)·δτ + ½ μ δτ²]`, δτ = \|R̈\|T²/c |
 //! | pair range rates | each pair's own range rate `Ṙ + δ̇_mn` (offsets move with the target) | the same with δτ = 2\|δ̇\|_max T/c |
+//! | carrier amplitudes | Tx `m`'s echo at its own carrier's amplitude (FDM) | `max_m \|a_m/a_0 − 1\|` (an amplitude, not a phase, error) |
 //!
 //! `f` is the highest carrier, `t̃_max` the last sample time after ramp start,
 //! `T_last` the start of the last chirp, `T = T_last + t̃_max` the last
@@ -59,6 +60,10 @@ pub struct Effects {
     /// Every Tx–Rx pair at its own range rate (the per-pair offsets drift
     /// with the target) instead of the reference pair's.
     pub pair_range_rates: bool,
+    /// Each transmitter's echo at its own amplitude
+    /// ([`Path::tx_amplitude_ratios`]: FDM carriers) instead of the
+    /// reference amplitude.
+    pub carrier_amplitudes: bool,
 }
 
 impl Effects {
@@ -71,6 +76,7 @@ impl Effects {
         aperture_delay: true,
         range_acceleration: true,
         pair_range_rates: true,
+        carrier_amplitudes: true,
     };
 
     /// Every effect off: S2 eq 2.66 / S1 eq 21 (plus the exact carrier phase
@@ -83,6 +89,7 @@ impl Effects {
         aperture_delay: false,
         range_acceleration: false,
         pair_range_rates: false,
+        carrier_amplitudes: false,
     };
 
     /// True when no effect couples fast time, slow time and the array, so
@@ -134,6 +141,9 @@ pub struct EffectBounds {
     pub range_acceleration_rad: f64,
     /// Bound for giving every pair the reference pair's range rate.
     pub pair_range_rates_rad: f64,
+    /// Bound (relative amplitude error) for giving every transmitter the
+    /// reference amplitude.
+    pub carrier_amplitudes_rad: f64,
     /// Bound on the truncation of the second-order range model, kept with
     /// every effect on (not a switch): part of every reported bound.
     pub model_truncation_rad: f64,
@@ -167,6 +177,7 @@ impl EffectBounds {
         b.aperture_delay_rad = b.aperture_delay_rad.max(other.aperture_delay_rad);
         b.range_acceleration_rad = b.range_acceleration_rad.max(other.range_acceleration_rad);
         b.pair_range_rates_rad = b.pair_range_rates_rad.max(other.pair_range_rates_rad);
+        b.carrier_amplitudes_rad = b.carrier_amplitudes_rad.max(other.carrier_amplitudes_rad);
         b.model_truncation_rad = b.model_truncation_rad.max(other.model_truncation_rad);
     }
 
@@ -197,6 +208,7 @@ impl EffectBounds {
             (e.aperture_delay, self.aperture_delay_rad),
             (e.range_acceleration, self.range_acceleration_rad),
             (e.pair_range_rates, self.pair_range_rates_rad),
+            (e.carrier_amplitudes, self.carrier_amplitudes_rad),
         ]
     }
 
@@ -232,12 +244,13 @@ impl EffectBounds {
             aperture_delay: on[4],
             range_acceleration: on[5],
             pair_range_rates: on[6],
+            carrier_amplitudes: on[7],
         }
     }
 }
 
 /// Number of switchable effects.
-const SWITCHES: usize = 7;
+const SWITCHES: usize = 8;
 
 impl Fidelity {
     /// The effects this fidelity setting selects for `paths`, and the bound
@@ -275,6 +288,7 @@ mod tests {
             aperture_delay_rad: 5e-6,
             range_acceleration_rad: 0.3,
             pair_range_rates_rad: 2e-6,
+            carrier_amplitudes_rad: 0.02,
             model_truncation_rad: 0.0,
         };
         let e = b.auto(1.2e-5);
@@ -285,7 +299,7 @@ mod tests {
                 && !e.aperture_delay
                 && !e.pair_range_rates
         );
-        assert!(e.range_doppler_coupling && e.range_acceleration);
+        assert!(e.range_doppler_coupling && e.range_acceleration && e.carrier_amplitudes);
         assert!(b.error_bound_rad(e) <= 1.2e-5);
         // A tighter budget keeps the aperture delay on: 1e-9 + 2e-6 + 4e-6 + 5e-6 > 1e-5.
         let e = b.auto(1e-5);

@@ -11,7 +11,9 @@
 //!   the reference is `range_m + range_rate_mps·t`.
 //! - `amplitude_v` is the complex baseband amplitude in volts across the
 //!   receiver load, before receiver gain, for the reference pair:
-//!   `|a|² / R_load` is the received power (S2 eq 2.67).
+//!   `|a|² / R_load` is the received power (S2 eq 2.67). Transmitter `m`'s
+//!   echo has `amplitude_v · tx_amplitude_ratios[m]` (FDM: each carrier's
+//!   own wavelength in the radar equation; 1 for a single carrier).
 //! - `direction` is the unit vector, in the radar frame, from the radar
 //!   towards where the echo arrives from (the last scatterer).
 //! - `motion` holds the second-order kinematics ([`PathMotion`]): the range
@@ -22,7 +24,7 @@
 
 use num_complex::Complex;
 
-use crate::array::AntennaArray;
+use crate::array::{AntennaArray, MAX_TX};
 use crate::error::{Error, finite, non_negative};
 use crate::geometry::Vec3;
 
@@ -168,9 +170,25 @@ pub struct Path {
     /// Second-order kinematics ([`PathMotion::NONE`] for a range linear in
     /// time).
     pub motion: PathMotion,
+    /// Amplitude of transmitter `m`'s echo relative to `amplitude_v` (≥ 0,
+    /// rounded to f32: 6·10⁻⁸), entry `m` for Tx `m`
+    /// ([`Path::EQUAL_CARRIERS`] when every transmitter's echo has the
+    /// reference amplitude).
+    pub tx_amplitude_ratios: [f32; MAX_TX],
 }
 
 impl Path {
+    /// Every transmitter's echo at the reference amplitude.
+    pub const EQUAL_CARRIERS: [f32; MAX_TX] = [1.0; MAX_TX];
+
+    /// The amplitude of Tx `tx`'s echo, V: `amplitude_v` times its
+    /// [ratio](Self::tx_amplitude_ratios) (1 past the table).
+    #[inline]
+    pub fn tx_amplitude_v(&self, tx: usize) -> Complex<f64> {
+        let ratio = self.tx_amplitude_ratios.get(tx).copied().unwrap_or(1.0);
+        self.amplitude_v * f64::from(ratio)
+    }
+
     /// A monostatic far-field path, validated.
     ///
     /// # Errors
@@ -188,6 +206,7 @@ impl Path {
             direction,
             geometry: PathGeometry::FarField,
             motion: PathMotion::NONE,
+            tx_amplitude_ratios: Path::EQUAL_CARRIERS,
         };
         p.validate()?;
         Ok(p)
@@ -218,7 +237,15 @@ impl Path {
                 last_point_m.check_finite("path.last_point_m")?;
             }
         }
+        for ratio in self.tx_amplitude_ratios {
+            non_negative("path.tx_amplitude_ratios", f64::from(ratio))?;
+        }
         self.motion.validate()
+    }
+
+    /// True when every transmitter's echo has the reference amplitude.
+    pub fn has_equal_carriers(&self) -> bool {
+        self.tx_amplitude_ratios == Self::EQUAL_CARRIERS
     }
 
     /// True when the path neither moves nor has second-order motion: its

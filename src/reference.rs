@@ -199,6 +199,18 @@ pub fn beat_phase_turns(
     carrier + beat - rvp
 }
 
+/// The amplitude of Tx `tx`'s echo of `path` as `effects` model it, V:
+/// its own ([`Path::tx_amplitude_v`]) with the carrier amplitudes on, the
+/// reference amplitude otherwise.
+#[inline]
+pub(crate) fn tx_amplitude_v(effects: Effects, path: &Path, tx: usize) -> Complex<f64> {
+    if effects.carrier_amplitudes {
+        path.tx_amplitude_v(tx)
+    } else {
+        path.amplitude_v
+    }
+}
+
 /// `exp(j2π·turns)` with exact reduction of the turns first.
 pub(crate) fn phasor(turns: f64) -> Complex<f64> {
     let (s, c) = libm::sincos(core::f64::consts::TAU * frac(turns));
@@ -326,7 +338,6 @@ fn accumulate_path(config: &RadarConfig, effects: Effects, path: &Path, out: &mu
     let array = config.array();
     let (num_tx, num_rx) = (array.num_tx(), array.num_rx());
     let gain = config.front_end().rx_voltage_gain();
-    let amplitude = path.amplitude_v * gain;
     let scheme = config.mimo();
     for chirp in 0..shape.chirps {
         let (start, block) = chirp_times(config, chirp);
@@ -335,6 +346,7 @@ fn accumulate_path(config: &RadarConfig, effects: Effects, path: &Path, out: &mu
             if code.re == 0.0 && code.im == 0.0 {
                 continue;
             }
+            let amplitude = tx_amplitude_v(effects, path, m) * gain;
             for n in 0..num_rx {
                 let channel = match scheme {
                     MimoScheme::Fdm { .. } => m * num_rx + n,
@@ -406,7 +418,7 @@ pub fn synthesize_ideal_virtual(
                             block,
                             w.sample_time_s(s),
                         );
-                        out[base + s] += path.amplitude_v * gain * phasor(psi);
+                        out[base + s] += tx_amplitude_v(effects, path, m) * gain * phasor(psi);
                     }
                 }
             }
@@ -477,7 +489,7 @@ pub fn synthesize_raw_at(
                     block,
                     w.sample_time_s(sample),
                 );
-                *o += path.amplitude_v * gain * code * phasor(psi);
+                *o += tx_amplitude_v(effects, path, m) * gain * code * phasor(psi);
             }
         }
     })?;

@@ -91,15 +91,27 @@ impl<'a> Screen<'a> {
     /// [`EffectBounds::for_path`] with the offset range given.
     #[inline(always)]
     pub(crate) fn bounds(&self, path: &Path, offsets: (f64, f64)) -> EffectBounds {
-        let motion = self.motion_terms(path);
+        let motion = self.second_order_terms(path);
         self.bounds_of(path.range_m, path.range_rate_mps, offsets, motion)
     }
 
-    /// The [`MotionTerms`] of `path` (all zero for [`PathMotion::NONE`]).
-    pub(crate) fn motion_terms(&self, path: &Path) -> MotionTerms {
+    /// The [`SecondOrderTerms`] of `path` (all zero for [`PathMotion::NONE`]
+    /// and equal carriers).
+    pub(crate) fn second_order_terms(&self, path: &Path) -> SecondOrderTerms {
+        let carrier_amplitude = if path.has_equal_carriers() {
+            0.0
+        } else {
+            path.tx_amplitude_ratios[..self.num_tx]
+                .iter()
+                .map(|r| libm::fabs(f64::from(*r) - 1.0))
+                .fold(0.0, f64::max)
+        };
         let m = &path.motion;
         if *m == PathMotion::NONE {
-            return MotionTerms::default();
+            return SecondOrderTerms {
+                carrier_amplitude,
+                ..SecondOrderTerms::default()
+            };
         }
         let (lo, hi) = match path.plane_wave_rates() {
             Some((departure_rate, arrival_rate)) => self.plane_wave_offset_range(
@@ -108,11 +120,12 @@ impl<'a> Screen<'a> {
             ),
             None => path.half_path_offset_rate_range(self.config.array()),
         };
-        MotionTerms {
+        SecondOrderTerms {
             acceleration: libm::fabs(m.range_acceleration_mps2),
             pair_rate: libm::fabs(lo).max(libm::fabs(hi)),
             spread: m.pair_acceleration_spread_mps2,
             jerk: m.range_jerk_bound_mps3,
+            carrier_amplitude,
         }
     }
 
@@ -141,7 +154,7 @@ impl<'a> Screen<'a> {
         range_m: f64,
         rate_mps: f64,
         (d_lo, d_hi): (f64, f64),
-        motion: MotionTerms,
+        motion: SecondOrderTerms,
     ) -> EffectBounds {
         let (two_over_c, mu, t_fast, t_last, f_max) = (
             self.two_over_c,
@@ -181,6 +194,7 @@ impl<'a> Screen<'a> {
                 0.5 * motion.acceleration * t_end * t_end * two_over_c,
             ),
             pair_range_rates_rad: delay_error(motion.pair_rate * t_end * two_over_c),
+            carrier_amplitudes_rad: motion.carrier_amplitude,
             model_truncation_rad: delay_error(truncation_m * two_over_c),
         }
     }
@@ -227,8 +241,8 @@ impl<'a> Screen<'a> {
     /// Hz.
     #[inline(always)]
     pub(crate) fn in_band(&self, path: &Path, offsets: (f64, f64)) -> (bool, f64) {
-        let motion = self.motion_terms(path);
-        if motion == MotionTerms::default() {
+        let motion = self.second_order_terms(path);
+        if motion == SecondOrderTerms::default() {
             self.in_band_of(path.range_m, path.range_rate_mps, offsets)
         } else {
             self.moving_in_band_of(path.range_m, path.range_rate_mps, offsets, motion)
@@ -252,7 +266,7 @@ impl<'a> Screen<'a> {
         range_m: f64,
         rate_mps: f64,
         offsets: (f64, f64),
-        motion: MotionTerms,
+        motion: SecondOrderTerms,
     ) -> (bool, f64) {
         let spread = motion.acceleration * (self.t_last + self.t_fast) + motion.pair_rate;
         let (lo_slow, hi_slow) = self.band_of(range_m, rate_mps - spread, offsets);
@@ -297,10 +311,10 @@ impl<'a> Screen<'a> {
     }
 }
 
-/// The second-order motion of one path as the bounds use it
-/// ([`PathMotion`] reduced over the pairs).
+/// The second-order terms of one path as the bounds use them: its motion
+/// ([`PathMotion`] reduced over the pairs) and its carrier amplitudes.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) struct MotionTerms {
+pub(crate) struct SecondOrderTerms {
     /// `|R̈|`, m/s².
     acceleration: f64,
     /// Largest `|δ̇_mn|` over the pairs, m/s.
@@ -309,6 +323,8 @@ pub(crate) struct MotionTerms {
     spread: f64,
     /// Jerk bound, m/s³ (may be `+∞`).
     jerk: f64,
+    /// Largest `|a_m/a_0 − 1|` over the transmitters.
+    carrier_amplitude: f64,
 }
 
 /// Paths [`prepare`] screens together (its per-path arrays stay small on the
@@ -357,14 +373,14 @@ pub(crate) fn prepare_capable(
         let (mut departure, mut arrival) = ([[0.0; N]; 3], [[0.0; N]; 3]);
         let (mut lo, mut hi) = ([0.0; N], [0.0; N]);
         let mut near = [false; N];
-        let mut motion = [MotionTerms::default(); N];
+        let mut motion = [SecondOrderTerms::default(); N];
         let mut moving = false;
         for (i, p) in chunk.iter().enumerate() {
             p.validate()?;
             range[i] = p.range_m;
             rate[i] = p.range_rate_mps;
-            if p.motion != PathMotion::NONE {
-                motion[i] = screen.motion_terms(p);
+            if p.motion != PathMotion::NONE || !p.has_equal_carriers() {
+                motion[i] = screen.second_order_terms(p);
                 moving = true;
             }
             match p.plane_wave_directions() {
@@ -397,7 +413,7 @@ pub(crate) fn prepare_capable(
         }
         if moving {
             for i in 0..chunk.len() {
-                if motion[i] != MotionTerms::default() {
+                if motion[i] != SecondOrderTerms::default() {
                     (inside[i], extreme[i]) =
                         screen.moving_in_band_of(range[i], rate[i], (lo[i], hi[i]), motion[i]);
                 }
@@ -427,11 +443,13 @@ pub(crate) fn prepare_capable(
     }
 }
 
-/// `effects` with the second-order motion effects a method cannot model
+/// `effects` with the second-order effects a method cannot model
 /// (off in `capable`) switched off where `bounds` says a path needs them.
 fn restrict(mut effects: Effects, capable: Effects, bounds: &EffectBounds) -> Effects {
     effects.range_acceleration &= capable.range_acceleration || bounds.range_acceleration_rad == 0.0;
     effects.pair_range_rates &= capable.pair_range_rates || bounds.pair_range_rates_rad == 0.0;
+    effects.carrier_amplitudes &=
+        capable.carrier_amplitudes || bounds.carrier_amplitudes_rad == 0.0;
     effects
 }
 

@@ -29,7 +29,9 @@
 //! # Amplitude (S2 eqs 2.5, 2.45, 2.67; S1 eq 3)
 //! `P_r = P_t·G_t(û_tx)·G_r(û_rx)·λ²·σ / ((4π)³·R_tx²·R_rx²)`, the bistatic
 //! radar equation, which is S2 eq 2.45's `r⁴` law when Tx and Rx coincide;
-//! `λ` is taken at the ADC window's centre frequency, `σ` is evaluated for
+//! `λ` is taken at the ADC window's centre frequency of each transmitter's
+//! carrier (FDM offsets the carriers: Tx `m`'s echo is
+//! `tx_amplitude_ratios[m]` times Tx 0's), `σ` is evaluated for
 //! the incidence along the bisector of the directions to the two antennas,
 //! expressed in the target's body frame. The path amplitude is
 //! `√(P_r·R_load)·e^{jφ}` with `φ` the target's scattering phase.
@@ -176,6 +178,26 @@ impl PointTarget {
             / (four_pi * four_pi * four_pi * r_tx * r_tx * r_rx * r_rx);
         let magnitude = config.front_end().amplitude_v(power_w);
         let amplitude_v = Complex::from_polar(magnitude, self.scattering_phase_rad);
+        // Each FDM carrier's own wavelength in λ²σ(λ) (the rest of the
+        // radar equation is the same for every transmitter).
+        let mut tx_amplitude_ratios = Path::EQUAL_CARRIERS;
+        if power_w > 0.0 {
+            for (m, ratio) in tx_amplitude_ratios
+                .iter_mut()
+                .enumerate()
+                .take(array.num_tx())
+                .skip(1)
+            {
+                let offset_hz = config.mimo().carrier_offset_hz(m);
+                if offset_hz != 0.0 {
+                    let lambda_m = w.wave_speed_mps() / (w.centre_frequency_hz() + offset_hz);
+                    let sigma_m = self.rcs.try_rcs_m2(incidence, lambda_m)?;
+                    let power_ratio = lambda_m * lambda_m * sigma_m
+                        / (wavelength_m * wavelength_m * sigma);
+                    *ratio = libm::sqrt(power_ratio) as f32;
+                }
+            }
+        }
 
         let horizon_s = config.last_chirp_start_s() + w.last_sample_time_s();
         let kinematics = Relative {
@@ -191,6 +213,7 @@ impl PointTarget {
             direction: u_rx,
             geometry: PathGeometry::Bistatic { departure: u_tx },
             motion,
+            tx_amplitude_ratios,
         };
         let near = Path {
             geometry: PathGeometry::NearField {
@@ -474,6 +497,43 @@ mod tests {
         let pr =
             5e-3 * lambda * lambda * 268.0 / (libm::pow(4.0 * core::f64::consts::PI, 3.0) * 1e4);
         assert!((p.amplitude_v.norm() / libm::sqrt(pr * 50.0) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn fdm_carriers_each_get_their_own_wavelength() {
+        // Δf = 1.8 GHz: Tx 1's λ is f_c/(f_c + Δf) of Tx 0's; a constant RCS
+        // leaves amplitude ∝ λ, 0.977 (−0.2 dB); a trihedral's σ ∝ 1/λ²
+        // cancels it.
+        let w = Waveform::new(WaveformSpec::s2_table_2_1()).unwrap();
+        let c = RadarConfig::new(
+            w,
+            AntennaArray::ula(2, 1, w.wavelength_m()).unwrap(),
+            MimoScheme::Fdm {
+                carrier_step_hz: 1.8e9,
+            },
+            FrontEnd::new(FrontEndSpec::default()).unwrap(),
+        )
+        .unwrap();
+        let at = Vec3::new(10.0, 0.0, 0.0);
+        let p = target(at, RcsModel::constant(1.0).unwrap())
+            .path(&Platform::default(), &c, &Isotropic, &Isotropic, NearField::Never)
+            .unwrap();
+        let fc = w.centre_frequency_hz();
+        let want = fc / (fc + 1.8e9);
+        let ratio = p.tx_amplitude_v(1).norm() / p.tx_amplitude_v(0).norm();
+        assert!((ratio - want).abs() < 1e-7, "{ratio} vs {want}");
+        assert!((ratio - 0.977).abs() < 5e-4, "{ratio}");
+        assert!((20.0 * libm::log10(ratio) + 0.2).abs() < 0.01);
+        let p = target(at, RcsModel::trihedral(0.05).unwrap())
+            .path(&Platform::default(), &c, &Isotropic, &Isotropic, NearField::Never)
+            .unwrap();
+        assert!((p.tx_amplitude_v(1).norm() / p.tx_amplitude_v(0).norm() - 1.0).abs() < 1e-6);
+        // Time division: one carrier, equal amplitudes.
+        let tdm = cfg(AntennaArray::ula(2, 1, w.wavelength_m()).unwrap());
+        let p = target(at, RcsModel::constant(1.0).unwrap())
+            .path(&Platform::default(), &tdm, &Isotropic, &Isotropic, NearField::Never)
+            .unwrap();
+        assert!(p.has_equal_carriers());
     }
 
     #[test]

@@ -22,6 +22,17 @@ use proptest::prelude::*;
 /// A 77 GHz, 30 MHz/µs radar sampling at 10 MHz with `chirps` chirps every
 /// 100 µs and a `num_tx` × `num_rx` TDM ULA at λ/2.
 fn radar(samples: usize, chirps: usize, num_tx: usize, num_rx: usize) -> RadarConfig {
+    radar_with(samples, chirps, num_tx, num_rx, MimoScheme::Tdm)
+}
+
+/// [`radar`] with the given MIMO scheme.
+fn radar_with(
+    samples: usize,
+    chirps: usize,
+    num_tx: usize,
+    num_rx: usize,
+    mimo: MimoScheme,
+) -> RadarConfig {
     let spec = WaveformSpec {
         start_frequency_hz: 77e9,
         sweep: Sweep::Slope { hz_per_s: 30e12 },
@@ -36,8 +47,7 @@ fn radar(samples: usize, chirps: usize, num_tx: usize, num_rx: usize) -> RadarCo
     };
     let w = Waveform::new(spec).unwrap();
     let a = AntennaArray::ula(num_tx, num_rx, w.wavelength_m()).unwrap();
-    RadarConfig::new(w, a, MimoScheme::Tdm, FrontEnd::new(FrontEndSpec::default()).unwrap())
-        .unwrap()
+    RadarConfig::new(w, a, mimo, FrontEnd::new(FrontEndSpec::default()).unwrap()).unwrap()
 }
 
 fn point(position: Vec3, velocity: Vec3, acceleration: Vec3) -> PointTarget {
@@ -66,6 +76,7 @@ fn path_and_truth(
         velocity_mps: target.velocity_mps,
         acceleration_mps2: target.acceleration_mps2,
         amplitude_v: path.amplitude_v,
+        tx_amplitude_ratios: path.tx_amplitude_ratios,
     };
     let mut truth = vec![Complex::new(0.0, 0.0); config.raw_shape().len()];
     synthesize_geometric_raw(config, platform, &[geometric], &mut truth).unwrap();
@@ -224,8 +235,8 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 40, .. ProptestConfig::default() })]
 
     /// Random kinematics — tangential, radial, accelerating, near field,
-    /// moving and accelerating platform — never err beyond the reported
-    /// bound, for the f64 reference, the direct method, the stream, every
+    /// moving and accelerating platform, TDM or FDM (carrier amplitudes 0.8 %
+    /// apart) — never err beyond the reported bound, for the f64 reference, the direct method, the stream, every
     /// method the planner can pick, and the planner's choice.
     #[test]
     fn measured_error_never_exceeds_the_reported_bound(
@@ -237,9 +248,11 @@ proptest! {
         platform_velocity in vec3(3.0),
         platform_acceleration in vec3(5.0),
         near in any::<bool>(),
+        fdm in any::<bool>(),
         tolerance_exponent in -4i32..-1,
     ) {
-        let config = radar(64, 32, 2, 2);
+        let mimo = if fdm { MimoScheme::Fdm { carrier_step_hz: 0.6e9 } } else { MimoScheme::Tdm };
+        let config = radar_with(64, 32, 2, 2, mimo);
         let platform = Platform {
             position_m: Vec3::new(0.5, -0.2, 1.0),
             velocity_mps: platform_velocity,
@@ -257,3 +270,55 @@ proptest! {
     }
 }
 
+
+/// FDM at Δf = 1.8 GHz: Tx 1's echo is 0.977× Tx 0's (its own wavelength in
+/// the radar equation, constant RCS), in the reference, the direct method
+/// and the planner's cube; a method that gives every carrier Tx 0's
+/// amplitude reports the 2.3 % in its bound.
+#[test]
+fn fdm_carriers_have_their_own_amplitudes_in_every_cube() {
+    let w = Waveform::new(WaveformSpec {
+        chirps_per_frame: 8,
+        ..radar(64, 8, 1, 1).waveform().spec().clone()
+    })
+    .unwrap();
+    let config = RadarConfig::new(
+        w,
+        AntennaArray::ula(2, 1, w.wavelength_m()).unwrap(),
+        MimoScheme::Fdm {
+            carrier_step_hz: 1.8e9,
+        },
+        FrontEnd::new(FrontEndSpec::default()).unwrap(),
+    )
+    .unwrap();
+    let target = point(Vec3::new(5.0, 0.0, 0.0), Vec3::ZERO, Vec3::ZERO);
+    let (path, truth) = path_and_truth(&config, &Platform::default(), &target, NearField::Always);
+    let fc = w.centre_frequency_hz();
+    let want = fc / (fc + 1.8e9);
+    let samples = config.raw_shape().samples;
+    // Raw channel m·N_rx + n: Tx 0 is channel 0, Tx 1 channel 1.
+    let ratio = |cube: &[Complex<f64>]| cube[samples].norm() / cube[0].norm();
+    assert!((ratio(&truth) - want).abs() < 1e-7);
+    let (x, _) = reference(&config, &path, Fidelity::Exact);
+    assert!((ratio(&x) - want).abs() < 1e-7, "{}", ratio(&x));
+    assert!((ratio(&x) - 0.977).abs() < 5e-4);
+    let mut out = vec![Complex32::new(0.0, 0.0); config.raw_shape().len()];
+    synthesize_raw_f32(&config, &[path], options(Fidelity::Exact), &mut out).unwrap();
+    assert!((ratio(&widen(&out)) - want).abs() < 1e-6);
+
+    let equal = Effects {
+        carrier_amplitudes: false,
+        ..Effects::ALL
+    };
+    let (x, bound) = reference(&config, &path, Fidelity::Custom(equal));
+    assert!((ratio(&x) - 1.0).abs() < 1e-12);
+    let error = relative_error(&config, &path, &x, &truth);
+    // f64 rounding of the reference (§5 "Numerics") on top of the model bound.
+    assert!(error <= bound + 1e-12 && (bound - (1.0 - want)).abs() < 1e-6, "{error} {bound}");
+
+    let plan = plan::plan(&config, &[path], 1e-3).unwrap();
+    assert_eq!(plan.choice.method.name(), "direct");
+    plan::run(&config, &[path], plan, OutOfBand::Alias, &mut out).unwrap();
+    let error = relative_error(&config, &path, &widen(&out), &truth);
+    assert!(error <= plan.error_bound(), "{error}");
+}

@@ -15,6 +15,7 @@
 use num_complex::Complex;
 
 use super::phasor;
+use crate::array::MAX_TX;
 use crate::config::RadarConfig;
 use crate::error::{Error, buffer_len};
 use crate::geometry::Vec3;
@@ -31,9 +32,12 @@ pub struct GeometricPoint {
     pub velocity_mps: Vec3,
     /// Acceleration (constant over the frame), scene coordinates, m/s².
     pub acceleration_mps2: Vec3,
-    /// Complex amplitude of the echo, V, for every pair (the path's
+    /// Complex amplitude of the echo, V, for Tx 0 (the path's
     /// `amplitude_v`).
     pub amplitude_v: Complex<f64>,
+    /// Tx `m`'s echo amplitude relative to `amplitude_v` (the path's
+    /// `tx_amplitude_ratios`).
+    pub tx_amplitude_ratios: [f32; MAX_TX],
 }
 
 /// Position at `t_s` of a body at `position_m` moving at `velocity_mps`
@@ -60,7 +64,8 @@ fn position_at(position_m: Vec3, velocity_mps: Vec3, acceleration_mps2: Vec3, t_
 /// let cfg = RadarConfig::new(w, AntennaArray::siso(), MimoScheme::Tdm,
 ///     FrontEnd::new(FrontEndSpec::default()).unwrap()).unwrap();
 /// let point = GeometricPoint { position_m: Vec3::new(3.0, 0.0, 0.0), velocity_mps: Vec3::ZERO,
-///     acceleration_mps2: Vec3::ZERO, amplitude_v: Complex::new(1.0, 0.0) };
+///     acceleration_mps2: Vec3::ZERO, amplitude_v: Complex::new(1.0, 0.0),
+///     tx_amplitude_ratios: beatsim::Path::EQUAL_CARRIERS };
 /// let mut cube = vec![Complex::new(0.0, 0.0); cfg.raw_shape().len()];
 /// synthesize_geometric_raw(&cfg, &Platform::default(), &[point], &mut cube).unwrap();
 /// assert!((cube[0].norm() - 1.0).abs() < 1e-12);
@@ -95,6 +100,9 @@ fn check_finite(platform: &Platform, points: &[GeometricPoint]) -> Result<(), Er
         p.acceleration_mps2.check_finite("point.acceleration_mps2")?;
         crate::error::finite("point.amplitude_v", p.amplitude_v.re)?;
         crate::error::finite("point.amplitude_v", p.amplitude_v.im)?;
+        for ratio in p.tx_amplitude_ratios {
+            crate::error::finite("point.tx_amplitude_ratios", f64::from(ratio))?;
+        }
     }
     Ok(())
 }
@@ -130,7 +138,8 @@ fn accumulate_point(
                 continue;
             }
             let carrier = w.start_frequency_hz() + scheme.carrier_offset_hz(m);
-            let a = point.amplitude_v * gain * code;
+            let ratio = f64::from(point.tx_amplitude_ratios[m]);
+            let a = point.amplitude_v * ratio * gain * code;
             for n in 0..num_rx {
                 let channel = match scheme {
                     MimoScheme::Fdm { .. } => m * num_rx + n,

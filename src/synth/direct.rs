@@ -16,7 +16,9 @@ use crate::config::RadarConfig;
 use crate::effects::Effects;
 use crate::error::{Error, buffer_len};
 use crate::path::Path;
-use crate::reference::{SynthesisOptions, SynthesisReport, chirp_times, is_kept, prepare};
+use crate::reference::{
+    SynthesisOptions, SynthesisReport, chirp_times, is_kept, prepare, tx_amplitude_v,
+};
 
 /// Tones handed to the kernel per call.
 const TONE_CHUNK: usize = 32;
@@ -143,7 +145,7 @@ pub(crate) fn add_chirp<'a, I>(
                     let delta = path.pair_offset(array, m, rx);
                     let (p0, p1, p2) =
                         quadratic_phase_turns(config, effects, path, m, delta, start, block);
-                    let a = path.amplitude_v * code * gain;
+                    let a = tx_amplitude_v(effects, path, m) * code * gain;
                     tones[count] = QuadraticTone::from_turns(
                         p0,
                         p1,

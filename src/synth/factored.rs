@@ -301,7 +301,7 @@ pub fn synthesize_with_scratch(
         scratch.coefficients.len(),
     )?;
     let (effects, error_bound_rad, _) =
-        prepare_capable(config, paths, options, super::LINEAR_MOTION)?;
+        prepare_capable(config, paths, options, super::SHARED_PATH_EFFECTS)?;
     out.fill(Complex32::new(0.0, 0.0));
     let (gain, multiplier) = scaled_gain(config, paths);
     let mut frame = Frame {
@@ -368,6 +368,7 @@ const EMPTY_PATH: Path = Path {
     direction: crate::geometry::Vec3::X,
     geometry: crate::path::PathGeometry::FarField,
     motion: crate::path::PathMotion::NONE,
+    tx_amplitude_ratios: Path::EQUAL_CARRIERS,
 };
 
 const UNIT_TONE: QuadraticTone = QuadraticTone {

@@ -18,8 +18,9 @@
 //! | oscillator | [`oscillator`] | per pair, one fast-time vector per path carried from chirp to chirp by a fixed per-sample phasor (one complex multiplication per path and sample), exact seeds every `R` chirps; static paths summed once |
 //! | NUFFT | `nufft` (`std`) | the cube as a batched 2-D type-1 non-uniform FFT (exponential-of-semicircle kernel), for paths without migration and coupling curvature |
 //!
-//! Only the direct method (and the stream) model the range acceleration
-//! and the pair range rates; the others report them off (`LINEAR_MOTION`).
+//! Only the direct method (and the stream) model the range acceleration,
+//! the pair range rates and the FDM carrier amplitudes; the others report
+//! them off (`SHARED_PATH_EFFECTS`).
 //!
 //! [`plan`] picks the fastest method that meets a tolerance and reports
 //! its choice and error bound; [`stream`] produces a frame chirp by chirp
@@ -46,32 +47,32 @@ pub use direct::synthesize_raw_f32;
 
 /// The effects the factored, oscillator and NUFFT methods model: all but
 /// the second-order motion (their phase is linear in chirp time, with one
-/// range rate per path). Through [`prepare_capable`](crate::screen) they
-/// report the motion effects a path needs as off, with their bound.
-pub(crate) const LINEAR_MOTION: Effects = Effects {
+/// range rate per path) and the carrier amplitudes (one amplitude per
+/// path). Through `prepare_capable` they report those a path needs as off,
+/// with their bounds.
+pub(crate) const SHARED_PATH_EFFECTS: Effects = Effects {
     range_acceleration: false,
     pair_range_rates: false,
+    carrier_amplitudes: false,
     ..Effects::ALL
 };
 
-/// True when a path needs a second-order motion effect that `effects`
-/// keeps on: only the direct method (and the stream) model them.
-pub(crate) fn needs_second_order_motion(
-    config: &RadarConfig,
-    effects: Effects,
-    paths: &[Path],
-) -> bool {
-    if !(effects.range_acceleration || effects.pair_range_rates) {
+/// True when a path needs an effect that `effects` keeps on and only the
+/// direct method (and the stream) model: the range acceleration, the pair
+/// range rates or the carrier amplitudes.
+pub(crate) fn needs_direct_method(config: &RadarConfig, effects: Effects, paths: &[Path]) -> bool {
+    if !(effects.range_acceleration || effects.pair_range_rates || effects.carrier_amplitudes) {
         return false;
     }
     let screen = crate::screen::Screen::new(config);
     paths
         .iter()
-        .filter(|p| p.motion != crate::path::PathMotion::NONE)
+        .filter(|p| p.motion != crate::path::PathMotion::NONE || !p.has_equal_carriers())
         .any(|p| {
             let b = screen.bounds(p, screen.offsets(p));
             (effects.range_acceleration && b.range_acceleration_rad > 0.0)
                 || (effects.pair_range_rates && b.pair_range_rates_rad > 0.0)
+                || (effects.carrier_amplitudes && b.carrier_amplitudes_rad > 0.0)
         })
 }
 

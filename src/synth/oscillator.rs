@@ -620,7 +620,7 @@ fn run(
         scratch.codes.len(),
     )?;
     let (effects, error_bound_rad, skipped_paths) =
-        prepare_capable(config, paths, options, super::LINEAR_MOTION)?;
+        prepare_capable(config, paths, options, super::SHARED_PATH_EFFECTS)?;
     let (gain, multiplier) = scaled_gain(config, paths);
     let kept = |p: &&Path| skipped_paths == 0 || is_kept(config, p, options.out_of_band);
     if shape.samples == 0 || !paths.iter().any(|p| kept(&p)) {

@@ -160,9 +160,9 @@ pub fn candidates(
         error_bound: DIRECT_ERROR * cdm,
         predicted_s: DIRECT_PER_PATH_SAMPLE * (paths.len() * shape.len()) as f64 * cdm,
     });
-    if super::needs_second_order_motion(config, effects, paths) {
-        // Only the direct method models the range acceleration and the
-        // pair range rates.
+    if super::needs_direct_method(config, effects, paths) {
+        // Only the direct method models the range acceleration, the pair
+        // range rates and the carrier amplitudes.
         return out;
     }
     let analysis = Analysis::new(config, effects, paths);

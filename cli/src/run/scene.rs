@@ -59,6 +59,7 @@ pub fn frame_paths(r: &Resolved, frame: u64) -> Result<Vec<(String, Path)>, CliE
             direction: p.direction,
             geometry: PathGeometry::FarField,
             motion: PathMotion::NONE,
+            tx_amplitude_ratios: Path::EQUAL_CARRIERS,
         };
         path.validate()
             .map_err(|e| CliError::run(&format!("{} (frame {frame})", p.name), e))?;

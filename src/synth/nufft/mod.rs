@@ -163,7 +163,7 @@ impl Plan {
         let shape = config.raw_shape();
         buffer_len("raw cube", shape.len(), out.len())?;
         let (effects, error_bound_rad, skipped_paths) =
-            prepare_capable(config, paths, options, super::LINEAR_MOTION)?;
+            prepare_capable(config, paths, options, super::SHARED_PATH_EFFECTS)?;
         if !is_eligible(effects, paths) {
             return Err(Error::Inconsistent {
                 what: "the NUFFT method needs paths without range migration and coupling curvature",
