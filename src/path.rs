@@ -237,10 +237,15 @@ impl Path {
                 last_point_m.check_finite("path.last_point_m")?;
             }
         }
-        for ratio in self.tx_amplitude_ratios {
-            non_negative("path.tx_amplitude_ratios", f64::from(ratio))?;
+        if !self.has_equal_carriers() {
+            for ratio in self.tx_amplitude_ratios {
+                non_negative("path.tx_amplitude_ratios", f64::from(ratio))?;
+            }
         }
-        self.motion.validate()
+        if self.motion != PathMotion::NONE {
+            self.motion.validate()?;
+        }
+        Ok(())
     }
 
     /// True when every transmitter's echo has the reference amplitude.
@@ -593,7 +598,7 @@ mod tests {
     }
 
     #[test]
-    fn motion_validation_rejects_nan_and_negative_bounds() {
+    fn motion_and_carrier_validation_rejects_nan_and_negatives() {
         let p = Path::far_field(1.0, 0.0, amp(), Vec3::X).unwrap();
         let nan = Path {
             motion: PathMotion {
@@ -619,6 +624,22 @@ mod tests {
             ..p
         };
         assert!(unbounded.validate().is_ok());
+        let mut ratios = Path::EQUAL_CARRIERS;
+        ratios[3] = f32::NAN;
+        let nan_ratio = Path {
+            tx_amplitude_ratios: ratios,
+            ..p
+        };
+        assert!(matches!(nan_ratio.validate(), Err(Error::NotFinite { .. })));
+        ratios[3] = -0.5;
+        let negative_ratio = Path {
+            tx_amplitude_ratios: ratios,
+            ..p
+        };
+        assert!(matches!(
+            negative_ratio.validate(),
+            Err(Error::Negative { .. })
+        ));
     }
 
     #[test]

@@ -502,9 +502,12 @@ mod tests {
     #[test]
     fn fdm_carriers_each_get_their_own_wavelength() {
         // Δf = 1.8 GHz: Tx 1's λ is f_c/(f_c + Δf) of Tx 0's; a constant RCS
-        // leaves amplitude ∝ λ, 0.977 (−0.2 dB); a trihedral's σ ∝ 1/λ²
-        // cancels it.
-        let w = Waveform::new(WaveformSpec::s2_table_2_1()).unwrap();
+        // leaves amplitude ∝ λ, 0.977 (−0.2 dB). A 77 GHz sweep (S1's).
+        let w = Waveform::new(WaveformSpec {
+            start_frequency_hz: 77e9,
+            ..WaveformSpec::s2_table_2_1()
+        })
+        .unwrap();
         let c = RadarConfig::new(
             w,
             AntennaArray::ula(2, 1, w.wavelength_m()).unwrap(),
@@ -524,10 +527,16 @@ mod tests {
         assert!((ratio - want).abs() < 1e-7, "{ratio} vs {want}");
         assert!((ratio - 0.977).abs() < 5e-4, "{ratio}");
         assert!((20.0 * libm::log10(ratio) + 0.2).abs() < 0.01);
-        let p = target(at, RcsModel::trihedral(0.05).unwrap())
+        // A Mie sphere (ka ≈ 2, resonant): the radar equation at each λ.
+        let sphere = RcsModel::sphere(1.3e-3).unwrap();
+        let p = target(at, sphere)
             .path(&Platform::default(), &c, &Isotropic, &Isotropic, NearField::Never)
             .unwrap();
-        assert!((p.tx_amplitude_v(1).norm() / p.tx_amplitude_v(0).norm() - 1.0).abs() < 1e-6);
+        let (l0, l1) = (3e8 / fc, 3e8 / (fc + 1.8e9));
+        let (s0, s1) = (sphere.rcs_m2(-Vec3::X, l0), sphere.rcs_m2(-Vec3::X, l1));
+        let want = libm::sqrt(l1 * l1 * s1 / (l0 * l0 * s0));
+        let ratio = p.tx_amplitude_v(1).norm() / p.tx_amplitude_v(0).norm();
+        assert!((ratio - want).abs() < 1e-7 && (ratio - 0.977).abs() > 1e-3, "{ratio} vs {want}");
         // Time division: one carrier, equal amplitudes.
         let tdm = cfg(AntennaArray::ula(2, 1, w.wavelength_m()).unwrap());
         let p = target(at, RcsModel::constant(1.0).unwrap())

@@ -33,6 +33,9 @@ struct EffectsJson {
     range_migration: bool,
     tdm_slot_timing: bool,
     aperture_delay: bool,
+    range_acceleration: bool,
+    pair_range_rates: bool,
+    carrier_amplitudes: bool,
 }
 
 fn choice_json(c: &SynthesisChoice) -> Value {
@@ -47,6 +50,9 @@ fn choice_json(c: &SynthesisChoice) -> Value {
             range_migration: e.range_migration,
             tdm_slot_timing: e.tdm_slot_timing,
             aperture_delay: e.aperture_delay,
+            range_acceleration: e.range_acceleration,
+            pair_range_rates: e.pair_range_rates,
+            carrier_amplitudes: e.carrier_amplitudes,
         },
         "skipped_paths": c.skipped_paths,
     })
