@@ -102,7 +102,10 @@ impl PathMotion {
     /// # Errors
     /// [`Error::NotFinite`] or [`Error::Negative`].
     pub fn validate(&self) -> Result<(), Error> {
-        finite("path.motion.range_acceleration_mps2", self.range_acceleration_mps2)?;
+        finite(
+            "path.motion.range_acceleration_mps2",
+            self.range_acceleration_mps2,
+        )?;
         self.departure_rate
             .check_finite("path.motion.departure_rate")?;
         self.arrival_rate.check_finite("path.motion.arrival_rate")?;
@@ -313,39 +316,24 @@ impl Path {
     /// The transmitter's share of the [offset
     /// rate](Self::half_path_offset_rate_mps), m/s.
     pub fn tx_offset_rate_mps(&self, array: &AntennaArray, tx: usize) -> f64 {
-        let txs = array.tx_positions_m();
-        let t0 = txs[0];
-        let t = txs.get(tx).copied().unwrap_or(t0);
-        match self.plane_wave_rates() {
-            Some((departure_rate, _)) => plane_wave_offset_m(departure_rate, t - t0),
-            None => {
-                let PathGeometry::NearField { first_point_m, .. } = self.geometry else {
-                    return 0.0;
-                };
-                let v = self.motion.departure_rate;
-                0.5 * (distance_rate_mps(first_point_m, v, t)
-                    - distance_rate_mps(first_point_m, v, t0))
-            }
-        }
+        let first = match self.geometry {
+            PathGeometry::NearField { first_point_m, .. } => Some(first_point_m),
+            _ => None,
+        };
+        let rate = self
+            .plane_wave_rates()
+            .map_or(self.motion.departure_rate, |(departure, _)| departure);
+        side_offset_rate_mps(array.tx_positions_m(), tx, first, rate)
     }
 
     /// The receiver's share of the [offset
     /// rate](Self::half_path_offset_rate_mps), m/s.
     pub fn rx_offset_rate_mps(&self, array: &AntennaArray, rx: usize) -> f64 {
-        let rxs = array.rx_positions_m();
-        let r0 = rxs[0];
-        let r = rxs.get(rx).copied().unwrap_or(r0);
-        match self.plane_wave_rates() {
-            Some((_, arrival_rate)) => plane_wave_offset_m(arrival_rate, r - r0),
-            None => {
-                let PathGeometry::NearField { last_point_m, .. } = self.geometry else {
-                    return 0.0;
-                };
-                let v = self.motion.arrival_rate;
-                0.5 * (distance_rate_mps(last_point_m, v, r)
-                    - distance_rate_mps(last_point_m, v, r0))
-            }
-        }
+        let last = match self.geometry {
+            PathGeometry::NearField { last_point_m, .. } => Some(last_point_m),
+            _ => None,
+        };
+        side_offset_rate_mps(array.rx_positions_m(), rx, last, self.motion.arrival_rate)
     }
 
     /// Rates of the departure and arrival directions of a plane-wave path
@@ -397,6 +385,20 @@ impl Path {
                 0.5 * (last_point_m.distance(r) - last_point_m.distance(r0))
             }
         }
+    }
+}
+
+/// One side's share of a pair's offset rate, m/s, for element `index` of
+/// `elements` (past the end: the reference element): plane wave
+/// (`point_m` = `None`) `−½ rate·(e − e₀)` with `rate` the direction's rate;
+/// near field half the difference of the distance rates to `point_m`
+/// moving at `rate`.
+fn side_offset_rate_mps(elements: &[Vec3], index: usize, point_m: Option<Vec3>, rate: Vec3) -> f64 {
+    let e0 = elements[0];
+    let e = elements.get(index).copied().unwrap_or(e0);
+    match point_m {
+        None => plane_wave_offset_m(rate, e - e0),
+        Some(p) => 0.5 * (distance_rate_mps(p, rate, e) - distance_rate_mps(p, rate, e0)),
     }
 }
 

@@ -114,10 +114,9 @@ impl<'a> Screen<'a> {
             };
         }
         let (lo, hi) = match path.plane_wave_rates() {
-            Some((departure_rate, arrival_rate)) => self.plane_wave_offset_range(
-                departure_rate,
-                arrival_rate,
-            ),
+            Some((departure_rate, arrival_rate)) => {
+                self.plane_wave_offset_range(departure_rate, arrival_rate)
+            }
             None => path.half_path_offset_rate_range(self.config.array()),
         };
         SecondOrderTerms {
@@ -446,7 +445,8 @@ pub(crate) fn prepare_capable(
 /// `effects` with the second-order effects a method cannot model
 /// (off in `capable`) switched off where `bounds` says a path needs them.
 fn restrict(mut effects: Effects, capable: Effects, bounds: &EffectBounds) -> Effects {
-    effects.range_acceleration &= capable.range_acceleration || bounds.range_acceleration_rad == 0.0;
+    effects.range_acceleration &=
+        capable.range_acceleration || bounds.range_acceleration_rad == 0.0;
     effects.pair_range_rates &= capable.pair_range_rates || bounds.pair_range_rates_rad == 0.0;
     effects.carrier_amplitudes &=
         capable.carrier_amplitudes || bounds.carrier_amplitudes_rad == 0.0;

@@ -38,10 +38,10 @@
 
 use num_complex::Complex;
 
+use crate::array::AntennaArray;
 use crate::config::RadarConfig;
 use crate::error::{Error, finite};
 use crate::geometry::{Orientation, Vec3};
-use crate::array::AntennaArray;
 use crate::path::{Path, PathGeometry, PathMotion};
 use crate::pattern::GainPattern;
 use crate::rcs::RcsModel;
@@ -192,8 +192,8 @@ impl PointTarget {
                 if offset_hz != 0.0 {
                     let lambda_m = w.wave_speed_mps() / (w.centre_frequency_hz() + offset_hz);
                     let sigma_m = self.rcs.try_rcs_m2(incidence, lambda_m)?;
-                    let power_ratio = lambda_m * lambda_m * sigma_m
-                        / (wavelength_m * wavelength_m * sigma);
+                    let power_ratio =
+                        lambda_m * lambda_m * sigma_m / (wavelength_m * wavelength_m * sigma);
                     *ratio = libm::sqrt(power_ratio) as f32;
                 }
             }
@@ -274,7 +274,10 @@ impl Relative {
             return PathMotion::NONE;
         }
         let (txs, rxs) = (array.tx_positions_m(), array.rx_positions_m());
-        let (g_tx0, g_rx0) = (self.distance_acceleration(txs[0]), self.distance_acceleration(rxs[0]));
+        let (g_tx0, g_rx0) = (
+            self.distance_acceleration(txs[0]),
+            self.distance_acceleration(rxs[0]),
+        );
         let spread = |elements: &[Vec3], g0: f64| {
             elements
                 .iter()
@@ -451,9 +454,21 @@ mod tests {
         // Finite differences of the exact distance along the trajectory
         // (step 1 ms over a 40 ms horizon) stay within the bound.
         let cases = [
-            (Vec3::new(3.3, 0.0, 0.0), Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO),
-            (Vec3::new(2.0, 1.0, 0.0), Vec3::new(-5.0, 3.0, 1.0), Vec3::new(4.0, -9.0, 2.0)),
-            (Vec3::new(1.0, 0.0, 0.0), Vec3::new(8.0, 0.0, 0.0), Vec3::new(-10.0, 0.0, 0.0)),
+            (
+                Vec3::new(3.3, 0.0, 0.0),
+                Vec3::new(0.0, 1.0, 0.0),
+                Vec3::ZERO,
+            ),
+            (
+                Vec3::new(2.0, 1.0, 0.0),
+                Vec3::new(-5.0, 3.0, 1.0),
+                Vec3::new(4.0, -9.0, 2.0),
+            ),
+            (
+                Vec3::new(1.0, 0.0, 0.0),
+                Vec3::new(8.0, 0.0, 0.0),
+                Vec3::new(-10.0, 0.0, 0.0),
+            ),
         ];
         for (x, v, a) in cases {
             let rel = Relative {
@@ -519,7 +534,13 @@ mod tests {
         .unwrap();
         let at = Vec3::new(10.0, 0.0, 0.0);
         let p = target(at, RcsModel::constant(1.0).unwrap())
-            .path(&Platform::default(), &c, &Isotropic, &Isotropic, NearField::Never)
+            .path(
+                &Platform::default(),
+                &c,
+                &Isotropic,
+                &Isotropic,
+                NearField::Never,
+            )
             .unwrap();
         let fc = w.centre_frequency_hz();
         let want = fc / (fc + 1.8e9);
@@ -530,17 +551,32 @@ mod tests {
         // A Mie sphere (ka ≈ 2, resonant): the radar equation at each λ.
         let sphere = RcsModel::sphere(1.3e-3).unwrap();
         let p = target(at, sphere)
-            .path(&Platform::default(), &c, &Isotropic, &Isotropic, NearField::Never)
+            .path(
+                &Platform::default(),
+                &c,
+                &Isotropic,
+                &Isotropic,
+                NearField::Never,
+            )
             .unwrap();
         let (l0, l1) = (3e8 / fc, 3e8 / (fc + 1.8e9));
         let (s0, s1) = (sphere.rcs_m2(-Vec3::X, l0), sphere.rcs_m2(-Vec3::X, l1));
         let want = libm::sqrt(l1 * l1 * s1 / (l0 * l0 * s0));
         let ratio = p.tx_amplitude_v(1).norm() / p.tx_amplitude_v(0).norm();
-        assert!((ratio - want).abs() < 1e-7 && (ratio - 0.977).abs() > 1e-3, "{ratio} vs {want}");
+        assert!(
+            (ratio - want).abs() < 1e-7 && (ratio - 0.977).abs() > 1e-3,
+            "{ratio} vs {want}"
+        );
         // Time division: one carrier, equal amplitudes.
         let tdm = cfg(AntennaArray::ula(2, 1, w.wavelength_m()).unwrap());
         let p = target(at, RcsModel::constant(1.0).unwrap())
-            .path(&Platform::default(), &tdm, &Isotropic, &Isotropic, NearField::Never)
+            .path(
+                &Platform::default(),
+                &tdm,
+                &Isotropic,
+                &Isotropic,
+                NearField::Never,
+            )
             .unwrap();
         assert!(p.has_equal_carriers());
     }

@@ -13,14 +13,15 @@ use beatsim::synth::synthesize_raw_f32;
 use beatsim::target::{NearField, Platform, PointTarget};
 use beatsim::{
     AntennaArray, Complex, Effects, Fidelity, FrontEnd, FrontEndSpec, MimoScheme, Orientation,
-    OutOfBand, Path, RadarConfig, Sweep, Vec3, Waveform, WaveformSpec,
-    constants::SPEED_OF_LIGHT_MPS, pattern::Isotropic, rcs::RcsModel,
+    OutOfBand, Path, RadarConfig, Vec3, Waveform, WaveformSpec, pattern::Isotropic, rcs::RcsModel,
 };
 use num_complex::Complex32;
 use proptest::prelude::*;
 
-/// A 77 GHz, 30 MHz/µs radar sampling at 10 MHz with `chirps` chirps every
-/// 100 µs and a `num_tx` × `num_rx` TDM ULA at λ/2.
+mod common;
+
+/// [`common::small_radar`] (77 GHz, 30 MHz/µs, 10 MHz) with chirps every
+/// 100 µs: 256 chirps make S1's 25.6 ms frame.
 fn radar(samples: usize, chirps: usize, num_tx: usize, num_rx: usize) -> RadarConfig {
     radar_with(samples, chirps, num_tx, num_rx, MimoScheme::Tdm)
 }
@@ -33,21 +34,7 @@ fn radar_with(
     num_rx: usize,
     mimo: MimoScheme,
 ) -> RadarConfig {
-    let spec = WaveformSpec {
-        start_frequency_hz: 77e9,
-        sweep: Sweep::Slope { hz_per_s: 30e12 },
-        chirp_duration_s: 30e-6,
-        chirp_interval_s: 100e-6,
-        adc_start_delay_s: 4e-6,
-        sample_rate_hz: 10e6,
-        samples_per_chirp: samples,
-        chirps_per_frame: chirps,
-        frame_period_s: 40e-3,
-        wave_speed_mps: SPEED_OF_LIGHT_MPS,
-    };
-    let w = Waveform::new(spec).unwrap();
-    let a = AntennaArray::ula(num_tx, num_rx, w.wavelength_m()).unwrap();
-    RadarConfig::new(w, a, mimo, FrontEnd::new(FrontEndSpec::default()).unwrap()).unwrap()
+    common::small_radar_every(samples, chirps, num_tx, num_rx, mimo, 100e-6)
 }
 
 fn point(position: Vec3, velocity: Vec3, acceleration: Vec3) -> PointTarget {
@@ -84,7 +71,12 @@ fn path_and_truth(
 }
 
 /// Largest `|x − truth|` relative to the path's received amplitude.
-fn relative_error(config: &RadarConfig, path: &Path, x: &[Complex<f64>], truth: &[Complex<f64>]) -> f64 {
+fn relative_error(
+    config: &RadarConfig,
+    path: &Path,
+    x: &[Complex<f64>],
+    truth: &[Complex<f64>],
+) -> f64 {
     let scale = path.amplitude_v.norm() * config.front_end().rx_voltage_gain();
     x.iter()
         .zip(truth)
@@ -94,7 +86,9 @@ fn relative_error(config: &RadarConfig, path: &Path, x: &[Complex<f64>], truth: 
 }
 
 fn widen(x: &[Complex32]) -> Vec<Complex<f64>> {
-    x.iter().map(|z| Complex::new(z.re as f64, z.im as f64)).collect()
+    x.iter()
+        .map(|z| Complex::new(z.re as f64, z.im as f64))
+        .collect()
 }
 
 fn options(fidelity: Fidelity) -> SynthesisOptions {
@@ -117,7 +111,11 @@ fn reference(config: &RadarConfig, path: &Path, fidelity: Fidelity) -> (Vec<Comp
 #[test]
 fn sideways_walk_at_3_3_m_is_a_0_32_rad_error_without_the_range_acceleration() {
     let config = radar(64, 256, 1, 1);
-    let target = point(Vec3::new(3.3, 0.0, 0.0), Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO);
+    let target = point(
+        Vec3::new(3.3, 0.0, 0.0),
+        Vec3::new(0.0, 1.0, 0.0),
+        Vec3::ZERO,
+    );
     let (path, truth) = path_and_truth(&config, &Platform::default(), &target, NearField::Never);
     assert!((path.motion.range_acceleration_mps2 - 1.0 / 3.3).abs() < 1e-12);
 
@@ -133,12 +131,18 @@ fn sideways_walk_at_3_3_m_is_a_0_32_rad_error_without_the_range_acceleration() {
 
     let (x, bound) = reference(&config, &path, Fidelity::Exact);
     let error = relative_error(&config, &path, &x, &truth);
-    assert!(error <= bound && bound < 1e-4, "error {error}, bound {bound}");
+    assert!(
+        error <= bound && bound < 1e-4,
+        "error {error}, bound {bound}"
+    );
 
     for tolerance in [1e-3, 1e-1, 1.0] {
         let (x, bound) = reference(&config, &path, Fidelity::Auto { tolerance });
         let error = relative_error(&config, &path, &x, &truth);
-        assert!(error <= bound && bound <= tolerance, "{tolerance}: error {error}, bound {bound}");
+        assert!(
+            error <= bound && bound <= tolerance,
+            "{tolerance}: error {error}, bound {bound}"
+        );
     }
 }
 
@@ -148,7 +152,11 @@ fn sideways_walk_at_3_3_m_is_a_0_32_rad_error_without_the_range_acceleration() {
 #[test]
 fn pair_range_rates_of_a_close_crossing_target_are_bounded() {
     let config = radar(64, 64, 2, 4);
-    let target = point(Vec3::new(1.0, 0.1, 0.0), Vec3::new(0.0, 5.0, 0.0), Vec3::ZERO);
+    let target = point(
+        Vec3::new(1.0, 0.1, 0.0),
+        Vec3::new(0.0, 5.0, 0.0),
+        Vec3::ZERO,
+    );
     let (path, truth) = path_and_truth(&config, &Platform::default(), &target, NearField::Always);
     let frozen = Effects {
         pair_range_rates: false,
@@ -157,27 +165,48 @@ fn pair_range_rates_of_a_close_crossing_target_are_bounded() {
     let (x, bound) = reference(&config, &path, Fidelity::Custom(frozen));
     let error = relative_error(&config, &path, &x, &truth);
     println!("frozen: error {error:e}, bound {bound:e}");
-    assert!(error > 1e-3 && error <= bound, "error {error}, bound {bound}");
+    assert!(
+        error > 1e-3 && error <= bound,
+        "error {error}, bound {bound}"
+    );
     let (x, bound) = reference(&config, &path, Fidelity::Exact);
     let exact = relative_error(&config, &path, &x, &truth);
     println!("exact: error {exact:e}, bound {bound:e}");
-    assert!(exact <= bound && exact < 0.5 * error, "error {exact}, bound {bound}");
+    assert!(
+        exact <= bound && exact < 0.5 * error,
+        "error {exact}, bound {bound}"
+    );
 }
 
 /// Every method, run with the effects the tolerance selects (a method that
 /// cannot model the second-order motion reports it off, with its bound).
-fn check_methods(config: &RadarConfig, path: &Path, truth: &[Complex<f64>], tolerance: f64) -> Result<(), TestCaseError> {
+fn check_methods(
+    config: &RadarConfig,
+    path: &Path,
+    truth: &[Complex<f64>],
+    tolerance: f64,
+) -> Result<(), TestCaseError> {
     let paths = [*path];
-    for fidelity in [Fidelity::Exact, Fidelity::Custom(Effects::NONE), Fidelity::Auto { tolerance }] {
+    for fidelity in [
+        Fidelity::Exact,
+        Fidelity::Custom(Effects::NONE),
+        Fidelity::Auto { tolerance },
+    ] {
         let (x, bound) = reference(config, path, fidelity);
         let error = relative_error(config, path, &x, truth);
-        prop_assert!(error <= bound + 1e-9, "reference {fidelity:?}: error {error:e} > bound {bound:e}");
+        prop_assert!(
+            error <= bound + 1e-9,
+            "reference {fidelity:?}: error {error:e} > bound {bound:e}"
+        );
 
         let mut out = vec![Complex32::new(0.0, 0.0); config.raw_shape().len()];
         let report = synthesize_raw_f32(config, &paths, options(fidelity), &mut out).unwrap();
         let error = relative_error(config, path, &widen(&out), truth);
         let bound = report.error_bound_rad + plan::DIRECT_ERROR;
-        prop_assert!(error <= bound, "direct {fidelity:?}: error {error:e} > bound {bound:e}");
+        prop_assert!(
+            error <= bound,
+            "direct {fidelity:?}: error {error:e} > bound {bound:e}"
+        );
 
         let mut stream = ChirpStream::new(config, &paths, options(fidelity)).unwrap();
         let mut streamed = vec![Complex32::new(0.0, 0.0); out.len()];
@@ -189,9 +218,11 @@ fn check_methods(config: &RadarConfig, path: &Path, truth: &[Complex<f64>], tole
     }
 
     // Every candidate method at the planner's split of the tolerance.
-    let (effects, model_error_bound) = Fidelity::Auto { tolerance: 0.5 * tolerance }
-        .resolve(config, &paths)
-        .unwrap();
+    let (effects, model_error_bound) = Fidelity::Auto {
+        tolerance: 0.5 * tolerance,
+    }
+    .resolve(config, &paths)
+    .unwrap();
     let method_tolerance = (tolerance - model_error_bound).max(1e-5);
     let linear = Effects {
         range_acceleration: false,
@@ -199,7 +230,11 @@ fn check_methods(config: &RadarConfig, path: &Path, truth: &[Complex<f64>], tole
         ..effects
     };
     for choice in plan::candidates(config, linear, &paths, method_tolerance) {
-        let plan = Plan { effects, model_error_bound, choice };
+        let plan = Plan {
+            effects,
+            model_error_bound,
+            choice,
+        };
         let mut out = vec![Complex32::new(0.0, 0.0); config.raw_shape().len()];
         let report = plan::run(config, &paths, plan, OutOfBand::Alias, &mut out).unwrap();
         let error = relative_error(config, path, &widen(&out), truth);
@@ -270,7 +305,6 @@ proptest! {
     }
 }
 
-
 /// FDM at Δf = 1.8 GHz: Tx 1's echo is 0.977× Tx 0's (its own wavelength in
 /// the radar equation, constant RCS), in the reference, the direct method
 /// and the planner's cube; a method that gives every carrier Tx 0's
@@ -314,7 +348,10 @@ fn fdm_carriers_have_their_own_amplitudes_in_every_cube() {
     assert!((ratio(&x) - 1.0).abs() < 1e-12);
     let error = relative_error(&config, &path, &x, &truth);
     // f64 rounding of the reference (§5 "Numerics") on top of the model bound.
-    assert!(error <= bound + 1e-12 && (bound - (1.0 - want)).abs() < 1e-6, "{error} {bound}");
+    assert!(
+        error <= bound + 1e-12 && (bound - (1.0 - want)).abs() < 1e-6,
+        "{error} {bound}"
+    );
 
     let plan = plan::plan(&config, &[path], 1e-3).unwrap();
     assert_eq!(plan.choice.method.name(), "direct");

@@ -90,14 +90,17 @@ pub fn synthesize_geometric_raw(
 /// Rejects non-finite kinematics or amplitudes.
 fn check_finite(platform: &Platform, points: &[GeometricPoint]) -> Result<(), Error> {
     platform.position_m.check_finite("platform.position_m")?;
-    platform.velocity_mps.check_finite("platform.velocity_mps")?;
+    platform
+        .velocity_mps
+        .check_finite("platform.velocity_mps")?;
     platform
         .acceleration_mps2
         .check_finite("platform.acceleration_mps2")?;
     for p in points {
         p.position_m.check_finite("point.position_m")?;
         p.velocity_mps.check_finite("point.velocity_mps")?;
-        p.acceleration_mps2.check_finite("point.acceleration_mps2")?;
+        p.acceleration_mps2
+            .check_finite("point.acceleration_mps2")?;
         crate::error::finite("point.amplitude_v", p.amplitude_v.re)?;
         crate::error::finite("point.amplitude_v", p.amplitude_v.im)?;
         for ratio in p.tx_amplitude_ratios {

@@ -16,11 +16,23 @@ pub fn small_radar(
     num_rx: usize,
     mimo: MimoScheme,
 ) -> RadarConfig {
+    small_radar_every(samples, chirps, num_tx, num_rx, mimo, 40e-6)
+}
+
+/// [`small_radar`] with chirps every `chirp_interval_s` (≥ 30 µs).
+pub fn small_radar_every(
+    samples: usize,
+    chirps: usize,
+    num_tx: usize,
+    num_rx: usize,
+    mimo: MimoScheme,
+    chirp_interval_s: f64,
+) -> RadarConfig {
     let spec = WaveformSpec {
         start_frequency_hz: 77e9,
         sweep: Sweep::Slope { hz_per_s: 30e12 },
         chirp_duration_s: 30e-6,
-        chirp_interval_s: 40e-6,
+        chirp_interval_s,
         adc_start_delay_s: 4e-6,
         sample_rate_hz: 10e6,
         samples_per_chirp: samples,
