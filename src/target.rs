@@ -442,6 +442,14 @@ mod tests {
             .path(&pushing, &c, &Isotropic, &Isotropic, NearField::Never)
             .unwrap();
         assert!((p.motion.range_acceleration_mps2 - (1.0 / 3.3 - 2.0)).abs() < 1e-15);
+        // Radial motion at constant velocity: a straight range, no jerk.
+        let mut radial = t;
+        radial.velocity_mps = Vec3::new(-7.0, 0.0, 0.0);
+        let p = radial
+            .path(&still, &c, &Isotropic, &Isotropic, NearField::Never)
+            .unwrap();
+        assert_eq!(p.motion.range_acceleration_mps2, 0.0);
+        assert_eq!(p.motion.range_jerk_bound_mps3, 0.0);
         // At rest: no motion at all, the path of a static target.
         let rest = target(Vec3::new(3.3, 0.0, 0.0), RcsModel::constant(1.0).unwrap())
             .path(&still, &c, &Isotropic, &Isotropic, NearField::Never)

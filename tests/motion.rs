@@ -13,7 +13,7 @@ use beatsim::synth::synthesize_raw_f32;
 use beatsim::target::{NearField, Platform, PointTarget};
 use beatsim::{
     AntennaArray, Complex, Effects, Fidelity, FrontEnd, FrontEndSpec, MimoScheme, Orientation,
-    OutOfBand, Path, RadarConfig, Vec3, Waveform, WaveformSpec, pattern::Isotropic, rcs::RcsModel,
+    OutOfBand, Path, RadarConfig, Vec3, pattern::Isotropic, rcs::RcsModel,
 };
 use num_complex::Complex32;
 use proptest::prelude::*;
@@ -118,6 +118,12 @@ fn sideways_walk_at_3_3_m_is_a_0_32_rad_error_without_the_range_acceleration() {
     );
     let (path, truth) = path_and_truth(&config, &Platform::default(), &target, NearField::Never);
     assert!((path.motion.range_acceleration_mps2 - 1.0 / 3.3).abs() < 1e-12);
+    // docs/MODEL.md: the range bends by ½R̈T² = 9.9e-5 m; J = 2.18e-3 m/s³.
+    let t_end = config.last_chirp_start_s() + config.waveform().last_sample_time_s();
+    let bend = 0.5 * path.motion.range_acceleration_mps2 * t_end * t_end;
+    assert!((bend - 9.9e-5).abs() < 0.5e-6, "{bend}");
+    let jerk = path.motion.range_jerk_bound_mps3;
+    assert!((jerk - 2.18e-3).abs() < 0.01e-3, "{jerk}");
 
     let linear = Effects {
         range_acceleration: false,
@@ -125,12 +131,14 @@ fn sideways_walk_at_3_3_m_is_a_0_32_rad_error_without_the_range_acceleration() {
     };
     let (x, bound) = reference(&config, &path, Fidelity::Custom(linear));
     let error = relative_error(&config, &path, &x, &truth);
+    println!("without R̈: error {error:e}, bound {bound:e}");
     // 2·sin(ε/2) for ε = 2π·f·2·(½R̈T²)/c at T = 25.51 ms, f = 77.3 GHz: ε = 0.319 rad.
     assert!((error - 0.3175).abs() < 0.005, "error {error}");
     assert!(bound >= error, "bound {bound} < error {error}");
 
     let (x, bound) = reference(&config, &path, Fidelity::Exact);
     let error = relative_error(&config, &path, &x, &truth);
+    println!("exact: error {error:e}, bound {bound:e}");
     assert!(
         error <= bound && bound < 1e-4,
         "error {error}, bound {bound}"
@@ -139,6 +147,7 @@ fn sideways_walk_at_3_3_m_is_a_0_32_rad_error_without_the_range_acceleration() {
     for tolerance in [1e-3, 1e-1, 1.0] {
         let (x, bound) = reference(&config, &path, Fidelity::Auto { tolerance });
         let error = relative_error(&config, &path, &x, &truth);
+        println!("auto {tolerance}: error {error:e}, bound {bound:e}");
         assert!(
             error <= bound && bound <= tolerance,
             "{tolerance}: error {error}, bound {bound}"
@@ -311,11 +320,7 @@ proptest! {
 /// amplitude reports the 2.3 % in its bound.
 #[test]
 fn fdm_carriers_have_their_own_amplitudes_in_every_cube() {
-    let w = Waveform::new(WaveformSpec {
-        chirps_per_frame: 8,
-        ..radar(64, 8, 1, 1).waveform().spec().clone()
-    })
-    .unwrap();
+    let w = *radar(64, 8, 1, 1).waveform();
     let config = RadarConfig::new(
         w,
         AntennaArray::ula(2, 1, w.wavelength_m()).unwrap(),

@@ -141,7 +141,10 @@ pub const DIRECT_ERROR: f64 = 6e-7;
 
 /// The candidates for `paths` under `effects`, each with its bound and
 /// predicted cost, whether or not it meets a tolerance; `method_tolerance`
-/// sets the parameters (re-seed interval, orders, kernel width).
+/// sets the parameters (re-seed interval, orders, kernel width). Only the
+/// direct method when `effects` keep the range acceleration, the pair range
+/// rates or the carrier amplitudes on and a path needs them (the other
+/// methods do not model them).
 pub fn candidates(
     config: &RadarConfig,
     effects: Effects,

@@ -949,6 +949,7 @@ fn fidelity(
                 aperture_delay: on(f.aperture_delay),
                 range_acceleration: true,
                 pair_range_rates: true,
+                carrier_amplitudes: true,
             };
             out.range_doppler_coupling = Some(e.range_doppler_coupling);
             out.residual_video_phase = Some(e.residual_video_phase);
