@@ -293,6 +293,9 @@ proptest! {
         platform_acceleration in vec3(5.0),
         near in any::<bool>(),
         fdm in any::<bool>(),
+        // Tolerances 1e-4 … 1e-2: at 0.03 and above the NUFFT's own error
+        // exceeds its kernel estimate on static paths too (0.24 against
+        // 0.0625 at 0.1), a limit of that method, not of the motion model.
         tolerance_exponent in -4i32..-1,
     ) {
         let mimo = if fdm { MimoScheme::Fdm { carrier_step_hz: 0.6e9 } } else { MimoScheme::Tdm };
@@ -363,4 +366,38 @@ fn fdm_carriers_have_their_own_amplitudes_in_every_cube() {
     plan::run(&config, &[path], plan, OutOfBand::Alias, &mut out).unwrap();
     let error = relative_error(&config, &path, &widen(&out), &truth);
     assert!(error <= plan.error_bound(), "{error}");
+}
+
+/// A point that may reach an antenna within the frame has no finite jerk
+/// bound: the reported bound is infinite and the planner refuses any
+/// tolerance rather than report one it cannot keep.
+#[test]
+fn a_point_that_may_reach_the_antenna_has_no_finite_bound() {
+    let config = radar(64, 256, 1, 1);
+    let target = point(
+        Vec3::new(0.2, 0.0, 0.0),
+        Vec3::new(-10.0, 1.0, 0.0),
+        Vec3::ZERO,
+    );
+    let path = target
+        .path(
+            &Platform::default(),
+            &config,
+            &Isotropic,
+            &Isotropic,
+            NearField::Never,
+        )
+        .unwrap();
+    assert_eq!(path.motion.range_jerk_bound_mps3, f64::INFINITY);
+    let bounds = beatsim::EffectBounds::compute(&config, &[path]).unwrap();
+    assert_eq!(bounds.model_truncation_rad, f64::INFINITY);
+    assert_eq!(bounds.error_bound_rad(Effects::ALL), f64::INFINITY);
+    let (effects, bound) = Fidelity::Auto { tolerance: 1e-3 }
+        .resolve(&config, &[path])
+        .unwrap();
+    assert_eq!((effects, bound), (Effects::ALL, f64::INFINITY));
+    assert!(matches!(
+        plan::plan(&config, &[path], 1e-3),
+        Err(beatsim::Error::OutOfRange { .. })
+    ));
 }
