@@ -141,7 +141,10 @@ pub const DIRECT_ERROR: f64 = 6e-7;
 
 /// The candidates for `paths` under `effects`, each with its bound and
 /// predicted cost, whether or not it meets a tolerance; `method_tolerance`
-/// sets the parameters (re-seed interval, orders, kernel width).
+/// sets the parameters (re-seed interval, orders, kernel width). Only the
+/// direct method when `effects` keep the range acceleration, the pair range
+/// rates or the carrier amplitudes on and a path needs them (the other
+/// methods do not model them).
 pub fn candidates(
     config: &RadarConfig,
     effects: Effects,
@@ -160,6 +163,11 @@ pub fn candidates(
         error_bound: DIRECT_ERROR * cdm,
         predicted_s: DIRECT_PER_PATH_SAMPLE * (paths.len() * shape.len()) as f64 * cdm,
     });
+    if super::needs_direct_method(config, effects, paths) {
+        // Only the direct method models the range acceleration, the pair
+        // range rates and the carrier amplitudes.
+        return out;
+    }
     let analysis = Analysis::new(config, effects, paths);
     if let Some(c) = factored_candidate(config, &analysis, paths.len(), method_tolerance) {
         let _ = out.push(c);
