@@ -3,19 +3,14 @@
 //! stops with the error the README shows.
 
 use std::path::PathBuf;
-use std::process::Command;
+
+mod common;
+use common::bin;
 
 const README: &str = include_str!("../../README.md");
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_beatsim"))
-}
-
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("beatsim-readme-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("readme", name)
 }
 
 /// The README's code block that follows the line containing `marker`.

@@ -39,15 +39,7 @@ pub struct Quantizer {
 impl Quantizer {
     /// The code of one rail and whether it clipped.
     pub fn code(&self, x: f32) -> (i16, bool) {
-        let half = (1i32 << (self.bits - 1)) as f64;
-        let q = (x as f64 / self.lsb_v).round();
-        if q < -half {
-            (-half as i16, true)
-        } else if q > half - 1.0 {
-            ((half - 1.0) as i16, true)
-        } else {
-            (q as i16, false)
-        }
+        self.code_dithered(x, 0.0)
     }
 
     /// The voltage of a code.
