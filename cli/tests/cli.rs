@@ -604,6 +604,14 @@ fn design_reproduces_s2_table_2_1_and_its_waveform_runs() {
     ] {
         assert!(text.contains(v), "{v} missing:\n{text}");
     }
+    // Short numbers: Tc = 220 µs / 1.1 is 1.9999999999999998e-4 in f64.
+    for v in [
+        "\nchirp_duration_s = 2e-4\n",
+        "\nchirp_interval_s = 2.2e-4\n",
+        "\nframe_period_s = 7.04e-3\n",
+    ] {
+        assert!(text.contains(v), "{v} missing:\n{text}");
+    }
     // Too few chirps for the velocity resolution: exit 2 naming the bound.
     let out = run(&[
         "design",

@@ -1,7 +1,8 @@
 //! Command-line conveniences and the tools' printed numbers: `run NAME`
 //! runs a built-in scene, `run -` reads standard input, `design` prints
 //! numbers a scenario accepts (and refuses designs it would not), `budget
-//! --help` states its S2 figures as it prints them.
+//! --help` states its S2 figures as it prints them (the numbers `design`
+//! prints are checked in `cli.rs`).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -77,27 +78,7 @@ fn run_takes_a_built_in_scene_by_name_and_a_scenario_on_stdin() {
 }
 
 #[test]
-fn design_prints_short_numbers_and_refuses_what_a_scenario_rejects() {
-    let o = bin()
-        .args([
-            "design",
-            "--bandwidth",
-            "2e9",
-            "--chirp-interval",
-            "220e-6",
-            "--chirps",
-            "32",
-            "--samples",
-            "256",
-        ])
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&o.stdout);
-    assert!(o.status.success());
-    // Tc = 220 µs / 1.1 is 1.9999999999999998e-4 in f64.
-    assert!(text.contains("\nchirp_duration_s = 2e-4\n"), "{text}");
-    assert!(text.contains("\nchirp_interval_s = 2.2e-4\n"), "{text}");
-    assert!(text.contains("\nframe_period_s = 7.04e-3\n"), "{text}");
+fn design_refuses_what_a_scenario_rejects() {
     // 10 000 km at 0.1 m: 134 217 728 samples per chirp.
     let o = bin()
         .args(["design", "--max-range", "1e7"])
