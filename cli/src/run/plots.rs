@@ -56,6 +56,19 @@ impl RangeCrop {
             "range (m)".into()
         }
     }
+
+    /// The label for a vertical axis (fits its 490 pixels): the shown and
+    /// total ranges without the reason.
+    pub fn short_label(&self) -> String {
+        if self.shown < self.total {
+            format!(
+                "range (m), 0-{:.1} of {:.1} m shown",
+                self.shown_m, self.total_m
+            )
+        } else {
+            "range (m)".into()
+        }
+    }
 }
 
 /// The first frame's range-Doppler map in dB with its axes.
@@ -140,7 +153,7 @@ pub fn range_angle(
             }
         ),
         x_label: "azimuth (deg, + = left)".into(),
-        y_label: crop.label(),
+        y_label: crop.short_label(),
         colorbar_label: DB_REFERENCE.into(),
         x: (ram.azimuth_deg[0], ram.azimuth_deg[naz - 1]),
         y: (range_axis[0], range_axis[crop.shown - 1]),
@@ -205,9 +218,31 @@ mod tests {
             c.label(),
             "range (m), cropped to 0-15.0 of 49.5 m (1.5 x farthest target)"
         );
+        assert_eq!(c.short_label(), "range (m), 0-15.0 of 49.5 m shown");
         // Beyond the map: no crop, no note.
         let c = RangeCrop::new(&axis, 40.0);
         assert_eq!(c.shown, 100);
         assert_eq!(c.label(), "range (m)");
+        assert_eq!(c.short_label(), "range (m)");
+    }
+
+    #[test]
+    fn crop_labels_fit_their_axes_up_to_100_km() {
+        use crate::plot::canvas::Canvas;
+        let axis: Vec<f64> = (0..65536).map(|i| 1.5 * i as f64).collect();
+        let c = RangeCrop::new(&axis, 60_000.0);
+        assert!(c.shown < c.total);
+        // The x label spans the 960-pixel canvas, the y label the
+        // 490-pixel plot height (text at scale 2).
+        assert!(
+            Canvas::text_width(&c.label(), 2) <= 960 - 20,
+            "{}",
+            c.label()
+        );
+        assert!(
+            Canvas::text_width(&c.short_label(), 2) <= 490,
+            "{}",
+            c.short_label()
+        );
     }
 }
