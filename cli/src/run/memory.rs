@@ -313,6 +313,25 @@ pub fn plan(r: &Resolved, azimuth: bool) -> Result<Plan, CliError> {
 }
 
 impl Plan {
+    /// `Ok` when the plan and `held` detections fit `limit` (the check
+    /// made as detections arrive).
+    ///
+    /// # Errors
+    /// [`CliError::Memory`] as [`Plan::check`], the detections included.
+    pub fn check_holding(&self, limit: &Limit, held: usize) -> Result<(), CliError> {
+        let bytes = (held as u64).saturating_mul(size_of::<Detection>() as u64);
+        let mut buffers = self.buffers.clone();
+        buffers.push(Buffer {
+            name: format!("{held} detections"),
+            bytes,
+        });
+        Plan {
+            total: self.total.saturating_add(bytes),
+            buffers,
+        }
+        .check(limit)
+    }
+
     /// `Ok` when the plan fits `limit`.
     ///
     /// # Errors

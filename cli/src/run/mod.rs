@@ -22,6 +22,7 @@ pub mod memory;
 mod plots;
 pub mod report;
 pub mod scene;
+mod stream;
 mod warnings;
 
 use std::io::{IsTerminal, Write};
@@ -30,13 +31,9 @@ use std::time::{Duration, Instant};
 
 use beatsim::mimo::{TdmCompensation, decode};
 use beatsim::noise::add_thermal_noise_f32;
-use beatsim::processing::FftPlan;
 use beatsim::processing::Symmetry;
 use beatsim::processing::maps::{MapOptions, RangeDopplerCube};
-use beatsim::processing::microdoppler::{
-    FrameLayout, RangeSelection, TimeDopplerSpec, TimeDopplerWork, time_doppler_axes,
-    time_doppler_frame,
-};
+use beatsim::processing::microdoppler::time_doppler_axes;
 use beatsim::reference::SynthesisOptions;
 use beatsim::synth::plan::{DIRECT_ERROR, synthesize};
 use beatsim::synth::synthesize_raw_f32;
@@ -49,11 +46,12 @@ pub use report::Match;
 pub use scene::Truth;
 
 use crate::error::CliError;
+use crate::output;
 use crate::output::adc::{Dither, Quantizer};
-use crate::output::staged::{MANIFEST, Staged, Staging};
-use crate::output::{self, npy};
+use crate::output::staged::{MANIFEST, Staging};
 use crate::scenario::model::FidelityMode;
 use crate::scenario::{MAX_SEED, Resolved, physics};
+use stream::{NpyStream, TimeDoppler};
 
 /// Options of `beatsim run`.
 #[derive(Clone, Debug, PartialEq)]
@@ -179,118 +177,6 @@ fn expected_files(r: &Resolved, azimuth: bool) -> Vec<&'static str> {
     }
     names.push(MANIFEST);
     names
-}
-
-/// A `.npy` file written frame by frame: the header with the whole run's
-/// shape first, then each frame's values.
-struct NpyStream {
-    file: Staged,
-    bytes: Vec<u8>,
-}
-
-impl NpyStream {
-    fn open(staging: &mut Staging, name: &str, dims: &[usize]) -> Result<Self, CliError> {
-        let mut file = staging.create(name)?;
-        file.write(&npy::header_c64(dims))?;
-        Ok(NpyStream {
-            file,
-            bytes: Vec::new(),
-        })
-    }
-
-    fn append(&mut self, frame: &[Complex32]) -> Result<(), CliError> {
-        self.bytes.clear();
-        npy::append_c64(frame, &mut self.bytes);
-        self.file.write(&self.bytes)
-    }
-}
-
-/// The buffers of the time-Doppler map, one column per frame.
-struct TimeDoppler {
-    layout: FrameLayout,
-    range_window: Vec<f32>,
-    doppler_window: Vec<f32>,
-    range_plan: FftPlan,
-    doppler_plan: FftPlan,
-    range_cube: Vec<Complex32>,
-    column: Vec<Complex32>,
-    power: Vec<f32>,
-    columns: Vec<f32>,
-}
-
-impl TimeDoppler {
-    fn new(r: &Resolved) -> Result<Self, CliError> {
-        let layout = FrameLayout::virtual_frames(&r.config);
-        let shape = layout.shape();
-        let p = &r.processing;
-        let (nr, nd) = (p.range_fft_len, p.doppler_fft_len);
-        let window = |w: beatsim::processing::Window, n: usize| {
-            let mut v = vec![0.0f32; n];
-            w.fill(Symmetry::Symmetric, &mut v)
-                .map_err(|e| CliError::run("time-Doppler window", e))?;
-            Ok::<_, CliError>(v)
-        };
-        let plan = |n: usize| FftPlan::new(n).map_err(|e| CliError::run("time-Doppler FFT", e));
-        Ok(TimeDoppler {
-            range_window: window(p.range_window, shape.samples)?,
-            doppler_window: window(p.doppler_window, shape.chirps)?,
-            range_plan: plan(nr)?,
-            doppler_plan: plan(nd)?,
-            range_cube: vec![Complex32::new(0.0, 0.0); shape.chirps * shape.channels * nr],
-            column: vec![Complex32::new(0.0, 0.0); nd],
-            power: vec![0.0; nr * nd],
-            columns: Vec::with_capacity(r.frames as usize * nd),
-            layout,
-        })
-    }
-
-    /// Appends the column of one frame's virtual cube.
-    fn add(&mut self, frame: &[Complex32]) -> Result<(), CliError> {
-        let nd = self.column.len();
-        let spec = TimeDopplerSpec {
-            range_window: &self.range_window,
-            doppler_window: &self.doppler_window,
-            gate: RangeSelection::All,
-            neighbours: 1,
-        };
-        let mut work = TimeDopplerWork {
-            range_plan: &mut self.range_plan,
-            doppler_plan: &mut self.doppler_plan,
-            range_cube: &mut self.range_cube,
-            column: &mut self.column,
-            power: &mut self.power,
-        };
-        let start = self.columns.len();
-        self.columns.resize(start + nd, 0.0);
-        time_doppler_frame(
-            &self.layout,
-            frame,
-            &spec,
-            &mut work,
-            &mut self.columns[start..],
-        )
-        .map_err(|e| CliError::run("time-Doppler map", e))?;
-        Ok(())
-    }
-}
-
-/// Refuses to hold more detections than the memory limit leaves.
-fn check_detections(
-    plan: &memory::Plan,
-    limit: &memory::Limit,
-    held: usize,
-) -> Result<(), CliError> {
-    let bytes = (held as u64).saturating_mul(std::mem::size_of::<Detection>() as u64);
-    let mut buffers = plan.buffers.clone();
-    buffers.push(memory::Buffer {
-        name: format!("{held} detections"),
-        bytes,
-    });
-    memory::Plan {
-        total: plan.total.saturating_add(bytes),
-        buffers,
-    }
-    .check(limit)
 }
 
 /// Runs a resolved scenario and writes its outputs; `report` receives the
@@ -517,11 +403,7 @@ pub fn run(
         let t = Instant::now();
         let (peaks, dropped) = detect::detect_peaks(&map, cfar)?;
         dropped_detections += dropped as u64;
-        check_detections(
-            &memory_plan,
-            &opts.memory_limit,
-            detections.len() + peaks.len(),
-        )?;
+        memory_plan.check_holding(&opts.memory_limit, detections.len() + peaks.len())?;
         for peak in &peaks {
             let (d, rb) = (peak.doppler_bin, peak.range_bin);
             let az = if azimuth {
