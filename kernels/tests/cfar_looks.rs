@@ -111,7 +111,7 @@ fn factors_invert_the_probability_for_every_statistic() {
                 let t = threshold_factor_with_looks(s, looks, p).unwrap();
                 let back = false_alarm_probability_with_looks(s, looks, t);
                 assert!(
-                    (back / p - 1.0).abs() < 1e-9,
+                    (back / p - 1.0).abs() < 1e-11,
                     "{s:?} L = {looks} p = {p}: T = {t}, P_fa(T) = {back}"
                 );
                 // more looks, less spread: a lower factor than one look's

@@ -28,6 +28,7 @@
 
 use super::gamma::{ln_cdf_and_survival, ln_density};
 use super::threshold::TrainingStatistic;
+use crate::window::golden_section_max;
 
 /// Log integrands below their maximum by more than this are dropped
 /// (`e^{−46} ≈ 10⁻²⁰`).
@@ -204,7 +205,8 @@ fn integrate(density: &Density, weights: impl Fn(f64, f64) -> [f64; 2]) -> [f64;
         [base + g0, base + g1]
     };
     let centre = libm::log(density.looks());
-    let mode = golden_section_max(|s| ln_integrand(s)[0], centre - 40.0, centre + 8.0);
+    // 40 steps shrink the 48-wide interval to 2·10⁻⁷
+    let mode = golden_section_max(&|s| ln_integrand(s)[0], centre - 40.0, centre + 8.0, 40).0;
     let width = curvature_width(|s| ln_integrand(s)[0], mode);
     let step = width / 4.0;
     let at_mode = ln_integrand(mode);
@@ -252,30 +254,6 @@ impl LogSum {
     fn ln_value(&self) -> f64 {
         self.base + libm::log(self.sum)
     }
-}
-
-/// The maximiser of a unimodal `f` on `[lo, hi]`, to `10⁻⁷`.
-fn golden_section_max(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
-    const INV_PHI: f64 = 0.618_033_988_749_894_9;
-    let mut x1 = hi - INV_PHI * (hi - lo);
-    let mut x2 = lo + INV_PHI * (hi - lo);
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    while hi - lo > 1e-7 {
-        if f1 < f2 {
-            lo = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = lo + INV_PHI * (hi - lo);
-            f2 = f(x2);
-        } else {
-            hi = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = hi - INV_PHI * (hi - lo);
-            f1 = f(x1);
-        }
-    }
-    0.5 * (lo + hi)
 }
 
 /// `1/√(−f'')` at the maximum `x` of `f` (central second difference with

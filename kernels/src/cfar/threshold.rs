@@ -196,8 +196,11 @@ pub fn threshold_factor(
 /// others integrals of the gamma cdf and density; see
 /// [`false_alarm_probability_with_looks`]): `T` is found by Newton's
 /// method on `ln P_fa` safeguarded by bisection, from a bracket grown from
-/// the one-look CA factor, to within about 10⁻¹² relative for CA and
-/// 10⁻¹⁰ for GO, SO and OS (the accuracy of their quadrature).
+/// the one-look CA factor, until `ln P_fa(T)` is within 10⁻¹³ of `ln P`
+/// (the factor reproduces `P` to 10⁻¹¹ relative for every statistic in
+/// `kernels/tests/cfar_looks.rs`, `P` from 0.3 to 10⁻¹⁰, 2 to 16 looks;
+/// GO, SO and OS evaluate `P_fa` itself to about 10⁻¹⁰, the accuracy of
+/// their quadrature).
 ///
 /// # Errors
 /// As [`threshold_factor`], and [`KernelError::OutOfRange`] (`looks`) for
@@ -256,16 +259,17 @@ pub(crate) fn solve_factor_with_looks(statistic: TrainingStatistic, looks: usize
 /// The root of a decreasing `g` with `g(0) > 0`, given `(g, g')`: Newton
 /// steps inside the bracket `(lo, hi)` that every evaluation narrows, a
 /// bisection where a step would leave it (or doubling while no upper end
-/// is known). Stops as [`newton`] does, or when the bracket is 4 ulps wide;
-/// a root beyond `f64::MAX` gives `f64::MAX`.
+/// is known). Stops where `|g| ≤ 10⁻¹³`, the step is below 4 ulps, the
+/// bracket is 4 ulps wide, or steps below 10⁻¹²·T stop shrinking (the
+/// evaluation noise); a root beyond `f64::MAX` gives `f64::MAX`.
 fn safeguarded_newton(g: impl Fn(f64) -> (f64, f64), start: f64) -> f64 {
     let (mut lo, mut hi) = (0.0_f64, f64::INFINITY);
     let mut t = start.clamp(f64::MIN_POSITIVE, f64::MAX);
     let mut last_step = f64::INFINITY;
     for _ in 0..200 {
         let (value, slope) = g(t);
-        if value == 0.0 {
-            return t;
+        if value.abs() <= 1e-13 {
+            return t; // ln P_fa within 10⁻¹³ of ln P
         }
         if value > 0.0 {
             lo = t;
@@ -286,7 +290,7 @@ fn safeguarded_newton(g: impl Fn(f64) -> (f64, f64), start: f64) -> f64 {
         let step = (next - t).abs();
         t = next;
         let narrow = hi.is_finite() && hi - lo <= 4.0 * f64::EPSILON * hi;
-        if narrow || step <= 4.0 * f64::EPSILON * t || (step <= 1e-10 * t && step > 0.5 * last_step)
+        if narrow || step <= 4.0 * f64::EPSILON * t || (step <= 1e-12 * t && step > 0.5 * last_step)
         {
             return t;
         }

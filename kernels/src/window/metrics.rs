@@ -133,12 +133,24 @@ fn dtft_abs<T: Sample>(w: &[T], f_bins: f64) -> f64 {
 }
 
 /// Maximum of a function unimodal on `[lo, hi]`, by golden-section search.
-fn golden_max(f: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+fn golden_max(f: &impl Fn(f64) -> f64, lo: f64, hi: f64) -> f64 {
+    golden_section_max(f, lo, hi, REFINE_STEPS).1
+}
+
+/// `(x, f(x))` at the larger of the two inner points after `steps`
+/// golden-section steps on a function unimodal on `[lo, hi]` (the interval
+/// shrinks by 0.618 a step); the value is the larger of the two values.
+pub(crate) fn golden_section_max(
+    f: &impl Fn(f64) -> f64,
+    mut lo: f64,
+    mut hi: f64,
+    steps: usize,
+) -> (f64, f64) {
     const INV_PHI: f64 = 0.618_033_988_749_894_8;
     let mut x1 = hi - INV_PHI * (hi - lo);
     let mut x2 = lo + INV_PHI * (hi - lo);
     let (mut f1, mut f2) = (f(x1), f(x2));
-    for _ in 0..REFINE_STEPS {
+    for _ in 0..steps {
         if f1 < f2 {
             lo = x1;
             x1 = x2;
@@ -153,7 +165,7 @@ fn golden_max(f: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
             f1 = f(x1);
         }
     }
-    f1.max(f2)
+    (if f1 >= f2 { x1 } else { x2 }, f1.max(f2))
 }
 
 #[cfg(test)]

@@ -29,6 +29,7 @@ mod design;
 mod metrics;
 
 pub use metrics::WindowMetrics;
+pub(crate) use metrics::golden_section_max;
 
 use crate::error::KernelError;
 
