@@ -87,6 +87,8 @@
 #![no_std]
 #![deny(missing_docs)]
 #![deny(unsafe_code)]
+// The SIMD kernel bodies (`simd/body/`) are compiled once per backend.
+#![allow(clippy::duplicate_mod)]
 
 #[cfg(feature = "std")]
 extern crate std;

@@ -8,6 +8,9 @@ use beatsim_kernels::backends::scalar;
 use beatsim_kernels::noise::add_complex_gaussian;
 use num_complex::Complex32;
 
+type WordsKernel = fn(&[u32], f32, &mut [Complex32]);
+type LanesKernel = fn(&mut [[u32; 8]; 4], f32, &mut [Complex32]);
+
 /// splitmix64 words for the tests.
 fn words(n: usize, seed: u64) -> Vec<u32> {
     let mut s = seed;
@@ -50,8 +53,7 @@ fn simd_is_bit_identical_to_scalar_including_tails_and_extremes() {
             vec![Complex32::new(0.5, -0.5); n],
         );
         scalar::noise::add_complex_gaussian(&bits[..2 * n], 3.0, &mut a);
-        let kernels: Vec<(_, fn(&[u32], f32, &mut [Complex32]))> =
-            simd_backends!(noise::add_complex_gaussian);
+        let kernels: Vec<(_, WordsKernel)> = simd_backends!(noise::add_complex_gaussian);
         for (name, kernel) in kernels {
             let mut b = b.clone();
             kernel(&bits[..2 * n], 3.0, &mut b);
@@ -241,8 +243,7 @@ fn lanes_draw_each_generator_in_order_and_backends_agree_bit_for_bit() {
         let mut s_scalar = lane_state();
         let mut a = vec![Complex32::new(0.25, 0.0); len];
         scalar::noise::add_complex_gaussian_lanes(&mut s_scalar, 1.5, &mut a);
-        let kernels: Vec<(_, fn(&mut [[u32; 8]; 4], f32, &mut [Complex32]))> =
-            simd_backends!(noise::add_complex_gaussian_lanes);
+        let kernels: Vec<(_, LanesKernel)> = simd_backends!(noise::add_complex_gaussian_lanes);
         for (name, kernel) in kernels {
             let mut s_simd = lane_state();
             let mut b = vec![Complex32::new(0.25, 0.0); len];

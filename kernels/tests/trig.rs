@@ -9,12 +9,11 @@ use common::{SINCOS_BOUND, SplitMix64, centred};
 
 type SliceKernel = fn(&[f32], &mut [f32], &mut [f32]);
 type FixedKernel = fn(&[u32], &mut [f32], &mut [f32]);
+/// A slice kernel over inputs of type `T`, by backend name.
+type Named<T> = (&'static str, fn(&[T], &mut [f32], &mut [f32]));
 
 /// `(name, sin, cos)` of every SIMD backend's slice kernel on `x`.
-fn simd_outputs<T>(
-    kernels: Vec<(&'static str, fn(&[T], &mut [f32], &mut [f32]))>,
-    x: &[T],
-) -> Vec<(&'static str, Vec<f32>, Vec<f32>)> {
+fn simd_outputs<T>(kernels: Vec<Named<T>>, x: &[T]) -> Vec<(&'static str, Vec<f32>, Vec<f32>)> {
     kernels
         .into_iter()
         .map(|(name, kernel)| {
