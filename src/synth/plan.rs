@@ -397,7 +397,9 @@ pub fn plan(config: &RadarConfig, paths: &[Path], tolerance: f64) -> Result<Plan
         .ok_or(Error::OutOfRange {
             parameter: "tolerance",
             value: tolerance,
-            min: 2.0 * DIRECT_ERROR,
+            // The model's share cannot be traded away below its floor (the
+            // truncation of the second-order motion model, every effect on).
+            min: 2.0 * DIRECT_ERROR + model_error_bound,
             max: f64::INFINITY,
         })?;
     Ok(Plan {
