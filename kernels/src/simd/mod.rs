@@ -140,6 +140,15 @@ macro_rules! with_entry_points {
         }
     };
 }
+// Without SIMD (the Cortex-M4F) only the dispatch module uses the list.
+#[cfg_attr(
+    not(any(
+        target_feature = "sse2",
+        all(target_feature = "neon", target_arch = "aarch64"),
+        target_feature = "simd128"
+    )),
+    allow(unused_imports)
+)]
 pub(crate) use with_entry_points;
 
 /// Generates a SIMD backend's entry points (in the backend's module, whose
@@ -147,6 +156,14 @@ pub(crate) use with_entry_points;
 /// body, `portable` plainly, `avx2` inside `#[target_feature(enable =
 /// "avx2,fma")]` behind a check of the CPU. Each body is thus compiled once
 /// per backend, into its entry point.
+#[cfg_attr(
+    not(any(
+        target_feature = "sse2",
+        all(target_feature = "neon", target_arch = "aarch64"),
+        target_feature = "simd128"
+    )),
+    allow(unused_macros)
+)]
 macro_rules! backend_entry_points {
     ($kind:ident; root { $($root:tt)* } $($module:ident { $($fns:tt)* })*) => {
         #[allow(unused_imports)]
