@@ -19,7 +19,7 @@
 //! `r̈ = (|v|² − (û·v)²)/r + û·a` (tangential motion curves the range even at
 //! constant velocity), and `r⃛ = 3(ẏ_⊥·a_⊥ − ṙ|ẏ_⊥|²/r)/r` is bounded over
 //! the frame from the tangential speed and acceleration
-//! ([`Relative::distance_jerk_bound`]; `T` the frame's last sample time,
+//! (derived in docs/MODEL.md, "Second-order motion"; `T` the frame's last sample time,
 //! `ρ = r − |v|T − ½|a|T²` the closest the point can come). The path's [`PathMotion`] holds the reference
 //! pair's `R̈ = ½(r̈_tx + r̈_rx)`, the direction rates `(v − (û·v)û)/r`
 //! (plane wave) or the point velocity `v` (near field), the largest
