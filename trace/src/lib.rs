@@ -58,11 +58,13 @@ pub mod image;
 pub mod import;
 pub mod material;
 pub mod mesh;
+pub mod motion;
 pub mod polarization;
 pub mod primitives;
 pub mod ray;
 pub mod scene;
 pub mod to_path;
+pub mod trajectory;
 
 pub use bvh::Bvh;
 pub use error::Error;
@@ -70,6 +72,8 @@ pub use image::{ImageOptions, Leg, PlanarFace, ScatterPath, SpecularPath, Traced
 pub use import::{Format, ImportLimits, Imported, ImportedMaterial, load};
 pub use material::{Electrical, Fresnel, ItuMaterial, Material};
 pub use mesh::{Mesh, Triangle};
+pub use motion::RigidMotion;
 pub use ray::{BruteForce, Hit, Ray, RayCaster};
 pub use scene::{Radar, Scene};
 pub use to_path::{RadarPath, to_paths};
+pub use trajectory::{Interpolation, Pose, Trajectory, Waypoint};

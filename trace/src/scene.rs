@@ -20,6 +20,7 @@ use glam::DVec3;
 use crate::error::Error;
 use crate::material::Material;
 use crate::mesh::Mesh;
+use crate::motion::RigidMotion;
 
 /// A gain pattern shared between scenes (any [`GainPattern`]).
 pub type SharedPattern = Arc<dyn GainPattern + Send + Sync>;
@@ -121,6 +122,7 @@ impl Radar {
 pub struct Scene {
     mesh: Mesh,
     slot_materials: Vec<Material>,
+    slot_motions: Vec<RigidMotion>,
     scatterers: Vec<PointTarget>,
     radar: Radar,
 }
@@ -164,9 +166,11 @@ impl Scene {
             }
             s.rcs.validate()?;
         }
+        let slot_motions = vec![RigidMotion::STATIC; slot_materials.len()];
         Ok(Scene {
             mesh,
             slot_materials,
+            slot_motions,
             scatterers,
             radar,
         })
@@ -180,6 +184,42 @@ impl Scene {
     /// The material of slot `slot` (`None` past the mesh's slots).
     pub fn slot_material(&self, slot: u32) -> Option<Material> {
         self.slot_materials.get(slot as usize).copied()
+    }
+
+    /// The scene with the rigid motions of the slots `motions` names (by
+    /// [`material_names`](Mesh::material_names); other slots stay static,
+    /// names without a slot are ignored): the velocities of the surfaces
+    /// at the scene's instant.
+    ///
+    /// # Errors
+    /// As [`RigidMotion::validate`].
+    pub fn with_slot_motions(
+        mut self,
+        motions: &BTreeMap<String, RigidMotion>,
+    ) -> Result<Self, Error> {
+        for (slot, name) in self.mesh.material_names().iter().enumerate() {
+            if let Some(m) = motions.get(name) {
+                m.validate()?;
+                self.slot_motions[slot] = *m;
+            }
+        }
+        Ok(self)
+    }
+
+    /// The rigid motion of slot `slot` (static past the mesh's slots).
+    pub fn slot_motion(&self, slot: u32) -> RigidMotion {
+        self.slot_motions
+            .get(slot as usize)
+            .copied()
+            .unwrap_or(RigidMotion::STATIC)
+    }
+
+    /// Velocity of the material point at `point_m` on triangle `triangle`,
+    /// m/s (zero past the mesh's end).
+    pub fn surface_velocity_mps(&self, triangle: usize, point_m: DVec3) -> DVec3 {
+        self.mesh
+            .face_slot(triangle)
+            .map_or(DVec3::ZERO, |s| self.slot_motion(s).velocity_at(point_m))
     }
 
     /// The material of triangle `triangle` (`None` past the mesh's end).

@@ -53,7 +53,9 @@ use glam::DVec3;
 use num_complex::Complex64;
 
 use crate::error::Error;
-use crate::image::{ScatterPath, SpecularPath, Traced, leg_polarization, specular_polarization};
+use crate::image::{
+    Leg, ScatterPath, SpecularPath, Traced, leg_polarization, specular_polarization,
+};
 use crate::scene::{Radar, Scene};
 
 /// Where a specular path's [`PathGeometry::NearField`] points sit on the
@@ -135,10 +137,11 @@ pub fn specular_to_path_with(
     let (o, pl) = (radar.platform.orientation, &radar.platform);
     let i = traced.leg.reflection;
     let (txs, rxs) = (elements(radar, true), elements(radar, false));
-    // d = a_rx0 − I(a_tx0), ḋ = (1 − M)v, d̈ = (1 − M)a, radar frame.
+    // d = a_rx0 − I(a_tx0), ḋ = (1 − M)v − ṫ, d̈ = (1 − M)a − ẗ, radar frame.
+    let (t_rate, t_accel) = reflection_rates(&traced.leg);
     let rel = |x: DVec3| o.to_body(x);
-    let vel = rel(pl.velocity_mps - i.vector(pl.velocity_mps));
-    let acc = rel(pl.acceleration_mps2 - i.vector(pl.acceleration_mps2));
+    let vel = rel(pl.velocity_mps - i.vector(pl.velocity_mps) - t_rate);
+    let acc = rel(pl.acceleration_mps2 - i.vector(pl.acceleration_mps2) - t_accel);
     let d_of = |m: usize, n: usize| rel(rxs[n] - i.point(txs[m]));
     let motion_of = |m: usize, n: usize| distance_motion(d_of(m, n), vel, acc, horizon);
     let reference = motion_of(0, 0)?;
@@ -159,13 +162,13 @@ pub fn specular_to_path_with(
     let v = pl.velocity_mps;
     let ((first, first_v), (last, last_v)) = match model {
         SpecularModel::OppositeImages => (
-            (inv.point(rxs[0]), inv.vector(v)),
-            (i.point(txs[0]), i.vector(v)),
+            (inv.point(rxs[0]), inv.vector(v - t_rate)),
+            (i.point(txs[0]), i.vector(v) + t_rate),
         ),
         SpecularModel::Midpoint => {
             let q = 0.5 * (i.point(txs[0]) + rxs[0]);
-            let q_rate = 0.5 * (i.vector(v) + v);
-            ((inv.point(q), inv.vector(q_rate)), (q, q_rate))
+            let q_rate = 0.5 * (i.vector(v) + t_rate + v);
+            ((inv.point(q), inv.vector(q_rate - t_rate)), (q, q_rate))
         }
     };
     let last_point = rel(last - pl.position_m);
@@ -224,6 +227,26 @@ pub fn specular_to_path_with(
         })
         .collect::<Vec<_>>();
     Ok(with_separability(path, array, &exact))
+}
+
+/// First and second time derivatives of the translation `t` of a leg's
+/// composed reflection `I(x) = M x + t` when its faces move: each mirror
+/// `R_j(x) = x − 2(n̂_j·x − o_j)n̂_j` has its plane offset `o_j` move with
+/// the normal velocity `n̂_j·v_j` of its material point at the reflection
+/// point, so `ṫ_j = M_j ṫ_{j−1} + 2(n̂_j·v_j)n̂_j` (and the same with the
+/// accelerations). By Fermat's principle the reflection point's sliding
+/// adds nothing to the first derivative: the range rate is exact for any
+/// rigid motion, rotation included; the turning of a rotating face's normal
+/// within the frame is left out of `ẗ`.
+fn reflection_rates(leg: &Leg) -> (DVec3, DVec3) {
+    let (mut rate, mut accel) = (DVec3::ZERO, DVec3::ZERO);
+    for b in &leg.bounces {
+        let n = b.normal;
+        let mirror = |x: DVec3| x - 2.0 * n.dot(x) * n;
+        rate = mirror(rate) + 2.0 * n.dot(b.velocity_mps) * n;
+        accel = mirror(accel) + 2.0 * n.dot(b.acceleration_mps2) * n;
+    }
+    (rate, accel)
 }
 
 /// Scene positions of the Tx (`tx = true`) or Rx elements at the reference
@@ -306,13 +329,17 @@ pub fn scatter_to_path(scene: &Scene, traced: &ScatterPath) -> Result<RadarPath,
     // The scatterer's images: seen from the Tx side and from the Rx side.
     let to_tx = traced.departure_leg.reflection.inverse();
     let to_rx = traced.arrival_leg.reflection;
+    // Moving faces translate the images: I_dep⁻¹(s) = Mᵀ(s − t) moves at
+    // Mᵀ(v_s − ṫ), I_arr(s) = M s + t at M v_s + ṫ.
+    let (dep_rate, dep_accel) = reflection_rates(&traced.departure_leg);
+    let (arr_rate, arr_accel) = reflection_rates(&traced.arrival_leg);
     let rel = |x: DVec3| o.to_body(x);
     let first = rel(to_tx.point(s) - pl.position_m);
     let last = rel(to_rx.point(s) - pl.position_m);
-    let first_v = rel(to_tx.vector(target.velocity_mps) - pl.velocity_mps);
-    let last_v = rel(to_rx.vector(target.velocity_mps) - pl.velocity_mps);
-    let first_a = rel(to_tx.vector(target.acceleration_mps2) - pl.acceleration_mps2);
-    let last_a = rel(to_rx.vector(target.acceleration_mps2) - pl.acceleration_mps2);
+    let first_v = rel(to_tx.vector(target.velocity_mps - dep_rate) - pl.velocity_mps);
+    let last_v = rel(to_rx.vector(target.velocity_mps) + arr_rate - pl.velocity_mps);
+    let first_a = rel(to_tx.vector(target.acceleration_mps2 - dep_accel) - pl.acceleration_mps2);
+    let last_a = rel(to_rx.vector(target.acceleration_mps2) + arr_accel - pl.acceleration_mps2);
     let side = |point: Vec3, v: Vec3, a: Vec3, elements: &[Vec3]| {
         elements
             .iter()

@@ -7,6 +7,7 @@ use glam::{DMat3, DVec3};
 
 use crate::material::Material;
 use crate::mesh::Mesh;
+use crate::motion::RigidMotion;
 use crate::scene::Scene;
 
 /// An affine isometry `x ↦ M·x + t` (a composition of mirror reflections:
@@ -76,6 +77,8 @@ pub struct PlanarFace {
     pub slot: u32,
     /// Its material.
     pub material: Material,
+    /// The rigid motion of its slot ([`Scene::slot_motion`]).
+    pub motion: RigidMotion,
 }
 
 impl PlanarFace {
@@ -155,6 +158,7 @@ pub fn planar_faces(scene: &Scene, epsilon_m: f64) -> Vec<PlanarFace> {
                     triangles: vec![i as u32],
                     slot,
                     material,
+                    motion: scene.slot_motion(slot),
                 });
             }
         }

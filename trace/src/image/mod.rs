@@ -128,6 +128,11 @@ pub struct Bounce {
     /// Its Fresnel coefficients at the incidence and the carrier (without
     /// the specular factor `√(1 − roughness)`).
     pub fresnel: Fresnel,
+    /// Velocity of the face's material point at the reflection point,
+    /// scene frame, m/s (zero for a static face).
+    pub velocity_mps: DVec3,
+    /// Acceleration of that material point, m/s².
+    pub acceleration_mps2: DVec3,
 }
 
 /// The geometry of a specular path between two points: a leg.

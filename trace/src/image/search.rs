@@ -203,6 +203,8 @@ impl Search<'_> {
                 incidence_rad: cos.acos(),
                 material: face.material,
                 fresnel: face.material.fresnel(cos, self.frequency_hz),
+                velocity_mps: face.motion.velocity_at(p),
+                acceleration_mps2: face.motion.acceleration_at(p),
             });
             direction = reflected(direction, face.normal);
         }
