@@ -167,6 +167,7 @@ fn s2_localization() -> Option<Scenario> {
             velocity_mps: Some(core.platform.velocity_mps.to_array()),
             orientation: None,
             waypoints: None,
+            interpolation: None,
         }),
         targets,
         ..Default::default()
@@ -247,6 +248,7 @@ fn s2_wall_check() -> Option<Scenario> {
         velocity_mps: Some([0.5, 0.0, 0.0]),
         orientation: None,
         waypoints: None,
+        interpolation: None,
     });
     let reflector = [3.0, 1.5, 1.5];
     let boresight = [-reflector[0], -reflector[1], 0.5 - reflector[2]];
@@ -350,6 +352,7 @@ fn s1_site(site: &str, lateral_m: f64) -> Scenario {
             velocity_mps: Some([0.0; 3]),
             orientation: None,
             waypoints: None,
+            interpolation: None,
         }),
         targets: vec![Target {
             name: Some(format!("site {site}")),

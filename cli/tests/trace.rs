@@ -364,3 +364,47 @@ fn pruned_paths_change_the_cube_within_the_reported_bound() {
     assert!(largest / rms <= bound + 1e-5, "{} > {bound}", largest / rms);
     assert!(largest > 0.0, "some path was left out");
 }
+
+#[test]
+fn a_moving_wall_closes_at_its_own_speed_plus_the_radars() {
+    let dir = scratch("moving-wall");
+    let file = dir.join("moving.toml");
+    let text = show("s2-wall-check").replacen(
+        "position_m = [3.2, 0.0, 1.5]",
+        "position_m = [3.2, 0.0, 1.5]\nvelocity_mps = [-1.0, 0.0, 0.0]",
+        1,
+    );
+    std::fs::write(&file, text).unwrap();
+    let out = run_file(&file);
+    let wall: Vec<_> = paths(&out)
+        .into_iter()
+        .filter(|r| r.3 == "wall/plate")
+        .collect();
+    // Radar at 0.5 m/s towards the wall, the wall at 1 m/s towards the
+    // radar: the normal-incidence echo closes at 1.5 m/s.
+    assert_eq!(wall.len(), 1, "{wall:?}");
+    assert!((wall[0].0 - 3.2).abs() < 1e-9, "{wall:?}");
+    assert!((wall[0].1 + 1.5).abs() < 1e-9, "{wall:?}");
+}
+
+#[test]
+fn bad_trajectories_stop_at_their_line() {
+    fails(
+        "interp",
+        "shape = \"plate\"",
+        "interpolation = \"linear\"\nshape = \"plate\"",
+        &["interpolation", "waypoints"],
+    );
+    fails(
+        "spin",
+        "position_m = [3.2, 0.0, 1.5]",
+        "angular_velocity_dps = [0.0, 0.0, 1e9]",
+        &["angular_velocity_dps"],
+    );
+    fails(
+        "both",
+        "position_m = [3.2, 0.0, 1.5]",
+        "position_m = [3.2, 0.0, 1.5]\nwaypoints = [{ time_s = 0.0, position_m = [3.2, 0.0, 1.5] }]",
+        &["waypoints set the pose"],
+    );
+}

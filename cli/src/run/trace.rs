@@ -11,12 +11,14 @@ use std::sync::Arc;
 
 use beatsim::target::PointTarget;
 use beatsim::{GainPattern, Path, Vec3};
-use beatsim_trace::{Bvh, ImageOptions, Leg, Material, Mesh, Radar, RadarPath, Scene};
+use beatsim_trace::{
+    Bvh, ImageOptions, Leg, Material, Mesh, Radar, RadarPath, RigidMotion, Scene,
+};
 
 use crate::detections::TracedRow;
 use crate::error::CliError;
 use crate::scenario::Resolved;
-use crate::scenario::model::PatternModel;
+use crate::scenario::model::{PatternModel, SceneObject};
 
 /// An element pattern the trace crate can share across threads: the
 /// scenario's owned pattern model.
@@ -28,11 +30,22 @@ impl GainPattern for OwnedPattern {
     }
 }
 
-/// The static world every frame is traced in.
+/// The world every frame is traced in: the objects' meshes with their
+/// slots renamed `object/slot`, and the world mesh and BVH built once when
+/// nothing moves.
 pub struct World {
-    mesh: Mesh,
+    /// Each object with its renamed slots.
+    objects: Vec<SceneObject>,
     materials: BTreeMap<String, Material>,
+    /// The posed world when every object is still.
+    fixed: Option<Posed>,
+}
+
+/// The world mesh at one time, its BVH and the motion of each slot.
+struct Posed {
+    mesh: Mesh,
     bvh: Bvh,
+    motions: BTreeMap<String, RigidMotion>,
 }
 
 /// The traced paths of one frame: named core paths and their rows.
@@ -52,8 +65,7 @@ impl World {
         if r.objects.is_empty() {
             return Ok(None);
         }
-        let fail = |e: beatsim_trace::Error| CliError::Run(format!("building the scene: {e}"));
-        let mut mesh = Mesh::default();
+        let mut objects = Vec::with_capacity(r.objects.len());
         let mut materials = BTreeMap::new();
         for o in &r.objects {
             let names: Vec<String> = o
@@ -71,32 +83,59 @@ impl World {
                 o.mesh.face_slots().to_vec(),
                 names,
             )
-            .map_err(fail)?;
-            mesh.append(&renamed).map_err(fail)?;
+            .map_err(build_error)?;
+            objects.push(SceneObject {
+                mesh: renamed,
+                ..o.clone()
+            });
+        }
+        let mut world = World {
+            objects,
+            materials,
+            fixed: None,
+        };
+        if world.objects.iter().all(|o| o.trajectory.is_static()) {
+            world.fixed = Some(world.posed(0.0)?);
+        }
+        Ok(Some(world))
+    }
+
+    /// The world mesh, its BVH and the slots' motions at `t_s`.
+    fn posed(&self, t_s: f64) -> Result<Posed, CliError> {
+        let mut mesh = Mesh::default();
+        let mut motions = BTreeMap::new();
+        for o in &self.objects {
+            let (m, motion) = o.posed(t_s);
+            if !motion.is_static() {
+                for name in m.material_names() {
+                    motions.insert(name.clone(), motion);
+                }
+            }
+            mesh.append(&m).map_err(build_error)?;
         }
         let bvh = Bvh::new(&mesh);
-        Ok(Some(World {
-            mesh,
-            materials,
-            bvh,
-        }))
+        Ok(Posed { mesh, bvh, motions })
     }
 
     /// Triangles in the world.
     pub fn triangles(&self) -> usize {
-        self.mesh.len()
+        self.objects.iter().map(|o| o.mesh.len()).sum()
     }
 
-    /// Every triangle edge projected on the scene's x–y plane, m (edges
-    /// that project to a point, such as a wall's vertical ones, left out).
+    /// Every triangle edge at `t = 0` projected on the scene's x–y plane,
+    /// m (edges that project to a point, such as a wall's vertical ones,
+    /// left out).
     pub fn top_edges(&self) -> Vec<([f64; 2], [f64; 2])> {
-        let mut out = Vec::with_capacity(3 * self.mesh.len());
-        for t in self.mesh.triangles() {
-            for k in 0..3 {
-                let (a, b) = (t.vertices[k], t.vertices[(k + 1) % 3]);
-                let (a, b) = ([a.x, a.y], [b.x, b.y]);
-                if a != b {
-                    out.push((a, b));
+        let mut out = Vec::new();
+        for o in &self.objects {
+            let (mesh, _) = o.posed(0.0);
+            for t in mesh.triangles() {
+                for k in 0..3 {
+                    let (a, b) = (t.vertices[k], t.vertices[(k + 1) % 3]);
+                    let (a, b) = ([a.x, a.y], [b.x, b.y]);
+                    if a != b {
+                        out.push((a, b));
+                    }
                 }
             }
         }
@@ -127,13 +166,22 @@ impl World {
                 ..nt.target
             })
             .collect();
-        let scene =
-            Scene::new(self.mesh.clone(), &self.materials, scatterers, radar).map_err(fail)?;
+        let posed;
+        let world = match &self.fixed {
+            Some(p) => p,
+            None => {
+                posed = self.posed(t)?;
+                &posed
+            }
+        };
+        let scene = Scene::new(world.mesh.clone(), &self.materials, scatterers, radar)
+            .and_then(|s| s.with_slot_motions(&world.motions))
+            .map_err(fail)?;
         let options = ImageOptions {
             max_order: r.propagation.max_bounces,
             ..ImageOptions::default()
         };
-        let traced = beatsim_trace::trace(&scene, &self.bvh, &options).map_err(fail)?;
+        let traced = beatsim_trace::trace(&scene, &world.bvh, &options).map_err(fail)?;
         let horizon_s = scene.radar().frame_horizon_s();
         let wavelength_m = r.config.waveform().wave_speed_mps() / scene.radar().carrier_hz();
         let mut out = TracedFrame {
@@ -161,7 +209,7 @@ impl World {
         };
         for s in &traced.specular {
             let rp = beatsim_trace::to_path::specular_to_path(&scene, s).map_err(fail)?;
-            let faces = self.face_names(&traced.faces, &s.leg);
+            let faces = face_names(scene.mesh(), &traced.faces, &s.leg);
             let name = format!("image k={}: {}", s.leg.order(), faces.join(", "));
             let points_m = s.leg.bounces.iter().map(|b| b.point_m).collect();
             push(name, rp, s.departure, faces, points_m, s.leg.order());
@@ -170,10 +218,10 @@ impl World {
         // its echoes via the faces are added here.
         for s in traced.scattered.iter().filter(|s| s.order() > 0) {
             let rp = beatsim_trace::to_path::scatter_to_path(&scene, s).map_err(fail)?;
-            let mut faces = self.face_names(&traced.faces, &s.departure_leg);
+            let mut faces = face_names(scene.mesh(), &traced.faces, &s.departure_leg);
             let target = &r.targets[s.scatterer].name;
             faces.push(format!("target:{target}"));
-            faces.extend(self.face_names(&traced.faces, &s.arrival_leg));
+            faces.extend(face_names(scene.mesh(), &traced.faces, &s.arrival_leg));
             let name = format!("{target} via k={}: {}", s.order(), faces.join(", "));
             let target_m = scene.scatterers()[s.scatterer].position_m;
             let points_m = s
@@ -188,19 +236,24 @@ impl World {
         }
         Ok(out)
     }
+}
 
-    /// `object/slot` of every reflection of `leg`.
-    fn face_names(&self, faces: &[beatsim_trace::PlanarFace], leg: &Leg) -> Vec<String> {
-        let names = self.mesh.material_names();
-        leg.bounces
-            .iter()
-            .map(|b| {
-                let slot = faces[b.face].slot as usize;
-                names
-                    .get(slot)
-                    .cloned()
-                    .unwrap_or_else(|| format!("slot {slot}"))
-            })
-            .collect()
-    }
+/// `object/slot` of every reflection of `leg`.
+fn face_names(mesh: &Mesh, faces: &[beatsim_trace::PlanarFace], leg: &Leg) -> Vec<String> {
+    let names = mesh.material_names();
+    leg.bounces
+        .iter()
+        .map(|b| {
+            let slot = faces[b.face].slot as usize;
+            names
+                .get(slot)
+                .cloned()
+                .unwrap_or_else(|| format!("slot {slot}"))
+        })
+        .collect()
+}
+
+/// A mesh error while the world is put together.
+fn build_error(e: beatsim_trace::Error) -> CliError {
+    CliError::Run(format!("building the scene: {e}"))
 }

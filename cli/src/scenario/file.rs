@@ -310,6 +310,9 @@ pub struct Platform {
     /// Positions at increasing times, linearly interpolated.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub waypoints: Option<Vec<Waypoint>>,
+    /// How `waypoints` are joined: `linear` (default) or `catmull_rom`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interpolation: Option<String>,
 }
 
 /// One waypoint.
@@ -321,6 +324,10 @@ pub struct Waypoint {
     /// Position, m.
     #[serde(deserialize_with = "exact::array")]
     pub position_m: [f64; 3],
+    /// Orientation at this time (default: the trajectory's `orientation`,
+    /// or identity); slerped between waypoints.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub orientation: Option<Orientation>,
 }
 
 /// An orientation: yaw/pitch/roll in degrees, or the body x and y axes in
@@ -635,6 +642,29 @@ pub struct Object {
     /// The object's axes in the scene (default identity).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub orientation: Option<Orientation>,
+    /// Velocity of the object's origin, m/s (default 0); not with
+    /// `waypoints`.
+    #[serde(
+        default,
+        deserialize_with = "exact::optional",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub velocity_mps: Option<[f64; 3]>,
+    /// Angular velocity about the object's origin, scene axes, degrees per
+    /// second (default 0); not with `waypoints`.
+    #[serde(
+        default,
+        deserialize_with = "exact::optional",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub angular_velocity_dps: Option<[f64; 3]>,
+    /// Poses at increasing times (instead of `position_m`, `velocity_mps`
+    /// and `angular_velocity_dps`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub waypoints: Option<Vec<Waypoint>>,
+    /// How `waypoints` are joined: `linear` (default) or `catmull_rom`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interpolation: Option<String>,
     /// Material of each of the shape's material slots.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub materials: Vec<MaterialAssignment>,

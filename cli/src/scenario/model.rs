@@ -55,10 +55,24 @@ impl PatternModel {
 pub struct SceneObject {
     /// Name.
     pub name: String,
-    /// The mesh in scene coordinates.
+    /// The mesh in the object's own frame.
     pub mesh: beatsim_trace::Mesh,
     /// The material of each of the mesh's slots.
     pub materials: Vec<beatsim_trace::Material>,
+    /// Where the object's frame is when.
+    pub trajectory: beatsim_trace::Trajectory,
+}
+
+impl SceneObject {
+    /// The mesh in scene coordinates at `t_s` and the rigid motion of its
+    /// surfaces then.
+    pub fn posed(&self, t_s: f64) -> (beatsim_trace::Mesh, beatsim_trace::RigidMotion) {
+        let pose = self.trajectory.pose_at(t_s);
+        (
+            self.mesh.transformed(pose.orientation, pose.position_m),
+            pose.motion,
+        )
+    }
 }
 
 /// `[propagation]` resolved.
@@ -103,52 +117,6 @@ impl AdcSettings {
     pub fn code_limits(&self) -> (i32, i32) {
         let half = 1i32 << (self.bits - 1);
         (-half, half - 1)
-    }
-}
-
-/// How the platform moves.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Motion {
-    /// Constant velocity from a start position.
-    Linear {
-        /// Position at t = 0, m.
-        position_m: Vec3,
-        /// Velocity, m/s.
-        velocity_mps: Vec3,
-    },
-    /// Piecewise-linear through waypoints `(time_s, position_m)`, strictly
-    /// increasing in time; held still before the first and after the last.
-    Waypoints(Vec<(f64, Vec3)>),
-}
-
-impl Motion {
-    /// Position and velocity at time `t_s`.
-    pub fn state(&self, t_s: f64) -> (Vec3, Vec3) {
-        match self {
-            Motion::Linear {
-                position_m,
-                velocity_mps,
-            } => (*position_m + *velocity_mps * t_s, *velocity_mps),
-            Motion::Waypoints(w) => {
-                let (Some(first), Some(last)) = (w.first(), w.last()) else {
-                    return (Vec3::ZERO, Vec3::ZERO);
-                };
-                if t_s < first.0 || w.len() == 1 {
-                    return (first.1, Vec3::ZERO);
-                }
-                if t_s >= last.0 {
-                    return (last.1, Vec3::ZERO);
-                }
-                for pair in w.windows(2) {
-                    let ((t0, p0), (t1, p1)) = (pair[0], pair[1]);
-                    if t_s >= t0 && t_s < t1 {
-                        let v = (p1 - p0) * (1.0 / (t1 - t0));
-                        return (p0 + v * (t_s - t0), v);
-                    }
-                }
-                (last.1, Vec3::ZERO)
-            }
-        }
     }
 }
 
@@ -266,9 +234,10 @@ pub struct Resolved {
     pub noise: bool,
     /// The ADC.
     pub adc: AdcSettings,
-    /// Platform motion.
-    pub motion: Motion,
-    /// Platform orientation.
+    /// Platform trajectory.
+    pub platform_trajectory: beatsim_trace::Trajectory,
+    /// The `[platform] orientation` (the radar's axes wherever the
+    /// trajectory does not turn them).
     pub orientation: Orientation,
     /// Point targets.
     pub targets: Vec<NamedTarget>,
@@ -296,12 +265,18 @@ pub struct Resolved {
 impl Resolved {
     /// The platform at time `t_s`.
     pub fn platform_at(&self, t_s: f64) -> Platform {
-        let (position_m, velocity_mps) = self.motion.state(t_s);
+        let pose = self.platform_trajectory.pose_at(t_s);
+        // The given axes exactly where the trajectory keeps them.
+        let orientation = if pose.orientation == self.orientation.to_quat() {
+            self.orientation
+        } else {
+            Orientation::from_quat(pose.orientation).unwrap_or(self.orientation)
+        };
         Platform {
-            position_m,
-            velocity_mps,
-            acceleration_mps2: Vec3::ZERO,
-            orientation: self.orientation,
+            position_m: pose.position_m,
+            velocity_mps: pose.motion.velocity_mps,
+            acceleration_mps2: pose.motion.acceleration_mps2,
+            orientation,
         }
     }
 
@@ -311,25 +286,3 @@ impl Resolved {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn waypoints_interpolate_and_hold_outside_their_times() {
-        let m = Motion::Waypoints(vec![
-            (0.0, Vec3::new(0.0, 0.0, 0.0)),
-            (2.0, Vec3::new(2.0, 4.0, 0.0)),
-            (3.0, Vec3::new(2.0, 4.0, 1.0)),
-        ]);
-        // At the first waypoint the platform already moves along the first segment.
-        assert_eq!(m.state(0.0), (Vec3::ZERO, Vec3::new(1.0, 2.0, 0.0)));
-        assert_eq!(
-            m.state(1.0),
-            (Vec3::new(1.0, 2.0, 0.0), Vec3::new(1.0, 2.0, 0.0))
-        );
-        assert_eq!(m.state(2.5).1, Vec3::new(0.0, 0.0, 1.0));
-        assert_eq!(m.state(-1.0), (Vec3::ZERO, Vec3::ZERO));
-        assert_eq!(m.state(5.0), (Vec3::new(2.0, 4.0, 1.0), Vec3::ZERO));
-    }
-}

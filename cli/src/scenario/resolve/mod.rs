@@ -46,7 +46,7 @@ pub const MAX_SPEED_MPS: f64 = 1e8;
 pub fn resolve(ctx: &Ctx<'_>, s: &file::Scenario) -> Result<Resolved, ScenarioError> {
     let (frames, seed) = run_length(ctx, s)?;
     let (radar, radar_file) = radar::radar(ctx, &s.radar)?;
-    let (motion, orientation) = scene::platform(ctx, s.platform.as_ref())?;
+    let (platform_trajectory, orientation) = scene::platform(ctx, s.platform.as_ref())?;
     let targets = scene::targets(ctx, &s.targets)?;
     let paths = scene::paths(ctx, &s.paths, radar.config.front_end())?;
     let carrier_hz = radar.config.waveform().centre_frequency_hz();
@@ -74,7 +74,7 @@ pub fn resolve(ctx: &Ctx<'_>, s: &file::Scenario) -> Result<Resolved, ScenarioEr
         rx_pattern: radar.rx_pattern,
         noise: radar.noise,
         adc: radar.adc,
-        motion,
+        platform_trajectory,
         orientation,
         targets,
         paths,

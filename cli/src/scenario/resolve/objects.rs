@@ -7,8 +7,8 @@ use beatsim::geometry::Vec3;
 use beatsim_trace::{ImportLimits, ItuMaterial, Material, Mesh, import, primitives};
 use glam::DVec2;
 
-use super::scene::orientation;
-use super::{MAX_POSITION_M, fields_of};
+use super::scene::{TrajectoryFields, trajectory};
+use super::fields_of;
 use crate::scenario::check::{Ctx, KeyPath, join};
 use crate::scenario::error::ScenarioError;
 use crate::scenario::file;
@@ -53,24 +53,25 @@ pub(super) fn objects(
     let mut out = Vec::with_capacity(list.len());
     for (i, o) in list.iter().enumerate() {
         let base: KeyPath = vec![F("objects"), I(i)];
-        let local = shape(ctx, &base, o)?;
-        let position = ctx.bounded3(
-            &join(&base, &[F("position_m")]),
-            o.position_m.unwrap_or([0.0; 3]),
-            MAX_POSITION_M,
-            " m",
-        )?;
-        let axes = orientation(
+        let mesh = shape(ctx, &base, o)?;
+        let trajectory = trajectory(
             ctx,
-            &join(&base, &[F("orientation")]),
-            o.orientation.as_ref(),
+            &base,
+            TrajectoryFields {
+                position_m: o.position_m,
+                velocity_mps: o.velocity_mps,
+                angular_velocity_dps: o.angular_velocity_dps,
+                orientation: o.orientation.as_ref(),
+                waypoints: o.waypoints.as_deref(),
+                interpolation: o.interpolation.as_ref(),
+            },
         )?;
-        let mesh = local.transformed(axes.to_quat(), Vec3::from_array(position));
         let materials = slot_materials(ctx, &base, o, &mesh, carrier_hz)?;
         out.push(SceneObject {
             name: o.name.clone().unwrap_or_else(|| format!("object {i}")),
             mesh,
             materials,
+            trajectory,
         });
     }
     Ok(out)

@@ -13,7 +13,8 @@ use crate::scenario::check::{Ctx, KeyPath, join};
 use crate::scenario::error::ScenarioError;
 use crate::scenario::file;
 use crate::scenario::locate::Key;
-use crate::scenario::model::{Motion, NamedPath, NamedTarget};
+use crate::scenario::model::{NamedPath, NamedTarget};
+use beatsim_trace::{Interpolation, Trajectory, Waypoint};
 
 use Key::{Field as F, Index as I};
 
@@ -22,71 +23,149 @@ use Key::{Field as F, Index as I};
 /// re-orthogonalised exactly).
 pub const AXES_COS_TOLERANCE: f64 = 1e-6;
 
-/// The platform's motion (from `position_m` at `velocity_mps`, or through
-/// `waypoints`) and its orientation.
+/// Largest angular velocity of an object, degrees per second.
+pub const MAX_ANGULAR_VELOCITY_DPS: f64 = 1e5;
+
+/// The `interpolation` names, in [`Interpolation`] order.
+pub const INTERPOLATIONS: [&str; 2] = ["linear", "catmull_rom"];
+
+/// The trajectory fields of `[platform]` and `[[objects]]`.
+pub(super) struct TrajectoryFields<'a> {
+    /// `position_m`.
+    pub position_m: Option<[f64; 3]>,
+    /// `velocity_mps`.
+    pub velocity_mps: Option<[f64; 3]>,
+    /// `angular_velocity_dps` (objects only).
+    pub angular_velocity_dps: Option<[f64; 3]>,
+    /// `orientation`.
+    pub orientation: Option<&'a file::Orientation>,
+    /// `waypoints`.
+    pub waypoints: Option<&'a [file::Waypoint]>,
+    /// `interpolation`.
+    pub interpolation: Option<&'a String>,
+}
+
+/// A trajectory from `position_m`, `velocity_mps` (and
+/// `angular_velocity_dps`) at constant rates, or through `waypoints`
+/// (each with an optional orientation, `orientation` by default) joined as
+/// `interpolation` says.
+pub(super) fn trajectory(
+    ctx: &Ctx<'_>,
+    base: &[Key],
+    f: TrajectoryFields<'_>,
+) -> Result<Trajectory, ScenarioError> {
+    let axes = orientation(ctx, &join(base, &[F("orientation")]), f.orientation)?;
+    let Some(wps) = f.waypoints else {
+        ctx.forbidden(base, "interpolation", &f.interpolation, "it joins waypoints")?;
+        let position = ctx.bounded3(
+            &join(base, &[F("position_m")]),
+            f.position_m.unwrap_or([0.0; 3]),
+            MAX_POSITION_M,
+            " m",
+        )?;
+        let velocity = ctx.bounded3(
+            &join(base, &[F("velocity_mps")]),
+            f.velocity_mps.unwrap_or([0.0; 3]),
+            MAX_SPEED_MPS,
+            " m/s",
+        )?;
+        let spin = ctx.bounded3(
+            &join(base, &[F("angular_velocity_dps")]),
+            f.angular_velocity_dps.unwrap_or([0.0; 3]),
+            MAX_ANGULAR_VELOCITY_DPS,
+            " deg/s",
+        )?;
+        let spin = Vec3::from_array(spin) * (std::f64::consts::PI / 180.0);
+        return Trajectory::constant(
+            Vec3::from_array(position),
+            Vec3::from_array(velocity),
+            axes.to_quat(),
+            spin,
+        )
+        .map_err(|e| ctx.err(base, format!("the trajectory is invalid: {e}"), None));
+    };
+    let why = "the waypoints set the pose and its rates";
+    ctx.forbidden(base, "position_m", &f.position_m, why)?;
+    ctx.forbidden(base, "velocity_mps", &f.velocity_mps, why)?;
+    ctx.forbidden(base, "angular_velocity_dps", &f.angular_velocity_dps, why)?;
+    let wpath = join(base, &[F("waypoints")]);
+    if wps.is_empty() {
+        return Err(ctx.err(
+            &wpath,
+            "waypoints is empty".into(),
+            Some("give at least one { time_s, position_m }".into()),
+        ));
+    }
+    let interpolation = match f.interpolation {
+        Some(name) => {
+            match ctx.one_of(&join(base, &[F("interpolation")]), name, &INTERPOLATIONS)? {
+                0 => Interpolation::Linear,
+                _ => Interpolation::CatmullRom,
+            }
+        }
+        None => Interpolation::Linear,
+    };
+    let mut list: Vec<Waypoint> = Vec::with_capacity(wps.len());
+    for (i, wpt) in wps.iter().enumerate() {
+        let e = join(&wpath, &[I(i)]);
+        let t = ctx.finite(&join(&e, &[F("time_s")]), wpt.time_s)?;
+        if let Some(prev) = list.last() {
+            if t <= prev.time_s {
+                return Err(ctx.err(
+                    &join(&e, &[F("time_s")]),
+                    format!(
+                        "waypoint time {t} s does not follow the previous {} s",
+                        prev.time_s
+                    ),
+                    Some("waypoint times must be strictly increasing".into()),
+                ));
+            }
+        }
+        let p = ctx.bounded3(
+            &join(&e, &[F("position_m")]),
+            wpt.position_m,
+            MAX_POSITION_M,
+            " m",
+        )?;
+        let q = match &wpt.orientation {
+            Some(o) => orientation(ctx, &join(&e, &[F("orientation")]), Some(o))?,
+            None => axes,
+        };
+        list.push(Waypoint {
+            time_s: t,
+            position_m: Vec3::from_array(p),
+            orientation: q.to_quat(),
+        });
+    }
+    Trajectory::waypoints(list, interpolation)
+        .map_err(|e| ctx.err(&wpath, format!("the waypoints are invalid: {e}"), None))
+}
+
+/// The platform's trajectory and its `orientation` (from `position_m` at `velocity_mps`, or
+/// through `waypoints`).
 pub(super) fn platform(
     ctx: &Ctx<'_>,
     ps: Option<&file::Platform>,
-) -> Result<(Motion, Orientation), ScenarioError> {
-    let pp: KeyPath = vec![F("platform")];
+) -> Result<(Trajectory, Orientation), ScenarioError> {
     let ps = ps.cloned().unwrap_or_default();
-    let platform_orientation = orientation(
+    let axes = orientation(
         ctx,
-        &join(&pp, &[F("orientation")]),
+        &[F("platform"), F("orientation")],
         ps.orientation.as_ref(),
     )?;
-    let motion = match &ps.waypoints {
-        Some(wps) => {
-            let why = "the waypoints set the position and velocity";
-            ctx.forbidden(&pp, "position_m", &ps.position_m, why)?;
-            ctx.forbidden(&pp, "velocity_mps", &ps.velocity_mps, why)?;
-            let wpath = join(&pp, &[F("waypoints")]);
-            if wps.is_empty() {
-                return Err(ctx.err(
-                    &wpath,
-                    "platform.waypoints is empty".into(),
-                    Some("give at least one { time_s, position_m }".into()),
-                ));
-            }
-            let mut list = Vec::with_capacity(wps.len());
-            for (i, wpt) in wps.iter().enumerate() {
-                let e = join(&wpath, &[I(i)]);
-                let t = ctx.finite(&join(&e, &[F("time_s")]), wpt.time_s)?;
-                if let Some(&(prev, _)) = list.last() {
-                    if t <= prev {
-                        return Err(ctx.err(
-                            &join(&e, &[F("time_s")]),
-                            format!("waypoint time {t} s does not follow the previous {prev} s"),
-                            Some("waypoint times must be strictly increasing".into()),
-                        ));
-                    }
-                }
-                let p = ctx.bounded3(
-                    &join(&e, &[F("position_m")]),
-                    wpt.position_m,
-                    MAX_POSITION_M,
-                    " m",
-                )?;
-                list.push((t, Vec3::from_array(p)));
-            }
-            Motion::Waypoints(list)
-        }
-        None => Motion::Linear {
-            position_m: Vec3::from_array(ctx.bounded3(
-                &join(&pp, &[F("position_m")]),
-                ps.position_m.unwrap_or([0.0; 3]),
-                MAX_POSITION_M,
-                " m",
-            )?),
-            velocity_mps: Vec3::from_array(ctx.bounded3(
-                &join(&pp, &[F("velocity_mps")]),
-                ps.velocity_mps.unwrap_or([0.0; 3]),
-                MAX_SPEED_MPS,
-                " m/s",
-            )?),
+    let t = trajectory(
+        ctx,
+        &[F("platform")],
+        TrajectoryFields {
+            position_m: ps.position_m,
+            velocity_mps: ps.velocity_mps,
+            angular_velocity_dps: None,
+            orientation: ps.orientation.as_ref(),
+            waypoints: ps.waypoints.as_deref(),
+            interpolation: ps.interpolation.as_ref(),
         },
-    };
-    Ok((motion, platform_orientation))
+    )?;
+    Ok((t, axes))
 }
 
 /// The point targets at t = 0, named `target i` where the file gives no
