@@ -127,11 +127,8 @@ struct Peer {
 
 fn peer(dir: &Path, cases: &[Case], repeats: usize) -> Result<Vec<Peer>, String> {
     let names: Vec<&str> = cases.iter().map(|c| c.name).collect();
-    std::fs::write(
-        dir.join("meta.json"),
-        format!("{{\"cases\": {names:?}}}"),
-    )
-    .map_err(|e| e.to_string())?;
+    std::fs::write(dir.join("meta.json"), format!("{{\"cases\": {names:?}}}"))
+        .map_err(|e| e.to_string())?;
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../benches/peers/embree_peer.py");
     // One core for Embree's (otherwise multi-threaded) build, as ours.
     let taskset = Command::new("taskset").arg("--version").output().is_ok();
@@ -216,7 +213,12 @@ fn main() {
         run_case(
             "s2_room",
             &room,
-            &camera(DVec3::new(3.0, -2.0, 0.5), DVec3::new(-5.0, -5.0, 2.0), 1.6, n),
+            &camera(
+                DVec3::new(3.0, -2.0, 0.5),
+                DVec3::new(-5.0, -5.0, 2.0),
+                1.6,
+                n,
+            ),
             repeats,
             &dir,
         ),

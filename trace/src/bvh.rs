@@ -259,7 +259,7 @@ impl Bvh {
         let Some(entry) = slabs.entry(root.min, root.max, t_min_m, bound()) else {
             return;
         };
-        let mut stack: Vec<(u32, f64)> = Vec::with_capacity(64);
+        let mut stack = Stack::new();
         stack.push((0, entry));
         while let Some((i, entry)) = stack.pop() {
             let limit = bound();
@@ -398,6 +398,46 @@ fn partition(order: &mut [u32], left: impl Fn(u32) -> bool) -> usize {
     mid
 }
 
+/// The traversal stack: a fixed array for the usual depths, spilling
+/// into a vector for deeper trees (no allocation per ray otherwise).
+struct Stack {
+    fixed: [(u32, f64); 64],
+    len: usize,
+    spill: Vec<(u32, f64)>,
+}
+
+impl Stack {
+    fn new() -> Self {
+        Stack {
+            fixed: [(0, 0.0); 64],
+            len: 0,
+            spill: Vec::new(),
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, item: (u32, f64)) {
+        if self.len < self.fixed.len() {
+            self.fixed[self.len] = item;
+            self.len += 1;
+        } else {
+            self.spill.push(item);
+        }
+    }
+
+    #[inline]
+    fn pop(&mut self) -> Option<(u32, f64)> {
+        if let Some(item) = self.spill.pop() {
+            return Some(item);
+        }
+        if self.len == 0 {
+            return None;
+        }
+        self.len -= 1;
+        Some(self.fixed[self.len])
+    }
+}
+
 /// A ray prepared for slab tests.
 struct Slabs {
     origin: DVec3,
@@ -406,23 +446,36 @@ struct Slabs {
     parallel: [bool; 3],
     /// Padding for this ray's origin's magnitude, added to every box's.
     extra: DVec3,
+    /// Whether any axis is parallel.
+    any_parallel: bool,
 }
 
 impl Slabs {
     fn new(ray: &Ray) -> Slabs {
         let inv = DVec3::ONE / ray.direction;
+        let parallel = [0, 1, 2].map(|i| !inv[i].is_finite());
         Slabs {
             origin: ray.origin,
             inv,
-            parallel: [0, 1, 2].map(|i| !inv[i].is_finite()),
+            parallel,
             extra: DVec3::splat(ray.origin.abs().max_element() * PAD),
+            any_parallel: parallel.iter().any(|&p| p),
         }
     }
 
     /// Where the ray enters the box within `[t_min, t_max]`, or `None`
     /// when it misses it there.
+    #[inline]
     fn entry(&self, min: DVec3, max: DVec3, t_min: f64, t_max: f64) -> Option<f64> {
         let (min, max) = (min - self.extra, max + self.extra);
+        if !self.any_parallel {
+            // The same products as below, all three axes at once.
+            let t0 = (min - self.origin) * self.inv;
+            let t1 = (max - self.origin) * self.inv;
+            let near = t0.min(t1).max_element().max(t_min);
+            let far = t0.max(t1).min_element().min(t_max);
+            return (near <= far).then_some(near);
+        }
         let (mut near, mut far) = (t_min, t_max);
         for i in 0..3 {
             if self.parallel[i] {
