@@ -291,10 +291,7 @@ fn with_separability(
 /// scatterer's image on an antenna).
 pub fn scatter_to_path(scene: &Scene, traced: &ScatterPath) -> Result<RadarPath, Error> {
     let radar = scene.radar();
-    let array = radar.config.array();
-    let horizon = radar.frame_horizon_s();
-    let pl = &radar.platform;
-    let o = pl.orientation;
+    let o = radar.platform.orientation;
     let target = scene
         .scatterers()
         .get(traced.scatterer)
@@ -304,44 +301,13 @@ pub fn scatter_to_path(scene: &Scene, traced: &ScatterPath) -> Result<RadarPath,
         })?;
     let s = target.position_m;
     // The scatterer's images: seen from the Tx side and from the Rx side.
-    let to_tx = traced.departure_leg.reflection.inverse();
-    let to_rx = traced.arrival_leg.reflection;
-    let rel = |x: DVec3| o.to_body(x);
-    let first = rel(to_tx.point(s) - pl.position_m);
-    let last = rel(to_rx.point(s) - pl.position_m);
-    let first_v = rel(to_tx.vector(target.velocity_mps) - pl.velocity_mps);
-    let last_v = rel(to_rx.vector(target.velocity_mps) - pl.velocity_mps);
-    let first_a = rel(to_tx.vector(target.acceleration_mps2) - pl.acceleration_mps2);
-    let last_a = rel(to_rx.vector(target.acceleration_mps2) - pl.acceleration_mps2);
-    let side = |point: Vec3, v: Vec3, a: Vec3, elements: &[Vec3]| {
-        elements
-            .iter()
-            .map(|e| distance_motion(point - *e, v, a, horizon))
-            .collect::<Result<Vec<_>, _>>()
+    let seen_through = |i: &crate::image::Isometry| SeenPoint {
+        position_m: i.point(s),
+        velocity_mps: i.vector(target.velocity_mps),
+        acceleration_mps2: i.vector(target.acceleration_mps2),
     };
-    let tx_side = side(first, first_v, first_a, array.tx_positions_m())?;
-    let rx_side = side(last, last_v, last_a, array.rx_positions_m())?;
-    let (t0, r0) = (tx_side[0], rx_side[0]);
-    let of = |side: &[DistanceMotion], f: fn(&DistanceMotion) -> f64| {
-        side.iter().map(f).collect::<Vec<f64>>()
-    };
-    let max_snap = |side: &[DistanceMotion]| {
-        side.iter()
-            .map(|m| m.snap_bound_mps4)
-            .fold(0.0_f64, f64::max)
-    };
-    let motion = PathMotion {
-        range_acceleration_mps2: 0.5 * (t0.acceleration_mps2 + r0.acceleration_mps2),
-        departure_rate: first_v,
-        arrival_rate: last_v,
-        pair_acceleration_spread_mps2: 0.5
-            * (spread(&of(&tx_side, |m| m.acceleration_mps2))
-                + spread(&of(&rx_side, |m| m.acceleration_mps2))),
-        range_jerk_mps3: 0.5 * (t0.jerk_mps3 + r0.jerk_mps3),
-        pair_jerk_spread_mps3: 0.5
-            * (spread(&of(&tx_side, |m| m.jerk_mps3)) + spread(&of(&rx_side, |m| m.jerk_mps3))),
-        range_snap_bound_mps4: 0.5 * (max_snap(&tx_side) + max_snap(&rx_side)),
-    };
+    let first = seen_through(&traced.departure_leg.reflection.inverse());
+    let last = seen_through(&traced.arrival_leg.reflection);
     // σ for the incidence along the bisector of the directions from the
     // scatterer to its two neighbours on the path, in its body frame.
     let towards = |p: DVec3| (p - s).try_normalize();
@@ -370,37 +336,129 @@ pub fn scatter_to_path(scene: &Scene, traced: &ScatterPath) -> Result<RadarPath,
         o.to_parent(radar.rx_polarization),
     );
     let back = traced.arrival_leg.reversed();
-    let four_pi = 4.0 * std::f64::consts::PI;
-    let (l_dep, l_arr) = (t0.distance_m, r0.distance_m);
-    let amplitude_at = |frequency_hz: f64| -> Result<Complex64, Error> {
+    let amplitude_at = |frequency_hz: f64, l_dep: f64, l_arr: f64| -> Result<Complex64, Error> {
         let lambda = radar.wave_speed_mps() / frequency_hz;
         let zero = Complex64::new(0.0, 0.0);
         let pi_dep = leg_polarization(&traced.departure_leg, p_tx, frequency_hz).unwrap_or(zero);
         let pi_arr = leg_polarization(&back, p_rx, frequency_hz).unwrap_or(zero);
         let sigma = target.rcs.try_rcs_m2(incidence, lambda)?;
-        let power = radar.config.front_end().tx_power_w()
-            * radar.tx_pattern.gain(traced.departure)
-            * radar.rx_pattern.gain(traced.arrival)
-            * lambda
-            * lambda
-            * sigma
-            / (four_pi * four_pi * four_pi * l_dep * l_dep * l_arr * l_arr);
+        let power = bistatic_power_w(
+            radar,
+            traced.departure,
+            traced.arrival,
+            lambda,
+            sigma,
+            l_dep,
+            l_arr,
+        );
         let phase = Complex64::from_polar(1.0, target.scattering_phase_rad);
         Ok(pi_dep * pi_arr * phase * radar.config.front_end().amplitude_v(power))
     };
-    let amplitude_v = amplitude_at(radar.carrier_hz())?;
+    separable_path(radar, first, last, traced.arrival, &amplitude_at)
+}
+
+/// The bistatic radar equation, W: `P_t·G_t(departure)·G_r(arrival)·λ²·σ /
+/// ((4π)³·L_dep²·L_arr²)`, the patterns at the radar-frame departure and
+/// arrival directions, `L_dep`, `L_arr` the unfolded lengths of the two
+/// legs, m.
+pub(crate) fn bistatic_power_w(
+    radar: &Radar,
+    departure: DVec3,
+    arrival: DVec3,
+    wavelength_m: f64,
+    sigma_m2: f64,
+    l_dep_m: f64,
+    l_arr_m: f64,
+) -> f64 {
+    let four_pi = 4.0 * std::f64::consts::PI;
+    radar.config.front_end().tx_power_w()
+        * radar.tx_pattern.gain(departure)
+        * radar.rx_pattern.gain(arrival)
+        * wavelength_m
+        * wavelength_m
+        * sigma_m2
+        / (four_pi * four_pi * four_pi * l_dep_m * l_dep_m * l_arr_m * l_arr_m)
+}
+
+/// A point as one side of the radar sees it, scene frame: position (m),
+/// velocity (m/s) and constant acceleration (m/s²).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct SeenPoint {
+    /// Position, m.
+    pub position_m: DVec3,
+    /// Velocity, m/s.
+    pub velocity_mps: DVec3,
+    /// Acceleration, m/s².
+    pub acceleration_mps2: DVec3,
+}
+
+/// The core path of an exactly separable echo: every Tx element's leg is
+/// its distance to `first`, every Rx element's leg its distance to `last`
+/// ([`PathGeometry::NearField`] with those points). `amplitude_at(f, L_dep,
+/// L_arr)` is the echo's complex amplitude at carrier `f` for the
+/// reference elements' leg lengths; `arrival` is the path's radar-frame
+/// arrival direction.
+pub(crate) fn separable_path(
+    radar: &Radar,
+    first: SeenPoint,
+    last: SeenPoint,
+    arrival: DVec3,
+    amplitude_at: &dyn Fn(f64, f64, f64) -> Result<Complex64, Error>,
+) -> Result<RadarPath, Error> {
+    let array = radar.config.array();
+    let horizon = radar.frame_horizon_s();
+    let pl = &radar.platform;
+    let o = pl.orientation;
+    let rel = |x: DVec3| o.to_body(x);
+    let first_p = rel(first.position_m - pl.position_m);
+    let last_p = rel(last.position_m - pl.position_m);
+    let first_v = rel(first.velocity_mps - pl.velocity_mps);
+    let last_v = rel(last.velocity_mps - pl.velocity_mps);
+    let first_a = rel(first.acceleration_mps2 - pl.acceleration_mps2);
+    let last_a = rel(last.acceleration_mps2 - pl.acceleration_mps2);
+    let side = |point: Vec3, v: Vec3, a: Vec3, elements: &[Vec3]| {
+        elements
+            .iter()
+            .map(|e| distance_motion(point - *e, v, a, horizon))
+            .collect::<Result<Vec<_>, _>>()
+    };
+    let tx_side = side(first_p, first_v, first_a, array.tx_positions_m())?;
+    let rx_side = side(last_p, last_v, last_a, array.rx_positions_m())?;
+    let (t0, r0) = (tx_side[0], rx_side[0]);
+    let of = |side: &[DistanceMotion], f: fn(&DistanceMotion) -> f64| {
+        side.iter().map(f).collect::<Vec<f64>>()
+    };
+    let max_snap = |side: &[DistanceMotion]| {
+        side.iter()
+            .map(|m| m.snap_bound_mps4)
+            .fold(0.0_f64, f64::max)
+    };
+    let motion = PathMotion {
+        range_acceleration_mps2: 0.5 * (t0.acceleration_mps2 + r0.acceleration_mps2),
+        departure_rate: first_v,
+        arrival_rate: last_v,
+        pair_acceleration_spread_mps2: 0.5
+            * (spread(&of(&tx_side, |m| m.acceleration_mps2))
+                + spread(&of(&rx_side, |m| m.acceleration_mps2))),
+        range_jerk_mps3: 0.5 * (t0.jerk_mps3 + r0.jerk_mps3),
+        pair_jerk_spread_mps3: 0.5
+            * (spread(&of(&tx_side, |m| m.jerk_mps3)) + spread(&of(&rx_side, |m| m.jerk_mps3))),
+        range_snap_bound_mps4: 0.5 * (max_snap(&tx_side) + max_snap(&rx_side)),
+    };
+    let (l_dep, l_arr) = (t0.distance_m, r0.distance_m);
+    let amplitude_v = amplitude_at(radar.carrier_hz(), l_dep, l_arr)?;
     let mut carriers = Vec::with_capacity(array.num_tx());
     for m in 0..array.num_tx() {
-        carriers.push(amplitude_at(radar.tx_carrier_hz(m))?);
+        carriers.push(amplitude_at(radar.tx_carrier_hz(m), l_dep, l_arr)?);
     }
     let path = Path {
         range_m: 0.5 * (l_dep + l_arr),
         range_rate_mps: 0.5 * (t0.rate_mps + r0.rate_mps),
         amplitude_v: Complex::new(amplitude_v.re, amplitude_v.im),
-        direction: traced.arrival,
+        direction: arrival,
         geometry: PathGeometry::NearField {
-            first_point_m: first,
-            last_point_m: last,
+            first_point_m: first_p,
+            last_point_m: last_p,
         },
         motion,
         tx_amplitude_ratios: carrier_ratios(radar, amplitude_v, &|m| carriers[m]),
