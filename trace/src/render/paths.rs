@@ -96,7 +96,11 @@ pub fn to_paths(
             let velocity = match &rates {
                 None => echo.apparent_velocity_mps,
                 Some(r) => {
-                    let rate = if second { r[index].second } else { r[index].first };
+                    let rate = if second {
+                        r[index].second
+                    } else {
+                        r[index].first
+                    };
                     let Some(rate) = rate else { continue };
                     radial_velocity(echo.apparent_point_m, tx0, rx0, rate)
                         .map_or(radar.platform.velocity_mps, |u| {
@@ -104,7 +108,13 @@ pub fn to_paths(
                         })
                 }
             };
-            out.push(echo_to_path(scene, echo, velocity, [tx0, rx0], [p_tx, p_rx])?);
+            out.push(echo_to_path(
+                scene,
+                echo,
+                velocity,
+                [tx0, rx0],
+                [p_tx, p_rx],
+            )?);
         }
     }
     Ok(out)

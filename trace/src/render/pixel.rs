@@ -247,7 +247,10 @@ impl Context<'_> {
         mirror: Option<MirrorBounce>,
     ) -> Option<Echo> {
         let o = self.platform().orientation;
-        let (u_tx, u_rx) = ((q - self.tx0).try_normalize()?, (q - self.rx0).try_normalize()?);
+        let (u_tx, u_rx) = (
+            (q - self.tx0).try_normalize()?,
+            (q - self.rx0).try_normalize()?,
+        );
         let (l_tx, l_rx) = ((q - self.tx0).length(), (q - self.rx0).length());
         let (departure, arrival) = (o.to_body(u_tx), o.to_body(u_rx));
         let relative = w - self.platform().velocity_mps;
@@ -305,8 +308,7 @@ impl Context<'_> {
                     let specular = (plane.point(self.tx0) - self.rx0).length();
                     let l_tx = (s.point - self.tx0).length();
                     if specular > 0.0 {
-                        sigma +=
-                            glint_sigma_m2(&s.material, l_tx, r, specular, self.frequency_hz);
+                        sigma += glint_sigma_m2(&s.material, l_tx, r, specular, self.frequency_hz);
                     }
                 }
             }
