@@ -416,6 +416,13 @@ fn a_target_beside_a_mirror_wall_appears_at_its_image() {
     let seen = render(&direct, &bvh, &RenderOptions::new(camera), &still).unwrap();
     let p_direct: f64 = seen.echoes().map(|(_, e)| e.power_w).sum();
     let p_mirror: f64 = mirrored.iter().map(|e| e.power_w).sum();
+    println!(
+        "{} mirror pixels; nearest {:.2e} m from |image| − r; azimuth error {:.3}°; power ratio − 1 = {:.1e}",
+        mirrored.len(),
+        nearest - (image_centre.length() - radius),
+        (azimuth - truth).to_degrees(),
+        p_mirror / p_direct - 1.0
+    );
     assert!(
         (p_mirror / p_direct - 1.0).abs() < 1e-9,
         "{p_mirror} {p_direct}"
