@@ -13,6 +13,7 @@ use beatsim::{
     WaveformSpec,
 };
 use beatsim_trace::primitives::{ROOM_SLOTS, box_room, sphere};
+use beatsim_trace::render::SecondBounce;
 use beatsim_trace::{Bvh, Camera, Material, Radar, RenderOptions, Scene, render};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::DVec3;
@@ -62,7 +63,7 @@ fn rendered_frame(c: &mut Criterion) {
     let still = |_: usize, _: DVec3| DVec3::ZERO;
     for parallel in [false, true] {
         let options = RenderOptions {
-            second_bounce: true,
+            second_bounce: SecondBounce::MirrorBothWays,
             parallel,
             ..RenderOptions::new(camera)
         };

@@ -12,8 +12,8 @@ use beatsim::target::Platform;
 use beatsim::{AntennaArray, Orientation};
 use beatsim_trace::primitives::{ROOM_SLOTS, box_room, plate, sphere};
 use beatsim_trace::render::{
-    MAX_PIXELS_PER_AXIS, MigrationAction, MigrationFilter, VelocityMode, differenced_velocity,
-    to_paths as rendered_paths,
+    MAX_PIXELS_PER_AXIS, MigrationAction, MigrationFilter, Route, SecondBounce, VelocityMode,
+    differenced_velocity, to_paths as rendered_paths,
 };
 use beatsim_trace::{
     BruteForce, Bvh, Camera, Error, Material, Mesh, Radar, RenderOptions, Rendered, Scene, render,
@@ -25,6 +25,9 @@ use common::{all, radar, traced};
 fn siso_radar(at: DVec3) -> Radar {
     radar(at, AntennaArray::siso(), DVec3::Z, DVec3::Z)
 }
+
+/// A scene-frame velocity field `(triangle, point) ↦ velocity`.
+type VelocityOf = Box<dyn Fn(usize, DVec3) -> DVec3 + Sync>;
 
 fn still(_: usize, _: DVec3) -> DVec3 {
     DVec3::ZERO
@@ -174,7 +177,7 @@ fn exact_range_rates_are_the_radial_velocities_of_the_points() {
         .unwrap()
         .transformed(DQuat::IDENTITY, c);
     let camera = Camera::new(0.6, 0.6, 41, 41).unwrap();
-    let cases: [(&str, Platform, Box<dyn Fn(usize, DVec3) -> DVec3 + Sync>); 3] = [
+    let cases: [(&str, Platform, VelocityOf); 3] = [
         (
             "translating",
             Platform {
@@ -340,11 +343,10 @@ fn outliers_on_target(before: &Rendered, now: &Rendered) -> usize {
         .count()
 }
 
-#[test]
-fn a_target_beside_a_mirror_wall_appears_at_its_image() {
-    // A smooth metal wall y = 1 (normal −y), a rough sphere at (3.3, 0.3, 0):
-    // its image is (3.3, 1.7, 0), at azimuth atan(1.7/3.3) and range
-    // |image| (S1 Fig. 15).
+/// A smooth metal wall y = 1 (normal −y, triangles 0 and 1), a rough
+/// sphere (radius 0.1 m) at `c = (3.3, 0.3, 0)`, a radar at the origin;
+/// also `c` and the radius.
+fn beside_a_wall() -> (Scene, DVec3, f64) {
     let wall = plate(8.0, 2.0, "wall")
         .unwrap()
         .transformed(DQuat::from_rotation_z(-PI / 2.0), DVec3::new(4.0, 1.0, 0.0));
@@ -358,10 +360,72 @@ fn a_target_beside_a_mirror_wall_appears_at_its_image() {
     let mut materials = all(&wall, Material::METAL);
     materials.insert("target".into(), rough());
     let scene = Scene::new(mesh, &materials, vec![], siso_radar(DVec3::ZERO)).unwrap();
+    (scene, c, radius)
+}
+
+#[test]
+fn a_target_lit_directly_and_seen_in_a_mirror_has_the_one_way_mirror_length() {
+    // S1's rendered two-bounce path Tx → sphere → wall → Rx: range
+    // (|p| + |q|)/2, arrival at the image's azimuth, one TE bounce
+    // (Π = −1); exact rates ½(û_p·v + û_q·Mv), M flipping y.
+    let (scene, c, _) = beside_a_wall();
     let bvh = Bvh::new(scene.mesh());
     let camera = Camera::new(PI / 2.0, 0.4, 361, 81).unwrap();
     let options = RenderOptions {
-        second_bounce: true,
+        second_bounce: SecondBounce::MirrorOnReturn,
+        ..RenderOptions::new(camera)
+    };
+    let v = DVec3::new(-0.5, 0.3, 0.1);
+    let moving = move |t: usize, _: DVec3| if t >= 2 { v } else { DVec3::ZERO };
+    let image = render(&scene, &bvh, &options, &moving).unwrap();
+    let mirrored: Vec<_> = image
+        .pixels
+        .iter()
+        .filter_map(|p| p.second)
+        .filter(|e| e.triangle >= 2)
+        .collect();
+    assert!(mirrored.len() > 20, "{}", mirrored.len());
+    let flip = |x: DVec3| DVec3::new(x.x, -x.y, x.z);
+    for e in &mirrored {
+        assert_eq!(e.route, Route::MirrorOnReturn);
+        let p = e.point_m;
+        let q = DVec3::new(p.x, 2.0 - p.y, p.z);
+        assert!((e.range_m - 0.5 * (p.length() + q.length())).abs() < 1e-12);
+        assert!((e.arrival - q.normalize()).length() < 1e-12);
+        assert!((e.departure - p.normalize()).length() < 1e-12);
+        assert!((e.polarization.re + 1.0).abs() < 1e-12);
+        let rate = 0.5 * (p.normalize().dot(v) + q.normalize().dot(flip(v)));
+        assert!((e.range_rate_mps - rate).abs() < 1e-12);
+    }
+    let weighted = mirrored
+        .iter()
+        .fold(DVec3::ZERO, |s, e| s + e.arrival * e.power_w);
+    let truth = (2.0 - c.y).atan2(c.x);
+    let azimuth = weighted.y.atan2(weighted.x);
+    assert!((azimuth - truth).abs() < 1f64.to_radians());
+    // As core paths: the exact rate, separable (Tx sees p, Rx sees q).
+    let paths = rendered_paths(&scene, &image, VelocityMode::Exact).unwrap();
+    let lit: Vec<_> = image.echoes().filter(|(_, e)| e.power_w > 0.0).collect();
+    assert_eq!(paths.len(), lit.len());
+    for ((_, e), p) in lit.iter().zip(&paths) {
+        assert!((p.path.range_rate_mps - e.range_rate_mps).abs() < 1e-12);
+        assert!((p.path.range_m - e.range_m).abs() < 1e-12);
+        let power = p.path.amplitude_v.norm_sqr()
+            / scene.radar().config.front_end().amplitude_v(1.0).powi(2);
+        assert!((power / e.power_w - 1.0).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn a_target_beside_a_mirror_wall_appears_at_its_image() {
+    // A smooth metal wall y = 1 (normal −y), a rough sphere at (3.3, 0.3, 0):
+    // its image is (3.3, 1.7, 0), at azimuth atan(1.7/3.3) and range
+    // |image| (S1 Fig. 15).
+    let (scene, c, radius) = beside_a_wall();
+    let bvh = Bvh::new(scene.mesh());
+    let camera = Camera::new(PI / 2.0, 0.4, 361, 81).unwrap();
+    let options = RenderOptions {
+        second_bounce: SecondBounce::MirrorBothWays,
         ..RenderOptions::new(camera)
     };
     let image = render(&scene, &bvh, &options, &still).unwrap();
@@ -374,10 +438,12 @@ fn a_target_beside_a_mirror_wall_appears_at_its_image() {
     assert!(mirrored.len() > 20, "{}", mirrored.len());
     let image_centre = DVec3::new(c.x, 2.0 - c.y, c.z);
     for e in &mirrored {
+        assert_eq!(e.route, Route::MirrorBothWays);
         let m = e.mirror.unwrap();
         assert!(m.triangle < 2);
         let q = DVec3::new(e.point_m.x, 2.0 - e.point_m.y, e.point_m.z);
-        assert!((e.apparent_point_m - q).length() < 1e-12);
+        assert!((e.arrival_point_m - q).length() < 1e-12);
+        assert!((e.departure_point_m - q).length() < 1e-12);
         assert!((e.range_m - q.length()).abs() < 1e-12);
         let unfolded = m.point_m.length() + (e.point_m - m.point_m).length();
         assert!((e.distance_m - unfolded).abs() < 1e-12);
@@ -482,7 +548,7 @@ fn parallel_rendering_is_the_serial_image() {
         }
     };
     let serial = RenderOptions {
-        second_bounce: true,
+        second_bounce: SecondBounce::MirrorBothWays,
         ..RenderOptions::new(camera)
     };
     let parallel = RenderOptions {

@@ -5,8 +5,9 @@
 //! - [`camera`]: the pixel directions over the field of view (S1 eq 4).
 //! - [`shading`]: the pixel's cross-section `σ` (S1 eq 3's scattering
 //!   coefficient).
-//! - [`pixel`]: the first hit (S1 eq 2, eq 3) and the mirror path through
-//!   it (S1 Fig. 15), with the exact range rate from the kinematics.
+//! - [`pixel`]: the first hit (S1 eq 2, eq 3) and the second bounce through
+//!   it (S1 Fig. 15), with the exact range rate from the kinematics;
+//!   [`echo`] what a pixel records.
 //! - [`velocity`]: velocity by frame differencing (S1 eq 5) and the pixel
 //!   migration filter (S1 Fig. 3).
 //! - [`paths`]: the rendered pixels as the core's paths.
@@ -20,6 +21,7 @@
 //! (rigid-body motion with rotation is its business).
 
 pub mod camera;
+pub mod echo;
 pub mod paths;
 pub mod pixel;
 pub mod shading;
@@ -31,8 +33,8 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 pub use camera::{Camera, MAX_PIXELS, MAX_PIXELS_PER_AXIS};
+pub use echo::{Echo, MirrorBounce, Route, SecondBounce};
 pub use paths::{VelocityMode, to_paths};
-pub use pixel::{Echo, MirrorBounce};
 pub use shading::Shading;
 pub use velocity::{MigrationAction, MigrationFilter, PixelRates, differenced_velocity};
 
@@ -45,8 +47,8 @@ use crate::scene::Scene;
 pub struct RenderOptions {
     /// The camera (field of view and pixels).
     pub camera: Camera,
-    /// Trace each pixel's mirror path through its first hit.
-    pub second_bounce: bool,
+    /// The second-bounce echo traced through each pixel's first hit.
+    pub second_bounce: SecondBounce,
     /// Add the glint of smooth faces ([`Shading::Material`] only).
     pub glint: bool,
     /// Shading per material slot name; slots not named are
@@ -69,7 +71,7 @@ impl RenderOptions {
     pub fn new(camera: Camera) -> Self {
         RenderOptions {
             camera,
-            second_bounce: false,
+            second_bounce: SecondBounce::Off,
             glint: true,
             shading: BTreeMap::new(),
             epsilon_m: 1e-7,
@@ -121,8 +123,10 @@ pub struct Pixel {
     /// The first hit (`None`: the ray met nothing, or the hit is shadowed
     /// from Tx 0).
     pub first: Option<Echo>,
-    /// The mirror path through the first hit (`None`: not asked for, the
-    /// first face has no smooth part, or the reflected ray met nothing).
+    /// The second-bounce echo through the first hit (`None`: not asked
+    /// for, the first face has no smooth part, the reflected ray met
+    /// nothing, or — [`SecondBounce::MirrorOnReturn`] — Tx 0 does not light
+    /// the point).
     pub second: Option<Echo>,
 }
 
@@ -155,8 +159,8 @@ impl Rendered {
 }
 
 /// Renders `scene` from the radar (see the [module docs](self)): each
-/// pixel's first hit and, with [`RenderOptions::second_bounce`], its mirror
-/// path. `caster` is built over the scene's mesh; `velocity_of(triangle,
+/// pixel's first hit and, with [`RenderOptions::second_bounce`], a
+/// second-bounce echo. `caster` is built over the scene's mesh; `velocity_of(triangle,
 /// point)` gives scene-frame velocities, m/s.
 ///
 /// # Errors

@@ -1,9 +1,10 @@
 //! Rendered pixels as the core's paths.
 //!
-//! Each echo is a point scatterer at its apparent point `q` (the hit
-//! point, or its mirror image for a mirror echo), seen by every Tx and Rx
-//! element at its exact distance: an exactly separable
-//! [`beatsim::PathGeometry::NearField`] path with both points at `q`, as a
+//! Each echo is a point scatterer seen by every Tx element at its exact
+//! distance to the echo's departure point and by every Rx element at its
+//! exact distance to the arrival point (the hit point, or its mirror image
+//! on a mirror leg): an exactly separable
+//! [`beatsim::PathGeometry::NearField`] path with those two points, as a
 //! traced scatterer path ([`crate::to_path`]). Range is half the round trip
 //! through the reference elements; the amplitude is the bistatic radar
 //! equation with the echo's `σ`, both element patterns at the echo's
@@ -14,9 +15,10 @@
 //! taken as zero in the scene (the caller gives velocities only).
 //!
 //! The range rate is either the exact one (the apparent point's velocity)
-//! or S1's differenced one: the apparent point is then given the velocity
-//! `v_radar + ṙ·b/|b|²`, `b = (û_tx + û_rx)/2`, whose range rate is exactly
-//! the differenced `ṙ` (purely radial; S1's model has no other component).
+//! or S1's differenced one: both points are then given the velocity
+//! `v_radar + ṙ·b/|b|²`, `b = (û_tx + û_rx)/2` (`û` from the reference
+//! elements to the points they see), whose range rate is exactly the
+//! differenced `ṙ` (S1's model has no other component).
 //! Echoes of zero power are left out.
 
 use glam::DVec3;
@@ -28,7 +30,7 @@ use crate::scene::Scene;
 use crate::to_path::{RadarPath, SeenPoint, bistatic_power_w, separable_path};
 
 use super::Rendered;
-use super::pixel::Echo;
+use super::echo::Echo;
 use super::velocity::{MigrationFilter, differenced_velocity};
 
 /// Where the paths' range rates come from.
@@ -93,8 +95,11 @@ pub fn to_paths(
             if echo.power_w <= 0.0 {
                 continue;
             }
-            let velocity = match &rates {
-                None => echo.apparent_velocity_mps,
+            let velocities = match &rates {
+                None => [
+                    echo.departure_point_velocity_mps,
+                    echo.arrival_point_velocity_mps,
+                ],
                 Some(r) => {
                     let rate = if second {
                         r[index].second
@@ -102,16 +107,15 @@ pub fn to_paths(
                         r[index].first
                     };
                     let Some(rate) = rate else { continue };
-                    radial_velocity(echo.apparent_point_m, tx0, rx0, rate)
-                        .map_or(radar.platform.velocity_mps, |u| {
-                            radar.platform.velocity_mps + u
-                        })
+                    let v = radar.platform.velocity_mps
+                        + radial_velocity(echo, tx0, rx0, rate).unwrap_or(DVec3::ZERO);
+                    [v, v]
                 }
             };
             out.push(echo_to_path(
                 scene,
                 echo,
-                velocity,
+                velocities,
                 [tx0, rx0],
                 [p_tx, p_rx],
             )?);
@@ -123,37 +127,43 @@ pub fn to_paths(
 /// The velocity relative to the radar, purely along `b = (û_tx + û_rx)/2`,
 /// whose range rate `b·v` is `rate_mps`: `rate·b/|b|²` (`None` when `b` is
 /// zero).
-fn radial_velocity(q: DVec3, tx0: DVec3, rx0: DVec3, rate_mps: f64) -> Option<DVec3> {
-    let b = 0.5 * ((q - tx0).try_normalize()? + (q - rx0).try_normalize()?);
+fn radial_velocity(echo: &Echo, tx0: DVec3, rx0: DVec3, rate_mps: f64) -> Option<DVec3> {
+    let u_tx = (echo.departure_point_m - tx0).try_normalize()?;
+    let u_rx = (echo.arrival_point_m - rx0).try_normalize()?;
+    let b = 0.5 * (u_tx + u_rx);
     let b2 = b.length_squared();
     (b2 > 0.0).then(|| b * (rate_mps / b2))
 }
 
-/// The core path of one echo with its apparent point moving at
-/// `velocity_mps` (scene frame).
+/// The core path of one echo with its departure and arrival points moving
+/// at `velocities` (scene frame).
 fn echo_to_path(
     scene: &Scene,
     echo: &Echo,
-    velocity_mps: DVec3,
+    velocities: [DVec3; 2],
     elements: [DVec3; 2],
     polarizations: [DVec3; 2],
 ) -> Result<RadarPath, Error> {
     let radar = scene.radar();
-    let seen = SeenPoint {
-        position_m: echo.apparent_point_m,
+    let seen = |position_m: DVec3, velocity_mps: DVec3| SeenPoint {
+        position_m,
         velocity_mps,
         acceleration_mps2: DVec3::ZERO,
     };
+    let first = seen(echo.departure_point_m, velocities[0]);
+    let last = seen(echo.arrival_point_m, velocities[1]);
     let (dep, arr) = echo.legs(elements[0], elements[1], radar.carrier_hz());
     let amplitude_at = |frequency_hz: f64, l_dep: f64, l_arr: f64| -> Result<Complex64, Error> {
         let lambda = radar.wave_speed_mps() / frequency_hz;
-        let polarization = if echo.mirror.is_some() {
-            let zero = Complex64::new(0.0, 0.0);
-            leg_polarization(&dep, polarizations[0], frequency_hz).unwrap_or(zero)
-                * leg_polarization(&arr, polarizations[1], frequency_hz).unwrap_or(zero)
-        } else {
-            Complex64::new(1.0, 0.0)
+        // A direct leg's factor is 1 (σ is co-polar with the antenna).
+        let factor = |leg: &crate::image::Leg, p: DVec3| {
+            if leg.bounces.is_empty() {
+                Complex64::new(1.0, 0.0)
+            } else {
+                leg_polarization(leg, p, frequency_hz).unwrap_or(Complex64::new(0.0, 0.0))
+            }
         };
+        let polarization = factor(&dep, polarizations[0]) * factor(&arr, polarizations[1]);
         let power = bistatic_power_w(
             radar,
             echo.departure,
@@ -165,5 +175,5 @@ fn echo_to_path(
         );
         Ok(polarization * radar.config.front_end().amplitude_v(power))
     };
-    separable_path(radar, seen, seen, echo.arrival, &amplitude_at)
+    separable_path(radar, first, last, echo.arrival, &amplitude_at)
 }

@@ -1,164 +1,58 @@
 //! One pixel's echoes: the first hit along its direction and, optionally,
-//! the mirror path through that hit's face (S1 Fig. 15).
+//! a second-bounce echo through that hit's face (S1 Fig. 15).
 //!
 //! # First hit
-//! The camera sits at Rx 0. The pixel's ray meets the mesh at `p` (faces
-//! are double-sided; the normal `n̂` is taken on the side the ray arrives
-//! from, incidence `θ` from it). The path is Tx 0 → `p` → Rx 0 (S1 eq 2):
-//! one-way distance `r = |p − a_rx|`, range `(|p − a_tx| + |p − a_rx|)/2`.
-//! When Tx 0 is elsewhere than Rx 0 a triangle between Tx 0 and `p`
-//! shadows the echo (it is absent).
+//! The camera sits at Rx 0. The pixel's ray `d̂` meets the mesh at `p`
+//! (faces are double-sided; the normal `n̂` is taken on the side the ray
+//! arrives from, incidence `θ` from it). The path is Tx 0 → `p` → Rx 0
+//! (S1 eq 2): one-way distance `r = |p − a_rx|`, range
+//! `(|p − a_tx| + |p − a_rx|)/2`. When Tx 0 is elsewhere than Rx 0 a
+//! triangle between Tx 0 and `p` shadows the echo (it is absent).
 //!
-//! # Mirror path
+//! # Second bounce
 //! The ray's specular continuation `d̂' = d̂ − 2(d̂·n̂)n̂` from `p` meets the
-//! mesh at `p₂`. The echo returns along the same mirror path: the radar
-//! sees `p₂`'s image `q = p₂ − 2n̂(n̂·(p₂ − p))` in the face's plane, at the
-//! pixel's direction (the image's azimuth), with legs `|q − a_tx|` and
-//! `|q − a_rx| = r + |p₂ − p|`. Its strength is the second face's `σ` (its
-//! patch seen through the mirror at the unfolded distance) times both
-//! legs' polarization factors through the first face (Fresnel
-//! coefficients times `√(1 − roughness)`, [`crate::image::leg_polarization`]).
-//! The image moves with `M·v₂ + 2(n̂·w)n̂` (`M = 1 − 2n̂n̂ᵀ`, `v₂` the
-//! velocity of `p₂`, `w` that of `p`: a translating mirror; its rotation is
-//! neglected). The Tx side is assumed to see the same mirror point (exact
-//! for co-located Tx 0 and Rx 0).
+//! mesh at `p₂`, whose image in the first face's plane is
+//! `q = p₂ − 2n̂(n̂·(p₂ − p))`. Rx 0 sees `q` along the pixel's direction
+//! (the image's azimuth) at the unfolded distance `|q − a_rx| = r + |p₂ − p|`.
+//! - [`SecondBounce::MirrorBothWays`]: Tx 0 also reaches `p₂` through the
+//!   mirror; range `(|q − a_tx| + |q − a_rx|)/2` (`|q − a|` when
+//!   co-located), both legs' polarization factors through the face
+//!   (Fresnel coefficients times `√(1 − roughness)`,
+//!   [`crate::image::leg_polarization`]). The Tx side is assumed to see the
+//!   same mirror point (exact for co-located Tx 0 and Rx 0).
+//! - [`SecondBounce::MirrorOnReturn`] (S1's rendered two-bounce path): Tx 0
+//!   lights `p₂` directly (no echo when a triangle lies between them or Tx 0
+//!   is behind the face); range `(|p₂ − a_tx| + |q − a_rx|)/2`, the return
+//!   leg's polarization factor only, `σ` bistatic (incidence from Tx 0,
+//!   scattering towards the mirror).
+//!
+//! `σ` is the second face's, for the pixel's patch seen through the mirror
+//! at the unfolded distance ([`super::shading`]); no glint. The image moves
+//! with `M·v₂ + 2(n̂·w)n̂` (`M = 1 − 2n̂n̂ᵀ`, `v₂` the velocity of `p₂`, `w`
+//! that of `p`: a translating mirror; its rotation is neglected).
 //!
 //! # Kinematics and strength
-//! Range rate `½(û_tx + û_rx)·(v − v_radar)`, `û` the unit vectors from the
-//! reference elements to the (apparent) point, `v` its velocity. Power
-//! from the bistatic radar equation (S1 eq 3 with `R/2` the one-way
-//! distance): `P_t·G_t·G_r·λ²·σ·|Π|²/((4π)³·l_tx²·l_rx²)`.
+//! Range rate `½(û_tx·(v_tx − v_radar) + û_rx·(v_rx − v_radar))`, `û` the
+//! unit vectors from the reference elements to the points each sees, `v`
+//! those points' velocities. Power from the bistatic radar equation (S1 eq
+//! 3 with its `R/2` read as the one-way distance):
+//! `P_t·G_t·G_r·λ²·σ·|Π|²/((4π)³·l_tx²·l_rx²)`, the patterns at the
+//! radar-frame directions of the two legs.
 
 use beatsim::target::Platform;
 use glam::DVec3;
 use num_complex::Complex64;
 
 use crate::error::Error;
-use crate::image::{Bounce, Isometry, Leg, leg_polarization};
-use crate::material::{Fresnel, Material};
+use crate::image::{Isometry, leg_polarization};
+use crate::material::Material;
 use crate::ray::{Ray, RayCaster};
 use crate::scene::Scene;
 use crate::to_path::bistatic_power_w;
 
 use super::camera::Camera;
+use super::echo::{Echo, MirrorBounce, Route, SecondBounce, leg};
 use super::shading::{Shading, glint_sigma_m2};
-
-/// The face a mirror echo reflected on (its first hit).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MirrorBounce {
-    /// The triangle, index into the scene's mesh.
-    pub triangle: usize,
-    /// Reflection point, scene frame, m.
-    pub point_m: DVec3,
-    /// Unit normal on the side the wave arrives from.
-    pub normal: DVec3,
-    /// Incidence angle from the normal, rad.
-    pub incidence_rad: f64,
-    /// The face's material.
-    pub material: Material,
-}
-
-impl MirrorBounce {
-    /// The mirror reflection through the face's plane.
-    pub fn reflection(&self) -> Isometry {
-        Isometry::mirror(self.normal, self.normal.dot(self.point_m))
-    }
-}
-
-/// One echo of a pixel: a point of the scene seen directly or as a mirror
-/// image.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Echo {
-    /// The scattering triangle, index into the scene's mesh.
-    pub triangle: usize,
-    /// The scattering point, scene frame, m.
-    pub point_m: DVec3,
-    /// Unit normal of the scattering face on the side the wave arrives
-    /// from.
-    pub normal: DVec3,
-    /// Incidence angle at the scattering point, rad (`[0, π/2]`).
-    pub incidence_rad: f64,
-    /// One-way unfolded distance from Rx 0 to the scattering point, m.
-    pub distance_m: f64,
-    /// Half the round-trip length Tx 0 → … → Rx 0, m.
-    pub range_m: f64,
-    /// Where the radar sees the point, scene frame, m: the point itself, or
-    /// its mirror image.
-    pub apparent_point_m: DVec3,
-    /// Unit direction from Tx 0 to the apparent point, radar frame.
-    pub departure: DVec3,
-    /// Unit direction from Rx 0 to the apparent point, radar frame (the
-    /// pixel's direction).
-    pub arrival: DVec3,
-    /// The pixel's cross-section, m² ([`super::shading`]).
-    pub sigma_m2: f64,
-    /// Polarization factor of the mirror legs at the carrier (1 for a
-    /// direct echo).
-    pub polarization: Complex64,
-    /// Received power at the carrier, W (S1 eq 3).
-    pub power_w: f64,
-    /// Velocity of the scattering point, scene frame, m/s (as
-    /// `velocity_of` gave it).
-    pub velocity_mps: DVec3,
-    /// Velocity of the apparent point, scene frame, m/s.
-    pub apparent_velocity_mps: DVec3,
-    /// Exact rate of `range_m`, m/s (negative approaching).
-    pub range_rate_mps: f64,
-    /// The mirror face, for a mirror echo.
-    pub mirror: Option<MirrorBounce>,
-}
-
-impl Echo {
-    /// The legs Tx 0 → (mirror) → point and Rx 0 → (mirror) → point.
-    pub(crate) fn legs(&self, tx0: DVec3, rx0: DVec3, frequency_hz: f64) -> (Leg, Leg) {
-        echo_legs(
-            self.mirror.as_ref(),
-            self.point_m,
-            self.apparent_point_m,
-            [tx0, rx0],
-            frequency_hz,
-        )
-    }
-}
-
-/// The legs from each of `starts` to `point` through `mirror` (none: direct),
-/// `apparent` the point's image; each bounce's `face` is the mirror's
-/// triangle index.
-fn echo_legs(
-    mirror: Option<&MirrorBounce>,
-    point: DVec3,
-    apparent: DVec3,
-    starts: [DVec3; 2],
-    frequency_hz: f64,
-) -> (Leg, Leg) {
-    let leg = |start: DVec3| {
-        let (bounces, reflection) = match mirror {
-            None => (Vec::new(), Isometry::IDENTITY),
-            Some(m) => {
-                let k = (m.point_m - start).normalize_or_zero();
-                let cos = -k.dot(m.normal);
-                let fresnel: Fresnel = m.material.fresnel(cos, frequency_hz);
-                let bounce = Bounce {
-                    face: m.triangle,
-                    point_m: m.point_m,
-                    normal: m.normal,
-                    incidence_rad: cos.clamp(-1.0, 1.0).acos(),
-                    material: m.material,
-                    fresnel,
-                };
-                (vec![bounce], m.reflection())
-            }
-        };
-        Leg {
-            start_m: start,
-            end_m: point,
-            bounces,
-            length_m: (apparent - start).length(),
-            reflection,
-        }
-    };
-    (leg(starts[0]), leg(starts[1]))
-}
 
 /// Everything one pixel needs that is the same for the whole image.
 pub(crate) struct Context<'a> {
@@ -167,7 +61,7 @@ pub(crate) struct Context<'a> {
     pub camera: Camera,
     pub shading: Vec<Shading>,
     pub glint: bool,
-    pub second_bounce: bool,
+    pub second_bounce: SecondBounce,
     pub epsilon_m: f64,
     pub max_distance_m: f64,
     pub tx0: DVec3,
@@ -232,28 +126,28 @@ impl Context<'_> {
         }
     }
 
-    /// The echo of an apparent point `q` moving with `w`: legs, range,
-    /// directions, rate and power for `sigma_m2` and `polarization`.
+    /// An echo: Tx 0 sees `points[0]` moving at `velocities[0]`, Rx 0
+    /// sees `points[1]` moving at `velocities[1]`; `at` the scattering
+    /// surface met at unfolded distance `distance_m`.
     #[allow(clippy::too_many_arguments)]
     fn echo(
         &self,
+        route: Route,
         at: &Surface,
         distance_m: f64,
-        q: DVec3,
-        w: DVec3,
+        points: [DVec3; 2],
+        velocities: [DVec3; 2],
         v: DVec3,
         sigma_m2: f64,
         polarization: Complex64,
         mirror: Option<MirrorBounce>,
     ) -> Option<Echo> {
         let o = self.platform().orientation;
-        let (u_tx, u_rx) = (
-            (q - self.tx0).try_normalize()?,
-            (q - self.rx0).try_normalize()?,
-        );
-        let (l_tx, l_rx) = ((q - self.tx0).length(), (q - self.rx0).length());
+        let (to_tx, to_rx) = (points[0] - self.tx0, points[1] - self.rx0);
+        let (u_tx, u_rx) = (to_tx.try_normalize()?, to_rx.try_normalize()?);
+        let (l_tx, l_rx) = (to_tx.length(), to_rx.length());
         let (departure, arrival) = (o.to_body(u_tx), o.to_body(u_rx));
-        let relative = w - self.platform().velocity_mps;
+        let v_radar = self.platform().velocity_mps;
         let power_w = bistatic_power_w(
             self.scene.radar(),
             departure,
@@ -264,27 +158,31 @@ impl Context<'_> {
             l_rx,
         ) * polarization.norm_sqr();
         Some(Echo {
+            route,
             triangle: at.triangle,
             point_m: at.point,
             normal: at.normal,
             incidence_rad: at.cos.acos(),
             distance_m,
             range_m: 0.5 * (l_tx + l_rx),
-            apparent_point_m: q,
+            departure_point_m: points[0],
+            arrival_point_m: points[1],
             departure,
             arrival,
             sigma_m2,
             polarization,
             power_w,
             velocity_mps: v,
-            apparent_velocity_mps: w,
-            range_rate_mps: 0.5 * (u_tx + u_rx).dot(relative),
+            departure_point_velocity_mps: velocities[0],
+            arrival_point_velocity_mps: velocities[1],
+            range_rate_mps: 0.5
+                * (u_tx.dot(velocities[0] - v_radar) + u_rx.dot(velocities[1] - v_radar)),
             mirror,
         })
     }
 
-    /// The echoes of pixel `(n_az, n_el)`: the first hit and the mirror
-    /// path (see the [module docs](self)).
+    /// The echoes of pixel `(n_az, n_el)`: the first hit and the second
+    /// bounce (see the [module docs](self)).
     pub fn pixel(&self, n_az: usize, n_el: usize) -> Result<super::Pixel, Error> {
         let o = self.platform().orientation;
         let d = o.to_parent(self.camera.direction(n_az, n_el));
@@ -295,12 +193,16 @@ impl Context<'_> {
         let r = (s.point - self.rx0).length();
         let omega = self.camera.solid_angle_sr(n_el);
         let v = self.velocity(s.triangle, s.point)?;
-        let lit = self.tx0.distance(self.rx0) <= self.epsilon_m
-            || !self.caster.occluded(self.tx0, s.point, self.epsilon_m);
-        if lit {
-            let mut sigma =
-                s.shading
-                    .pixel_sigma_m2(&s.material, s.cos, omega, r, self.frequency_hz);
+        if self.lit(s.point) {
+            let cos_alpha = 2.0 * s.cos * s.cos - 1.0;
+            let mut sigma = s.shading.pixel_sigma_m2(
+                &s.material,
+                s.cos,
+                cos_alpha,
+                omega,
+                r,
+                self.frequency_hz,
+            );
             if self.glint && s.shading == Shading::Material {
                 let normal_cell = self.camera.cell_of(o.to_body(-s.normal));
                 if normal_cell == Some((n_az, n_el)) {
@@ -313,17 +215,24 @@ impl Context<'_> {
                 }
             }
             let one = Complex64::new(1.0, 0.0);
-            out.first = self.echo(&s, r, s.point, v, v, sigma, one, None);
+            let points = [s.point, s.point];
+            out.first = self.echo(Route::Direct, &s, r, points, [v, v], v, sigma, one, None);
         }
-        if self.second_bounce && s.material.specular_amplitude() > 0.0 {
-            out.second = self.mirror_echo(&s, d, r, v, omega)?;
+        if self.second_bounce != SecondBounce::Off && s.material.specular_amplitude() > 0.0 {
+            out.second = self.second_echo(&s, d, r, v, omega)?;
         }
         Ok(out)
     }
 
-    /// The mirror echo through the first surface `s` met along `d` at
-    /// distance `r` (velocity `w`) by a pixel of solid angle `omega`.
-    fn mirror_echo(
+    /// True when Tx 0 sees `point` (always when it is at Rx 0).
+    fn lit(&self, point: DVec3) -> bool {
+        self.tx0.distance(self.rx0) <= self.epsilon_m
+            || !self.caster.occluded(self.tx0, point, self.epsilon_m)
+    }
+
+    /// The second-bounce echo through the first surface `s` met along `d`
+    /// at distance `r` (velocity `w`) by a pixel of solid angle `omega`.
+    fn second_echo(
         &self,
         s: &Surface,
         d: DVec3,
@@ -348,28 +257,60 @@ impl Context<'_> {
         let unfolded = r + (s2.point - s.point).length();
         let v2 = self.velocity(s2.triangle, s2.point)?;
         let image_velocity = plane.vector(v2) + n * (2.0 * n.dot(w));
-        let sigma =
-            s2.shading
-                .pixel_sigma_m2(&s2.material, s2.cos, omega, unfolded, self.frequency_hz);
-        let (dep, arr) = echo_legs(
-            Some(&mirror),
-            s2.point,
-            q,
-            [self.tx0, self.rx0],
-            self.frequency_hz,
-        );
         let zero = Complex64::new(0.0, 0.0);
-        let pi_dep = leg_polarization(&dep, self.p_tx, self.frequency_hz).unwrap_or(zero);
-        let pi_arr = leg_polarization(&arr, self.p_rx, self.frequency_hz).unwrap_or(zero);
-        Ok(self.echo(
-            &s2,
-            unfolded,
-            q,
-            image_velocity,
-            v2,
-            sigma,
-            pi_dep * pi_arr,
-            Some(mirror),
-        ))
+        let f = self.frequency_hz;
+        let back = leg(self.rx0, Some(&mirror), s2.point, f);
+        let pi_arr = leg_polarization(&back, self.p_rx, f).unwrap_or(zero);
+        let echo = match self.second_bounce {
+            SecondBounce::Off => None,
+            SecondBounce::MirrorBothWays => {
+                let cos_alpha = 2.0 * s2.cos * s2.cos - 1.0;
+                let sigma =
+                    s2.shading
+                        .pixel_sigma_m2(&s2.material, s2.cos, cos_alpha, omega, unfolded, f);
+                let out = leg(self.tx0, Some(&mirror), s2.point, f);
+                let pi_dep = leg_polarization(&out, self.p_tx, f).unwrap_or(zero);
+                self.echo(
+                    Route::MirrorBothWays,
+                    &s2,
+                    unfolded,
+                    [q, q],
+                    [image_velocity, image_velocity],
+                    v2,
+                    sigma,
+                    pi_dep * pi_arr,
+                    Some(mirror),
+                )
+            }
+            SecondBounce::MirrorOnReturn => {
+                // Lit from Tx 0 on the face's side the mirrored ray meets.
+                let Some(k_in) = (s2.point - self.tx0).try_normalize() else {
+                    return Ok(None);
+                };
+                let cos_in = -k_in.dot(s2.normal);
+                if cos_in <= 0.0 || !self.lit(s2.point) {
+                    return Ok(None);
+                }
+                // Angle between the mirror direction of the incoming wave
+                // and the way out (back along the mirrored ray).
+                let mirror_in = k_in - s2.normal * (2.0 * k_in.dot(s2.normal));
+                let cos_alpha = mirror_in.dot(-reflected);
+                let sigma =
+                    s2.shading
+                        .pixel_sigma_m2(&s2.material, cos_in, cos_alpha, omega, unfolded, f);
+                self.echo(
+                    Route::MirrorOnReturn,
+                    &s2,
+                    unfolded,
+                    [s2.point, q],
+                    [v2, image_velocity],
+                    v2,
+                    sigma,
+                    pi_arr,
+                    Some(mirror),
+                )
+            }
+        };
+        Ok(echo)
     }
 }

@@ -5,30 +5,30 @@
 //! A surface of bidirectional reflectance `f` (sr⁻¹) scatters, from an
 //! element `dA` lit at incidence `θ_i` and seen at `θ_s`, the bistatic
 //! cross-section `dσ = 4π·f·cos θ_i·cos θ_s·dA`. A pixel of solid angle
-//! `Ω` at unfolded distance `r` sees the patch `A = Ω·r²/cos θ` of a face
-//! met at incidence `θ`; monostatic (`θ_i = θ_s = θ`):
+//! `Ω` at unfolded distance `r` sees the patch `A = Ω·r²/cos θ_s` of a
+//! face, so
 //!
-//! `σ_pixel = 4π·f(θ)·Ω·r²·cos θ`,
+//! `σ_pixel = 4π·f·Ω·r²·cos θ_i`
 //!
-//! so the received power `∝ σ/r⁴` sums over the pixels of a face to a
-//! value independent of the pixel count.
+//! (monostatic: `θ_i = θ_s = θ`), and the received power `∝ σ/r⁴` sums
+//! over the pixels of a face to a value independent of the pixel count.
 //!
 //! # Models ([`Shading`])
 //! - [`Shading::Material`]: the diffuse part of the face's [`Material`],
 //!   Lambertian (`f = ρ_d/π`) with the albedo `ρ_d = roughness·|Γ(0)|²`
 //!   (the fraction of the reflected power the material scatters diffusely,
-//!   [`crate::material`]): `σ = 4·ρ_d·Ω·r²·cos θ`; zero for an absorber and
-//!   for a smooth face. The smooth part `1 − roughness` is a mirror: it
-//!   returns to the radar only along the face's normal — the *glint*, added
-//!   to the one pixel whose cell holds the direction of the normal from the
-//!   radar ([`glint_sigma_m2`]) — and is otherwise seen as mirror images
-//!   through the second bounce.
+//!   [`crate::material`]): monostatic `σ = 4·ρ_d·Ω·r²·cos θ`; zero for an
+//!   absorber and for a smooth face. The smooth part `1 − roughness` is a
+//!   mirror: it returns to the radar only along the face's normal — the
+//!   *glint*, added to the one pixel whose cell holds the direction of the
+//!   normal from the radar ([`glint_sigma_m2`]) — and is otherwise seen as
+//!   mirror images through the second bounce.
 //! - [`Shading::Phong`]: the normalised modified Phong reflectance of
-//!   optical renderers, `f = ρ_d/π + ρ_s·(n + 2)/(2π)·cosⁿ α`, `α = 2θ` the
-//!   angle between the mirror direction and the way back to the radar (the
-//!   lobe is zero for `α ≥ π/2`): a diffuse weight, a specular weight and a
-//!   lobe width, the three numbers S1's "Blender parameters" set per
-//!   material. No glint is added.
+//!   optical renderers, `f = ρ_d/π + ρ_s·(n + 2)/(2π)·cosⁿ α`, `α` the angle
+//!   between the incoming wave's mirror direction and the way out
+//!   (monostatic `α = 2θ`; the lobe is zero for `α ≥ π/2`): a diffuse
+//!   weight, a specular weight and a lobe width, the numbers S1's "Blender
+//!   parameters" set per material. No glint is added.
 
 use crate::error::Error;
 use crate::material::Material;
@@ -88,13 +88,14 @@ impl Shading {
         Ok(())
     }
 
-    /// The monostatic reflectance `f(θ)`, sr⁻¹, of a face of `material` at
-    /// `cos_incidence` (clamped into `[0, 1]`), `frequency_hz` for the
+    /// The reflectance `f`, sr⁻¹, of a face of `material` for `cos_alpha`
+    /// = `cos α` (the angle between the incoming wave's mirror direction
+    /// and the way out; `cos 2θ` monostatic), `frequency_hz` for the
     /// material's Fresnel coefficients.
     pub fn reflectance_per_sr(
         &self,
         material: &Material,
-        cos_incidence: f64,
+        cos_alpha: f64,
         frequency_hz: f64,
     ) -> f64 {
         let pi = std::f64::consts::PI;
@@ -105,29 +106,33 @@ impl Shading {
                 specular_albedo,
                 exponent,
             } => {
-                let c = cos_incidence.clamp(0.0, 1.0);
-                // cos α = cos 2θ = 2cos²θ − 1, zero lobe beyond α = π/2.
-                let cos_alpha = (2.0 * c * c - 1.0).max(0.0);
-                diffuse_albedo / pi
-                    + specular_albedo * (exponent + 2.0) / (2.0 * pi) * cos_alpha.powf(exponent)
+                // Zero lobe beyond α = π/2 (and for NaN).
+                let lobe = if cos_alpha > 0.0 {
+                    cos_alpha.min(1.0).powf(exponent)
+                } else {
+                    0.0
+                };
+                diffuse_albedo / pi + specular_albedo * (exponent + 2.0) / (2.0 * pi) * lobe
             }
         }
     }
 
-    /// `σ_pixel = 4π·f(θ)·Ω·r²·cos θ`, m², for a pixel of solid angle
-    /// `solid_angle_sr` at unfolded distance `distance_m` meeting the face
-    /// at `cos_incidence`.
+    /// `σ_pixel = 4π·f·Ω·r²·cos θ_i`, m², for a pixel of solid angle
+    /// `solid_angle_sr` at unfolded distance `distance_m` on a face lit at
+    /// `cos_incidence` = `cos θ_i` (clamped into `[0, 1]`), `cos_alpha` as
+    /// in [`reflectance_per_sr`](Self::reflectance_per_sr).
     pub fn pixel_sigma_m2(
         &self,
         material: &Material,
         cos_incidence: f64,
+        cos_alpha: f64,
         solid_angle_sr: f64,
         distance_m: f64,
         frequency_hz: f64,
     ) -> f64 {
         let c = cos_incidence.clamp(0.0, 1.0);
         4.0 * std::f64::consts::PI
-            * self.reflectance_per_sr(material, c, frequency_hz)
+            * self.reflectance_per_sr(material, cos_alpha, frequency_hz)
             * solid_angle_sr
             * distance_m
             * distance_m
