@@ -627,3 +627,45 @@ fn bad_inputs_are_typed_errors() {
     };
     assert!(rendered_paths(&scene, &a, mode).is_err());
 }
+
+#[test]
+fn virtual_channels_are_s1_eq_6_halved_in_the_far_field() {
+    // S1 eq 6 adds ((m−1)N + (n−1))·λ/2·sin Θ to the reference range for a
+    // ULA. Each pixel is a separable near-field point here, so every pair
+    // sees its exact distances; to first order in the element offsets the
+    // half-path offset is −½(mN + n)·(λ/2)·sin Θ·cos Φ (elements along +y,
+    // a target on the left nearer), the second-order term (aperture²/(4R))
+    // bounding the difference.
+    let at = DVec3::new(1.0, 3.0, 0.5);
+    let probe = siso_radar(at);
+    let lambda = probe.wave_speed_mps() / probe.carrier_hz();
+    let array = AntennaArray::ula(2, 4, lambda).unwrap();
+    let radar = radar(at, array.clone(), DVec3::Z, DVec3::Z);
+    let target = plate_facing(0.1, 0.1, at + DVec3::new(3.3, 0.8, 0.0), at, "target");
+    let scene = chamber(DVec3::new(7.0, 6.0, 3.0), &target, rough(), radar);
+    let bvh = Bvh::new(scene.mesh());
+    let camera = Camera::new(1.0, 0.5, 101, 51).unwrap();
+    let image = render(&scene, &bvh, &RenderOptions::new(camera), &still).unwrap();
+    let paths = rendered_paths(&scene, &image, VelocityMode::Exact).unwrap();
+    assert!(paths.len() > 4);
+    let aperture = 7.0 * lambda / 2.0;
+    let mut worst = 0.0_f64;
+    for p in &paths {
+        let (az, el) = (
+            p.path.direction.y.atan2(p.path.direction.x),
+            p.path
+                .direction
+                .z
+                .atan2(p.path.direction.truncate().length()),
+        );
+        for m in 0..2 {
+            for n in 0..4 {
+                let eq6 = -0.5 * ((m * 4 + n) as f64) * lambda / 2.0 * az.sin() * el.cos();
+                let exact = p.path.half_path_offset_m(&array, m, n);
+                worst = worst.max((exact - eq6).abs());
+            }
+        }
+    }
+    println!("largest |offset − eq 6 halved| {worst:.2e} m (λ = {lambda:.2e} m)");
+    assert!(worst < aperture * aperture / (4.0 * 3.3), "{worst}");
+}
