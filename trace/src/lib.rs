@@ -72,6 +72,6 @@ pub use import::{Format, ImportLimits, Imported, ImportedMaterial, load};
 pub use material::{Electrical, Fresnel, ItuMaterial, Material};
 pub use mesh::{Mesh, Triangle};
 pub use ray::{BruteForce, Hit, Ray, RayCaster};
-pub use render::{Camera, RenderOptions, Rendered, Shading, render};
+pub use render::{Camera, RenderOptions, Rendered, SecondBounce, Shading, render};
 pub use scene::{Radar, Scene};
 pub use to_path::{RadarPath, to_paths};

@@ -18,7 +18,7 @@ pub enum SecondBounce {
     /// path it came (both legs through the mirror).
     MirrorBothWays,
     /// Tx 0 → point → mirror → Rx 0: the point lit directly and seen in
-    /// the mirror, the two-bounce path S1 section IV-B renders ("light
+    /// the mirror, the two-bounce path S1 section IV-C renders ("light
     /// source → pixel/(reflector) → pixel/(reflector) → camera").
     MirrorOnReturn,
 }

@@ -89,8 +89,9 @@ impl Context<'_> {
     }
 
     /// The first surface along `direction` (unit, scene frame) from
-    /// `origin`, beyond `epsilon_m` and within `max_distance_m` of `from`'s
-    /// unfolded distance `already_m`.
+    /// `origin`, beyond `epsilon_m` and before the unfolded distance
+    /// reaches `max_distance_m` (`already_m` of it travelled before
+    /// `origin`).
     fn cast(&self, origin: DVec3, direction: DVec3, already_m: f64) -> Option<Surface> {
         let ray = Ray { origin, direction };
         let t_max = self.max_distance_m - already_m;
