@@ -16,7 +16,8 @@ use beatsim_trace::render::{
     differenced_velocity, to_paths as rendered_paths,
 };
 use beatsim_trace::{
-    BruteForce, Bvh, Camera, Error, Material, Mesh, Radar, RenderOptions, Rendered, Scene, render,
+    BruteForce, Bvh, Camera, Error, Material, Mesh, Radar, RenderOptions, Rendered, Scene, Shading,
+    render,
 };
 use glam::{DQuat, DVec3};
 
@@ -140,6 +141,22 @@ fn strength_of_a_lambertian_plane_is_its_integral_at_any_resolution() {
             error / (pitch * pitch)
         );
         assert!(error < 0.16 * pitch * pitch, "{n}: {error:e}");
+        // The same albedo as a Phong face without its lobe, set per slot.
+        let phong = RenderOptions {
+            shading: [(
+                "p".to_string(),
+                Shading::Phong {
+                    diffuse_albedo: rho,
+                    specular_albedo: 0.0,
+                    exponent: 4.0,
+                },
+            )]
+            .into(),
+            ..options.clone()
+        };
+        let again = render(&scene, &bvh, &phong, &still).unwrap();
+        let total_phong: f64 = again.echoes().map(|(_, e)| e.power_w).sum();
+        assert!((total_phong / total - 1.0).abs() < 1e-14);
     }
 }
 
