@@ -11,9 +11,7 @@ use std::sync::Arc;
 
 use beatsim::target::PointTarget;
 use beatsim::{GainPattern, Path, Vec3};
-use beatsim_trace::{
-    Bvh, ImageOptions, Leg, Material, Mesh, Radar, RadarPath, RigidMotion, Scene,
-};
+use beatsim_trace::{Bvh, ImageOptions, Leg, Material, Mesh, Radar, RadarPath, RigidMotion, Scene};
 
 use crate::detections::TracedRow;
 use crate::error::CliError;

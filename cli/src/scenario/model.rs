@@ -285,4 +285,3 @@ impl Resolved {
         frame as f64 * self.config.waveform().frame_period_s()
     }
 }
-

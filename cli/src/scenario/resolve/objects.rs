@@ -7,8 +7,8 @@ use beatsim::geometry::Vec3;
 use beatsim_trace::{ImportLimits, ItuMaterial, Material, Mesh, import, primitives};
 use glam::DVec2;
 
-use super::scene::{TrajectoryFields, trajectory};
 use super::fields_of;
+use super::scene::{TrajectoryFields, trajectory};
 use crate::scenario::check::{Ctx, KeyPath, join};
 use crate::scenario::error::ScenarioError;
 use crate::scenario::file;

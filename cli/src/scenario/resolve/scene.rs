@@ -56,7 +56,12 @@ pub(super) fn trajectory(
 ) -> Result<Trajectory, ScenarioError> {
     let axes = orientation(ctx, &join(base, &[F("orientation")]), f.orientation)?;
     let Some(wps) = f.waypoints else {
-        ctx.forbidden(base, "interpolation", &f.interpolation, "it joins waypoints")?;
+        ctx.forbidden(
+            base,
+            "interpolation",
+            &f.interpolation,
+            "it joins waypoints",
+        )?;
         let position = ctx.bounded3(
             &join(base, &[F("position_m")]),
             f.position_m.unwrap_or([0.0; 3]),
