@@ -210,6 +210,7 @@ fn s2_room() -> Option<Scenario> {
         max_bounces: Some(2),
         polarization: Some("vertical".into()),
         prune_tolerance: None,
+        render: None,
     });
     s.fidelity = Some(Fidelity {
         out_of_band: Some("skip".into()),
@@ -276,6 +277,7 @@ fn s2_wall_check() -> Option<Scenario> {
         max_bounces: Some(1),
         polarization: Some("vertical".into()),
         prune_tolerance: None,
+        render: None,
     });
     s.processing = Some(os_cfar());
     Some(s)

@@ -16,7 +16,8 @@ use beatsim_trace::{Bvh, ImageOptions, Leg, Material, Mesh, Radar, RadarPath, Ri
 use crate::detections::TracedRow;
 use crate::error::CliError;
 use crate::scenario::Resolved;
-use crate::scenario::model::{PatternModel, SceneObject};
+use crate::scenario::model::{Method, PatternModel, RenderSettings, RenderVelocity, SceneObject};
+use beatsim_trace::render::{self, RenderOptions, Rendered, Route, VelocityMode};
 
 /// An element pattern the trace crate can share across threads: the
 /// scenario's owned pattern model.
@@ -140,100 +141,254 @@ impl World {
         out
     }
 
-    /// The specular paths of frame `frame`, named `image k=K: faces`.
-    ///
-    /// # Errors
-    /// [`CliError::Run`] when the tracer rejects the scene (for instance a
-    /// search past its candidate limit).
-    pub fn trace_frame(&self, r: &Resolved, frame: u64) -> Result<TracedFrame, CliError> {
-        let t = r.frame_time_s(frame);
+    /// The scene at `t_s`: the radar and the targets there, the world
+    /// posed then (built unless nothing moves).
+    fn scene_at(
+        &self,
+        r: &Resolved,
+        t_s: f64,
+        frame: u64,
+    ) -> Result<(Scene, Option<Posed>), CliError> {
         let radar = Radar {
-            platform: r.platform_at(t),
+            platform: r.platform_at(t_s),
             config: r.config.clone(),
             tx_pattern: Arc::new(OwnedPattern(r.tx_pattern.clone())),
             rx_pattern: Arc::new(OwnedPattern(r.rx_pattern.clone())),
             tx_polarization: r.propagation.polarization,
             rx_polarization: r.propagation.polarization,
         };
-        let fail = |e: beatsim_trace::Error| CliError::Run(format!("tracing frame {frame}: {e}"));
         let scatterers: Vec<PointTarget> = r
             .targets
             .iter()
             .map(|nt| PointTarget {
-                position_m: nt.target.position_m + nt.target.velocity_mps * t,
+                position_m: nt.target.position_m + nt.target.velocity_mps * t_s,
                 ..nt.target
             })
             .collect();
-        let posed;
-        let world = match &self.fixed {
-            Some(p) => p,
-            None => {
-                posed = self.posed(t)?;
-                &posed
-            }
+        let posed = match self.fixed {
+            Some(_) => None,
+            None => Some(self.posed(t_s)?),
         };
+        let world = posed.as_ref().or(self.fixed.as_ref()).ok_or_else(|| {
+            CliError::Run("the world has neither a fixed nor a posed mesh".into())
+        })?;
         let scene = Scene::new(world.mesh.clone(), &self.materials, scatterers, radar)
             .and_then(|s| s.with_slot_motions(&world.motions))
-            .map_err(fail)?;
-        let options = ImageOptions {
-            max_order: r.propagation.max_bounces,
-            ..ImageOptions::default()
-        };
-        let traced = beatsim_trace::trace(&scene, &world.bvh, &options).map_err(fail)?;
-        let horizon_s = scene.radar().frame_horizon_s();
-        let wavelength_m = r.config.waveform().wave_speed_mps() / scene.radar().carrier_hz();
-        let mut out = TracedFrame {
-            paths: Vec::with_capacity(traced.specular.len()),
-            rows: Vec::with_capacity(traced.specular.len()),
-        };
-        let mut push = |name: String, rp: RadarPath, departure, faces, points_m, bounces| {
-            // A path with zero amplitude (a polarization the bounces or the
-            // antennas cancel, e.g. a vertical field straight down) adds
-            // nothing.
-            if rp.path.amplitude_v == beatsim::Complex::new(0.0, 0.0) {
-                return;
-            }
-            out.rows.push(TracedRow {
-                frame,
-                path: rp.path,
-                departure,
-                bounces,
-                faces,
-                points_m,
-                separability_bound_rad: 4.0 * PI * rp.separability_bound_m(horizon_s)
-                    / wavelength_m,
-            });
-            out.paths.push((name, rp.path));
-        };
-        for s in &traced.specular {
-            let rp = beatsim_trace::to_path::specular_to_path(&scene, s).map_err(fail)?;
-            let faces = face_names(scene.mesh(), &traced.faces, &s.leg);
-            let name = format!("image k={}: {}", s.leg.order(), faces.join(", "));
-            let points_m = s.leg.bounces.iter().map(|b| b.point_m).collect();
-            push(name, rp, s.departure, faces, points_m, s.leg.order());
-        }
-        // The direct path of each target is the target's own (frame_paths);
-        // its echoes via the faces are added here.
-        for s in traced.scattered.iter().filter(|s| s.order() > 0) {
-            let rp = beatsim_trace::to_path::scatter_to_path(&scene, s).map_err(fail)?;
-            let mut faces = face_names(scene.mesh(), &traced.faces, &s.departure_leg);
-            let target = &r.targets[s.scatterer].name;
-            faces.push(format!("target:{target}"));
-            faces.extend(face_names(scene.mesh(), &traced.faces, &s.arrival_leg));
-            let name = format!("{target} via k={}: {}", s.order(), faces.join(", "));
-            let target_m = scene.scatterers()[s.scatterer].position_m;
-            let points_m = s
-                .departure_leg
-                .bounces
-                .iter()
-                .map(|b| b.point_m)
-                .chain([target_m])
-                .chain(s.arrival_leg.bounces.iter().map(|b| b.point_m))
-                .collect();
-            push(name, rp, s.departure, faces, points_m, s.order());
-        }
-        Ok(out)
+            .map_err(|e| frame_error(frame, e))?;
+        Ok((scene, posed))
     }
+
+    /// The traced paths of frame `frame`: the image method's (named
+    /// `image k=K: faces`, and the targets' echoes via the faces) or the
+    /// rendered pixels' (`pixel AZ,EL`).
+    ///
+    /// # Errors
+    /// [`CliError::Run`] when the tracer rejects the scene (for instance a
+    /// search past its candidate limit).
+    pub fn trace_frame(&self, r: &Resolved, frame: u64) -> Result<TracedFrame, CliError> {
+        let t = r.frame_time_s(frame);
+        let (scene, posed) = self.scene_at(r, t, frame)?;
+        let bvh = &posed
+            .as_ref()
+            .or(self.fixed.as_ref())
+            .ok_or_else(|| CliError::Run("the world has neither a fixed nor a posed mesh".into()))?
+            .bvh;
+        let mut out = Rows::new(r, &scene, frame);
+        match r.propagation.method {
+            Method::Image => image_paths(r, &scene, bvh, frame, &mut out)?,
+            Method::Render(settings) => {
+                let previous = match settings.velocity {
+                    RenderVelocity::Exact => None,
+                    RenderVelocity::Differenced { interval_s, .. } => {
+                        let (before, posed) = self.scene_at(r, t - interval_s, frame)?;
+                        let bvh_before = &posed
+                            .as_ref()
+                            .or(self.fixed.as_ref())
+                            .ok_or_else(|| {
+                                CliError::Run(
+                                    "the world has neither a fixed nor a posed mesh".into(),
+                                )
+                            })?
+                            .bvh;
+                        Some(render_frame(&before, bvh_before, &settings, frame)?)
+                    }
+                };
+                rendered_paths(&scene, bvh, &settings, previous.as_ref(), frame, &mut out)?;
+            }
+        }
+        Ok(out.frame)
+    }
+}
+
+/// A frame's traced paths as they are collected.
+struct Rows {
+    frame: TracedFrame,
+    index: u64,
+    horizon_s: f64,
+    wavelength_m: f64,
+}
+
+impl Rows {
+    fn new(r: &Resolved, scene: &Scene, index: u64) -> Self {
+        Rows {
+            frame: TracedFrame {
+                paths: Vec::new(),
+                rows: Vec::new(),
+            },
+            index,
+            horizon_s: scene.radar().frame_horizon_s(),
+            wavelength_m: r.config.waveform().wave_speed_mps() / scene.radar().carrier_hz(),
+        }
+    }
+
+    /// Adds a path and its row; a path with zero amplitude (a polarization
+    /// the bounces or the antennas cancel, e.g. a vertical field straight
+    /// down) adds nothing.
+    fn push(
+        &mut self,
+        name: String,
+        rp: RadarPath,
+        departure: Vec3,
+        faces: Vec<String>,
+        points_m: Vec<Vec3>,
+        bounces: usize,
+    ) {
+        if rp.path.amplitude_v == beatsim::Complex::new(0.0, 0.0) {
+            return;
+        }
+        self.frame.rows.push(TracedRow {
+            frame: self.index,
+            path: rp.path,
+            departure,
+            bounces,
+            faces,
+            points_m,
+            separability_bound_rad: 4.0 * PI * rp.separability_bound_m(self.horizon_s)
+                / self.wavelength_m,
+        });
+        self.frame.paths.push((name, rp.path));
+    }
+}
+
+/// The image method's paths of `scene`.
+fn image_paths(
+    r: &Resolved,
+    scene: &Scene,
+    bvh: &Bvh,
+    frame: u64,
+    out: &mut Rows,
+) -> Result<(), CliError> {
+    let fail = |e| frame_error(frame, e);
+    let options = ImageOptions {
+        max_order: r.propagation.max_bounces,
+        ..ImageOptions::default()
+    };
+    let traced = beatsim_trace::trace(scene, bvh, &options).map_err(fail)?;
+    for s in &traced.specular {
+        let rp = beatsim_trace::to_path::specular_to_path(scene, s).map_err(fail)?;
+        let faces = face_names(scene.mesh(), &traced.faces, &s.leg);
+        let name = format!("image k={}: {}", s.leg.order(), faces.join(", "));
+        let points_m = s.leg.bounces.iter().map(|b| b.point_m).collect();
+        out.push(name, rp, s.departure, faces, points_m, s.leg.order());
+    }
+    // The direct path of each target is the target's own (frame_paths);
+    // its echoes via the faces are added here.
+    for s in traced.scattered.iter().filter(|s| s.order() > 0) {
+        let rp = beatsim_trace::to_path::scatter_to_path(scene, s).map_err(fail)?;
+        let mut faces = face_names(scene.mesh(), &traced.faces, &s.departure_leg);
+        let target = &r.targets[s.scatterer].name;
+        faces.push(format!("target:{target}"));
+        faces.extend(face_names(scene.mesh(), &traced.faces, &s.arrival_leg));
+        let name = format!("{target} via k={}: {}", s.order(), faces.join(", "));
+        let target_m = scene.scatterers()[s.scatterer].position_m;
+        let points_m = s
+            .departure_leg
+            .bounces
+            .iter()
+            .map(|b| b.point_m)
+            .chain([target_m])
+            .chain(s.arrival_leg.bounces.iter().map(|b| b.point_m))
+            .collect();
+        out.push(name, rp, s.departure, faces, points_m, s.order());
+    }
+    Ok(())
+}
+
+/// `scene` rendered with `settings` (rows on the current rayon pool).
+fn render_frame(
+    scene: &Scene,
+    bvh: &Bvh,
+    settings: &RenderSettings,
+    frame: u64,
+) -> Result<Rendered, CliError> {
+    let options = RenderOptions {
+        second_bounce: settings.second_bounce,
+        glint: settings.glint,
+        parallel: true,
+        ..RenderOptions::new(settings.camera)
+    };
+    let velocity_of = |triangle: usize, point: Vec3| scene.surface_velocity_mps(triangle, point);
+    render::render(scene, bvh, &options, &velocity_of).map_err(|e| frame_error(frame, e))
+}
+
+/// The rendered pixels' paths of `scene`, named `pixel AZ,EL` (`mirror`
+/// for a second-bounce echo), their faces the hit's slot (and the
+/// mirror's).
+fn rendered_paths(
+    scene: &Scene,
+    bvh: &Bvh,
+    settings: &RenderSettings,
+    previous: Option<&Rendered>,
+    frame: u64,
+    out: &mut Rows,
+) -> Result<(), CliError> {
+    let rendered = render_frame(scene, bvh, settings, frame)?;
+    let mode = match (settings.velocity, previous) {
+        (RenderVelocity::Differenced { interval_s, filter }, Some(previous)) => {
+            VelocityMode::Differenced {
+                previous,
+                frame_interval_s: interval_s,
+                filter,
+            }
+        }
+        _ => VelocityMode::Exact,
+    };
+    let paths =
+        render::to_pixel_paths(scene, &rendered, mode).map_err(|e| frame_error(frame, e))?;
+    let mesh = scene.mesh();
+    let slot_name = |triangle: usize| {
+        mesh.face_material_name(triangle)
+            .map_or_else(|| format!("triangle {triangle}"), str::to_string)
+    };
+    for pp in paths {
+        let pixel = &rendered.pixels[pp.pixel];
+        let echo = if pp.second { pixel.second } else { pixel.first };
+        let Some(echo) = echo else { continue };
+        let (n_az, n_el) = rendered.camera.pixel_of(pp.pixel);
+        let hit = slot_name(echo.triangle);
+        let (faces, points_m, bounces) = match (echo.route, echo.mirror) {
+            (Route::MirrorOnReturn, Some(m)) => (
+                vec![hit, slot_name(m.triangle)],
+                vec![echo.point_m, m.point_m],
+                2,
+            ),
+            (Route::MirrorBothWays, Some(m)) => (
+                vec![slot_name(m.triangle), hit, slot_name(m.triangle)],
+                vec![m.point_m, echo.point_m, m.point_m],
+                3,
+            ),
+            _ => (vec![hit], vec![echo.point_m], 1),
+        };
+        let mirror = if pp.second { " mirror" } else { "" };
+        let name = format!("pixel {n_az},{n_el}{mirror}: {}", faces.join(", "));
+        out.push(name, pp.path, echo.departure, faces, points_m, bounces);
+    }
+    Ok(())
+}
+
+/// A tracing error of frame `frame`.
+fn frame_error(frame: u64, e: beatsim_trace::Error) -> CliError {
+    CliError::Run(format!("tracing frame {frame}: {e}"))
 }
 
 /// `object/slot` of every reflection of `leg`.

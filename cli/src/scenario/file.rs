@@ -702,7 +702,8 @@ pub struct MaterialAssignment {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Propagation {
-    /// `image` (the image method for planar faces).
+    /// `image` (the image method for planar faces, default) or `render`
+    /// (S1's image rendering, `[propagation.render]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub method: Option<String>,
     /// Largest number of reflections of a path (default 2, at most 6).
@@ -717,4 +718,43 @@ pub struct Propagation {
     /// every path).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub prune_tolerance: Option<f64>,
+    /// `[propagation.render]`: the camera of `method = "render"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub render: Option<Render>,
+}
+
+/// `[propagation.render]`: S1's image rendering.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Render {
+    /// Horizontal field of view, degrees (default 120).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub azimuth_fov_deg: Option<f64>,
+    /// Vertical field of view, degrees (default 60).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elevation_fov_deg: Option<f64>,
+    /// Pixels across azimuth and elevation (default `[200, 200]`, S1's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pixels: Option<[usize; 2]>,
+    /// `off` (default), `mirror_on_return` (S1's two-bounce paths: lit
+    /// directly, seen in a mirror) or `mirror_both_ways`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub second_bounce: Option<String>,
+    /// Add the glint of smooth faces (default true).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub glint: Option<bool>,
+    /// `exact` (default: from the motion) or `differenced` (S1 eq 5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<String>,
+    /// Differenced velocity: time between the two rendered images, s
+    /// (default 1/60, S1 Fig. 3's 60 Hz).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub differencing_interval_s: Option<f64>,
+    /// Differenced velocity: the pixel-migration threshold, m/s (default 6).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub migration_threshold_mps: Option<f64>,
+    /// Differenced velocity: `zero_velocity` (default) or `drop` for a pixel
+    /// over the threshold.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub migration: Option<String>,
 }

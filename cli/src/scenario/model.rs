@@ -75,9 +75,48 @@ impl SceneObject {
     }
 }
 
+/// Where a rendered path's range rate comes from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RenderVelocity {
+    /// From the motion.
+    Exact,
+    /// S1 eq 5: the frame rendered `interval_s` earlier too, pixel ranges
+    /// differenced, through the migration filter.
+    Differenced {
+        /// Time between the two images, s.
+        interval_s: f64,
+        /// The pixel-migration filter.
+        filter: beatsim_trace::render::MigrationFilter,
+    },
+}
+
+/// `[propagation.render]` resolved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderSettings {
+    /// The camera.
+    pub camera: beatsim_trace::render::Camera,
+    /// The second-bounce echoes.
+    pub second_bounce: beatsim_trace::render::SecondBounce,
+    /// Glints of smooth faces.
+    pub glint: bool,
+    /// Range rates.
+    pub velocity: RenderVelocity,
+}
+
+/// How objects become paths.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Method {
+    /// The image method.
+    Image,
+    /// S1's image rendering.
+    Render(RenderSettings),
+}
+
 /// `[propagation]` resolved.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PropagationSettings {
+    /// How objects become paths.
+    pub method: Method,
     /// Largest number of reflections of a path.
     pub max_bounces: usize,
     /// Tx and Rx polarization, radar frame (unit).

@@ -34,7 +34,7 @@ use rayon::prelude::*;
 
 pub use camera::{Camera, MAX_PIXELS, MAX_PIXELS_PER_AXIS};
 pub use echo::{Echo, MirrorBounce, Route, SecondBounce};
-pub use paths::{VelocityMode, to_paths};
+pub use paths::{PixelPath, VelocityMode, to_paths, to_pixel_paths};
 pub use shading::Shading;
 pub use velocity::{MigrationAction, MigrationFilter, PixelRates, differenced_velocity};
 

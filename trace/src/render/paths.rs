@@ -62,6 +62,32 @@ pub fn to_paths(
     rendered: &Rendered,
     mode: VelocityMode<'_>,
 ) -> Result<Vec<RadarPath>, Error> {
+    Ok(to_pixel_paths(scene, rendered, mode)?
+        .into_iter()
+        .map(|p| p.path)
+        .collect())
+}
+
+/// A rendered echo's core path and where it came from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PixelPath {
+    /// Index of the pixel in [`Rendered::pixels`].
+    pub pixel: usize,
+    /// True for the pixel's second-bounce echo.
+    pub second: bool,
+    /// The path.
+    pub path: RadarPath,
+}
+
+/// [`to_paths`] with each path's pixel and echo.
+///
+/// # Errors
+/// As [`to_paths`].
+pub fn to_pixel_paths(
+    scene: &Scene,
+    rendered: &Rendered,
+    mode: VelocityMode<'_>,
+) -> Result<Vec<PixelPath>, Error> {
     let radar = scene.radar();
     let tx0 = radar.tx_position_m(0).ok_or(Error::OutOfRange {
         what: "radar array",
@@ -112,13 +138,11 @@ pub fn to_paths(
                     [v, v]
                 }
             };
-            out.push(echo_to_path(
-                scene,
-                echo,
-                velocities,
-                [tx0, rx0],
-                [p_tx, p_rx],
-            )?);
+            out.push(PixelPath {
+                pixel: index,
+                second,
+                path: echo_to_path(scene, echo, velocities, [tx0, rx0], [p_tx, p_rx])?,
+            });
         }
     }
     Ok(out)

@@ -13,7 +13,12 @@ use crate::scenario::check::{Ctx, KeyPath, join};
 use crate::scenario::error::ScenarioError;
 use crate::scenario::file;
 use crate::scenario::locate::Key;
-use crate::scenario::model::{PropagationSettings, SceneObject};
+use crate::scenario::model::{
+    Method, PropagationSettings, RenderSettings, RenderVelocity, SceneObject,
+};
+use beatsim_trace::render::{
+    Camera, MAX_PIXELS, MAX_PIXELS_PER_AXIS, MigrationAction, MigrationFilter, SecondBounce,
+};
 
 use Key::{Field as F, Index as I};
 
@@ -340,13 +345,22 @@ pub(super) fn propagation(
     let base: KeyPath = vec![F("propagation")];
     let p = p.cloned().unwrap_or_default();
     let method = p.method.clone().unwrap_or_else(|| "image".into());
-    ctx.one_of(&join(&base, &[F("method")]), &method, &["image"])?;
-    let max_bounces = ctx.count(
-        &join(&base, &[F("max_bounces")]),
-        p.max_bounces.unwrap_or(2),
-        1,
-        PropagationSettings::MAX_BOUNCES,
-    )?;
+    let kind = ctx.one_of(&join(&base, &[F("method")]), &method, &METHODS)?;
+    let (method_settings, max_bounces, render_file) = if kind == 1 {
+        let why = "rendering traces first hits (and `[propagation.render] second_bounce`)";
+        ctx.forbidden(&base, "max_bounces", &p.max_bounces, why)?;
+        let (settings, file) = render(ctx, &join(&base, &[F("render")]), p.render.as_ref())?;
+        (Method::Render(settings), None, Some(file))
+    } else {
+        ctx.forbidden(&base, "render", &p.render, "it sets up method = \"render\"")?;
+        let max_bounces = ctx.count(
+            &join(&base, &[F("max_bounces")]),
+            p.max_bounces.unwrap_or(2),
+            1,
+            PropagationSettings::MAX_BOUNCES,
+        )?;
+        (Method::Image, Some(max_bounces), None)
+    };
     let polarization = p.polarization.clone().unwrap_or_else(|| "vertical".into());
     let which = ctx.one_of(
         &join(&base, &[F("polarization")]),
@@ -363,15 +377,142 @@ pub(super) fn propagation(
     )?;
     Ok((
         PropagationSettings {
-            max_bounces,
+            method: method_settings,
+            max_bounces: max_bounces.unwrap_or(2),
             polarization: polarization_axis,
             prune_tolerance,
         },
         file::Propagation {
             method: Some(method),
-            max_bounces: Some(max_bounces),
+            max_bounces,
             polarization: Some(polarization),
             prune_tolerance: Some(prune_tolerance),
+            render: render_file,
         },
+    ))
+}
+
+/// The propagation methods.
+pub const METHODS: [&str; 2] = ["image", "render"];
+
+/// The `second_bounce` names, in [`SecondBounce`] order.
+pub const SECOND_BOUNCES: [&str; 3] = ["off", "mirror_both_ways", "mirror_on_return"];
+
+/// `[propagation.render]` with its defaults.
+fn render(
+    ctx: &Ctx<'_>,
+    base: &[Key],
+    r: Option<&file::Render>,
+) -> Result<(RenderSettings, file::Render), ScenarioError> {
+    let r = r.cloned().unwrap_or_default();
+    let az = ctx.within(
+        &join(base, &[F("azimuth_fov_deg")]),
+        r.azimuth_fov_deg.unwrap_or(120.0),
+        1e-3,
+        179.0,
+        "°",
+    )?;
+    let el = ctx.within(
+        &join(base, &[F("elevation_fov_deg")]),
+        r.elevation_fov_deg.unwrap_or(60.0),
+        1e-3,
+        179.0,
+        "°",
+    )?;
+    let [n_az, n_el] = r.pixels.unwrap_or([200, 200]);
+    let n_az = ctx.count(&join(base, &[F("pixels")]), n_az, 1, MAX_PIXELS_PER_AXIS)?;
+    let n_el = ctx.count(&join(base, &[F("pixels")]), n_el, 1, MAX_PIXELS_PER_AXIS)?;
+    let camera = Camera::new(az.to_radians(), el.to_radians(), n_az, n_el).map_err(|e| {
+        ctx.err(
+            &join(base, &[F("pixels")]),
+            format!("the camera is invalid: {e}"),
+            Some(format!("at most {MAX_PIXELS} pixels in all")),
+        )
+    })?;
+    let second = r.second_bounce.clone().unwrap_or_else(|| "off".into());
+    let second_bounce =
+        match ctx.one_of(&join(base, &[F("second_bounce")]), &second, &SECOND_BOUNCES)? {
+            0 => SecondBounce::Off,
+            1 => SecondBounce::MirrorBothWays,
+            _ => SecondBounce::MirrorOnReturn,
+        };
+    let glint = r.glint.unwrap_or(true);
+    let velocity_name = r.velocity.clone().unwrap_or_else(|| "exact".into());
+    let differenced = ctx.one_of(
+        &join(base, &[F("velocity")]),
+        &velocity_name,
+        &["exact", "differenced"],
+    )? == 1;
+    let mut file = file::Render {
+        azimuth_fov_deg: Some(az),
+        elevation_fov_deg: Some(el),
+        pixels: Some([n_az, n_el]),
+        second_bounce: Some(second),
+        glint: Some(glint),
+        velocity: Some(velocity_name),
+        ..Default::default()
+    };
+    let velocity = if differenced {
+        let interval_s = ctx.within(
+            &join(base, &[F("differencing_interval_s")]),
+            r.differencing_interval_s.unwrap_or(1.0 / 60.0),
+            1e-9,
+            1e3,
+            " s",
+        )?;
+        let threshold_mps = ctx.within(
+            &join(base, &[F("migration_threshold_mps")]),
+            r.migration_threshold_mps.unwrap_or(6.0),
+            0.0,
+            1e8,
+            " m/s",
+        )?;
+        let action_name = r
+            .migration
+            .clone()
+            .unwrap_or_else(|| "zero_velocity".into());
+        let action = match ctx.one_of(
+            &join(base, &[F("migration")]),
+            &action_name,
+            &["zero_velocity", "drop"],
+        )? {
+            0 => MigrationAction::ZeroVelocity,
+            _ => MigrationAction::Drop,
+        };
+        file.differencing_interval_s = Some(interval_s);
+        file.migration_threshold_mps = Some(threshold_mps);
+        file.migration = Some(action_name);
+        RenderVelocity::Differenced {
+            interval_s,
+            filter: MigrationFilter {
+                threshold_mps,
+                action,
+            },
+        }
+    } else {
+        let why = "they apply to velocity = \"differenced\"";
+        ctx.forbidden(
+            base,
+            "differencing_interval_s",
+            &r.differencing_interval_s,
+            why,
+        )?;
+        ctx.forbidden(
+            base,
+            "migration_threshold_mps",
+            &r.migration_threshold_mps,
+            why,
+        )?;
+        ctx.forbidden(base, "migration", &r.migration, why)?;
+        RenderVelocity::Exact
+    };
+    Ok((
+        RenderSettings {
+            camera,
+            second_bounce,
+            glint,
+            velocity,
+        },
+        file,
     ))
 }
