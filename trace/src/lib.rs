@@ -61,6 +61,7 @@ pub mod mesh;
 pub mod polarization;
 pub mod primitives;
 pub mod ray;
+pub mod sbr;
 pub mod scene;
 pub mod to_path;
 
@@ -71,5 +72,6 @@ pub use import::{Format, ImportLimits, Imported, ImportedMaterial, load};
 pub use material::{Electrical, Fresnel, ItuMaterial, Material};
 pub use mesh::{Mesh, Triangle};
 pub use ray::{BruteForce, Hit, Ray, RayCaster};
+pub use sbr::{PoObject, PoOptions, SbrOptions, SbrTraced, trace_specular};
 pub use scene::{Radar, Scene};
 pub use to_path::{RadarPath, to_paths};

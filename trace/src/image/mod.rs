@@ -51,6 +51,7 @@ mod search;
 
 pub use faces::{Isometry, PlanarFace, planar_faces};
 pub use search::Reflectors;
+pub(crate) use search::same_edge_path;
 
 /// Highest reflection order [`ImageOptions::max_order`] may ask for.
 pub const MAX_ORDER: usize = 16;
@@ -306,16 +307,7 @@ pub fn trace(
     let legs = reflectors.legs(tx0, rx0, 1)?;
     let specular = legs
         .into_iter()
-        .filter_map(|leg| {
-            let (dep, arr) = (leg.first_direction()?, leg.reversed().first_direction()?);
-            let polarization = specular_polarization(&leg, p_tx, p_rx, frequency)?;
-            Some(SpecularPath {
-                departure: o.to_body(dep),
-                arrival: o.to_body(arr),
-                leg,
-                polarization,
-            })
-        })
+        .filter_map(|leg| specular_path(leg, p_tx, p_rx, &o, frequency))
         .collect();
     let mut scattered = Vec::new();
     for (index, s) in scene.scatterers().iter().enumerate() {
@@ -332,6 +324,27 @@ pub fn trace(
         faces,
         specular,
         scattered,
+    })
+}
+
+/// The [`SpecularPath`] of a Tx 0 → Rx 0 leg: directions in the radar
+/// frame of `orientation`, polarization product of the scene-frame
+/// polarizations `p_tx`, `p_rx` at `frequency_hz`. `None` for a leg with
+/// coincident consecutive points at either end.
+pub(crate) fn specular_path(
+    leg: Leg,
+    p_tx: DVec3,
+    p_rx: DVec3,
+    orientation: &Orientation,
+    frequency_hz: f64,
+) -> Option<SpecularPath> {
+    let (dep, arr) = (leg.first_direction()?, leg.reversed().first_direction()?);
+    let polarization = specular_polarization(&leg, p_tx, p_rx, frequency_hz)?;
+    Some(SpecularPath {
+        departure: orientation.to_body(dep),
+        arrival: orientation.to_body(arr),
+        leg,
+        polarization,
     })
 }
 

@@ -62,6 +62,66 @@ impl Reflectors<'_> {
         search.extend()?;
         Ok(search.legs)
     }
+
+    /// The leg from `start_m` to `end_m` through exactly the faces
+    /// `sequence` (indices into [`Reflectors::faces`]), built and checked
+    /// as the search checks each candidate: every image on the reflecting
+    /// side of its next face, the reflection points inside their faces,
+    /// both neighbours of each on its reflecting side, every segment
+    /// visible. `None` when the sequence has no such leg, names a face
+    /// that does not exist or repeats a face twice in a row; an empty
+    /// sequence is the direct leg.
+    pub(crate) fn leg_through(
+        &self,
+        start_m: DVec3,
+        end_m: DVec3,
+        sequence: &[usize],
+    ) -> Option<Leg> {
+        let eps = self.options.epsilon_m;
+        let mut images = vec![start_m];
+        let mut reflections = vec![Isometry::IDENTITY];
+        for (i, &f) in sequence.iter().enumerate() {
+            let face = self.faces.get(f)?;
+            if i > 0 && sequence[i - 1] == f {
+                return None;
+            }
+            let source = images[i];
+            if face.signed_distance_m(source) <= eps {
+                return None;
+            }
+            let mirror = face.mirror();
+            images.push(mirror.point(source));
+            reflections.push(mirror.after(&reflections[i]));
+        }
+        let mut search = Search {
+            faces: self.faces,
+            mesh: self.mesh,
+            caster: self.caster,
+            end_m,
+            options: &self.options,
+            frequency_hz: self.frequency_hz,
+            min_order: sequence.len(),
+            images,
+            reflections,
+            sequence: sequence.to_vec(),
+            examined: 0,
+            legs: Vec::new(),
+        };
+        search.try_sequence();
+        search.legs.pop()
+    }
+}
+
+/// True when two legs of one order from one start are the same path
+/// through an edge: the same image of the start (within `epsilon_m`) and
+/// the same composed reflection (mirrors in perpendicular planes commute,
+/// so the sequences `…a b…` and `…b a…` through the edge where faces `a`
+/// and `b` meet give one path).
+pub(crate) fn same_edge_path(a: &Leg, b: &Leg, epsilon_m: f64) -> bool {
+    a.order() == b.order()
+        && a.order() > 1
+        && (a.reflection.point(a.start_m) - b.reflection.point(b.start_m)).length() <= epsilon_m
+        && (a.reflection.linear - b.reflection.linear).abs_diff_eq(DMat3::ZERO, 1e-9)
 }
 
 /// The depth-first walk of the image tree.
@@ -211,22 +271,17 @@ impl Search<'_> {
         // A path through an edge is found once per order of the faces
         // meeting there; mirrors in perpendicular planes commute, so those
         // sequences share the image and the reflection: keep the first.
-        let duplicate = k > 1
-            && self.legs.iter().any(|l| {
-                l.order() == k
-                    && (l.reflection.point(start) - image).length() <= eps
-                    && (l.reflection.linear - reflection.linear).abs_diff_eq(DMat3::ZERO, 1e-9)
-            });
-        if duplicate {
-            return;
-        }
-        self.legs.push(Leg {
+        let leg = Leg {
             start_m: start,
             end_m: self.end_m,
             bounces,
             length_m: (image - self.end_m).length(),
             reflection,
-        });
+        };
+        if self.legs.iter().any(|l| same_edge_path(l, &leg, eps)) {
+            return;
+        }
+        self.legs.push(leg);
     }
 
     /// True when faces `sequence[i]` and `sequence[j]` are (anti)parallel.
