@@ -167,6 +167,9 @@ pub struct PoTrace {
     /// Hits per reflection order: `hits[i]` tubes made an `(i + 1)`-th hit
     /// (up to 4; deeper ones counted in `hits[3]`).
     pub hits: [usize; 4],
+    /// The part of [`amplitude`](Self::amplitude) radiated by the currents
+    /// of `(i + 1)`-th hits (deeper ones summed in `by_order[3]`).
+    pub by_order: [Complex64; 4],
 }
 
 impl PoObject {
@@ -309,7 +312,6 @@ impl PoObject {
             p,
             frequency_hz,
         };
-        let mut sum = Complex64::new(0.0, 0.0);
         for i in 0..grid.nu {
             for j in 0..grid.nv {
                 let origin = grid.origin
@@ -323,10 +325,14 @@ impl PoObject {
                     field: FieldVector::real(e),
                     path_m: k_hat.dot(origin - self.reference_m),
                 };
-                sum += self.follow(tube, &beam, &mut out);
+                self.follow(tube, &beam, &mut out);
             }
         }
-        out.amplitude = sum * Complex64::new(0.0, -k / (4.0 * PI).sqrt());
+        let scale = Complex64::new(0.0, -k / (4.0 * PI).sqrt());
+        for part in &mut out.by_order {
+            *part *= scale;
+        }
+        out.amplitude = out.by_order.iter().sum();
         Ok(out)
     }
 
@@ -396,11 +402,10 @@ impl PoObject {
         })
     }
 
-    /// Traces one tube and returns its summed (unscaled) contributions
-    /// `p̂·V·I_foot·phase`.
-    fn follow(&self, mut tube: Tube, beam: &Beam, out: &mut PoTrace) -> Complex64 {
+    /// Traces one tube and adds its (unscaled) contributions
+    /// `p̂·V·I_foot·phase` to `out.by_order`.
+    fn follow(&self, mut tube: Tube, beam: &Beam, out: &mut PoTrace) {
         let eps = self.options.epsilon_m;
-        let mut sum = Complex64::new(0.0, 0.0);
         for bounce in 0..self.options.max_bounces {
             let t_min = if bounce == 0 { 0.0 } else { eps };
             let ray = Ray {
@@ -445,7 +450,7 @@ impl PoObject {
                 let radiated = eta_j.dot(beam.p) + m.dot(beam.s.cross(beam.p));
                 let foot = footprint(tube.a, tube.b, n, k_in, beam.k * (beam.s - k_in));
                 let phase = beam.k * (beam.s.dot(q - self.reference_m) - path);
-                sum += radiated * foot * Complex64::from_polar(1.0, phase);
+                out.by_order[bounce.min(3)] += radiated * foot * Complex64::from_polar(1.0, phase);
             }
             if e_r.norm() == 0.0 {
                 break;
@@ -460,7 +465,6 @@ impl PoObject {
                 path_m: path,
             };
         }
-        sum
     }
 
     /// A distance from `q` that leaves the object's bounding box.
