@@ -112,7 +112,7 @@ impl SbrOptions {
             None => {
                 let ratio = self.max_length_m / self.resolution_m;
                 let n = (4.0 * std::f64::consts::PI * ratio * ratio).ceil();
-                if !(n <= self.max_ray_segments as f64) {
+                if n.is_nan() || n > self.max_ray_segments as f64 {
                     return Err(too_large);
                 }
                 n as usize

@@ -16,7 +16,7 @@
 //! # Physical optics
 //! On a lit face (unit normal `n̂` turned towards the incoming wave) the
 //! geometric-optics field is the incident wave `E_i` plus its reflection
-//! `E_r` ([`reflect`](crate::polarization::reflect), Fresnel `Γ_TE`, `Γ_TM`
+//! `E_r` ([`reflect`], Fresnel `Γ_TE`, `Γ_TM`
 //! times `√(1 − roughness)`), and the equivalent currents are
 //! `ηJ = n̂ × (k̂ × E_i + k̂_r × E_r)` and `M = −n̂ × (E_i + E_r)` (a
 //! perfect conductor: `E_r = −M_n E_i`, so `M = 0` and `J = 2 n̂ × H_i`).
@@ -370,7 +370,7 @@ impl PoObject {
         };
         let cells = |extent: f64| -> Result<usize, Error> {
             let n = (extent / size).ceil().max(1.0);
-            if !(n <= self.options.max_tube_segments as f64) {
+            if n.is_nan() || n > self.options.max_tube_segments as f64 {
                 return Err(Error::TooLarge {
                     what: "PO ray tubes",
                     limit: self.options.max_tube_segments,
