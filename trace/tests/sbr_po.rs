@@ -293,3 +293,31 @@ fn bad_input_is_a_typed_error() {
         Err(Error::UnmappedMaterial { .. })
     ));
 }
+
+#[test]
+fn plate_bistatic_specular_direction_is_4_pi_a2_cos2_over_lambda2() {
+    // Incident at θ from the normal, observed in the specular direction:
+    // the footprint integral is A (constant phase) and p̂·ηJ = 2 cos θ for
+    // TE, so σ = 4πA²cos²θ/λ²; for TM too (PO, PEC).
+    let f = 77e9;
+    let lambda = C / f;
+    let (w, h) = (0.1, 0.08);
+    let mesh = plate(w, h, "metal").unwrap();
+    let materials = with(&mesh, Material::METAL);
+    let object = PoObject::new(mesh, &materials, DVec3::ZERO, PoOptions::default()).unwrap();
+    for theta in [0.2f64, 0.6, 1.0] {
+        let u = dir(theta, 0.0);
+        let s = dir(-theta, 0.0);
+        let expected = 4.0 * PI * (w * h * theta.cos() / lambda).powi(2);
+        for (e, p) in [(DVec3::Z, DVec3::Z), (pol_h(u), pol_h(s))] {
+            let t = object.trace(u, e, s, p, f).unwrap();
+            let err = db(t.amplitude.norm_sqr()) - db(expected);
+            assert!(err.abs() < 0.05, "θ = {theta}: {err} dB");
+        }
+    }
+}
+
+/// The horizontal polarization `ẑ × u` (unit) for a horizontal `u`.
+fn pol_h(u: DVec3) -> DVec3 {
+    DVec3::Z.cross(u).normalize()
+}

@@ -532,3 +532,47 @@ struct Tube {
     field: FieldVector,
     path_m: f64,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_footprint_integral_matches_a_midpoint_quadrature() {
+        // An oblique tube on a tilted face, a phase gradient of a few
+        // radians across the footprint.
+        let n = DVec3::new(0.2, -0.3, 0.9).normalize();
+        let k = DVec3::new(0.3, 0.4, -0.8).normalize();
+        let a = k.any_orthonormal_vector() * 2e-3;
+        let b = k.cross(a.normalize()) * 1.5e-3;
+        let w = DVec3::new(1500.0, -900.0, 400.0);
+        let exact = footprint(a, b, n, k, w);
+        let nk = n.dot(k);
+        let a_f = a - k * (n.dot(a) / nk);
+        let b_f = b - k * (n.dot(b) / nk);
+        let cell = a_f.cross(b_f).length();
+        let m = 400;
+        let mut sum = Complex64::new(0.0, 0.0);
+        for i in 0..m {
+            for j in 0..m {
+                let (x, y) = (
+                    (i as f64 + 0.5) / m as f64 - 0.5,
+                    (j as f64 + 0.5) / m as f64 - 0.5,
+                );
+                let r = a_f * x + b_f * y;
+                assert!(r.dot(n).abs() < 1e-15);
+                sum += Complex64::from_polar(1.0, w.dot(r));
+            }
+        }
+        let quadrature = sum * (cell / (m * m) as f64);
+        // The footprint is centred on the hit: the integral is real.
+        assert!(quadrature.im.abs() < 1e-9 * cell, "{quadrature}");
+        assert!(
+            (quadrature.re - exact).abs() < 1e-5 * cell,
+            "{quadrature} {exact}"
+        );
+        assert!(exact < 0.9 * cell);
+        assert_eq!(sinc(0.0), 1.0);
+        assert!((sinc(PI)).abs() < 1e-16);
+    }
+}
