@@ -321,3 +321,38 @@ fn plate_bistatic_specular_direction_is_4_pi_a2_cos2_over_lambda2() {
 fn pol_h(u: DVec3) -> DVec3 {
     DVec3::Z.cross(u).normalize()
 }
+
+#[test]
+fn right_angle_dihedral_is_8_pi_a2_b2_over_lambda2() {
+    // Two a × b PEC faces meeting at a right angle along z, seen along the
+    // bisector: every tube bounces twice, A_eff = 2·a·b·cos 45° = √2·ab,
+    // σ = 4πA_eff²/λ² = 8πa²b²/λ² (Knott's dihedral).
+    let f = 77e9;
+    let lambda = C / f;
+    let (a, b) = (0.1, 0.08);
+    let mut mesh = plate(a, b, "metal")
+        .unwrap()
+        .transformed(glam::DQuat::IDENTITY, DVec3::new(0.0, a / 2.0, 0.0));
+    let other = plate(a, b, "metal").unwrap().transformed(
+        glam::DQuat::from_rotation_z(PI / 2.0),
+        DVec3::new(a / 2.0, 0.0, 0.0),
+    );
+    mesh.append(&other).unwrap();
+    let materials = with(&mesh, Material::METAL);
+    let object = PoObject::new(mesh, &materials, DVec3::ZERO, PoOptions::default()).unwrap();
+    let u = dir(PI / 4.0, 0.0);
+    let expected = 8.0 * PI * (a * b / lambda).powi(2);
+    for e in [DVec3::Z, pol_h(u)] {
+        let t = object.trace(u, e, u, e, f).unwrap();
+        let err = db(t.amplitude.norm_sqr()) - db(expected);
+        eprintln!(
+            "dihedral, polarization {e}: {err:+.3} dB, hits {:?}",
+            t.hits
+        );
+        assert!(err.abs() < 0.2, "{err}");
+        // Tubes at the outer edges of the first face meet the second one's
+        // outer edge, where rounding decides: all but 0.5 % bounce twice.
+        assert!(t.hits[1] as f64 >= 0.995 * t.hits[0] as f64, "{:?}", t.hits);
+        assert_eq!(t.hits[2], 0);
+    }
+}
