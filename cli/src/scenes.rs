@@ -197,20 +197,37 @@ fn s2_room() -> Option<Scenario> {
         "S2 section 3.1: the localization scene inside the traced L-shaped room (concrete, roughness 0.5)"
             .into(),
     );
-    s.objects = vec![Object {
+    // The reflectors as metal trihedral meshes scattering by physical
+    // optics, at the targets' places and axes.
+    let reflectors = std::mem::take(&mut s.targets).into_iter().map(|t| Object {
+        name: t.name,
+        shape: "trihedral".into(),
+        edge_m: t.rcs.edge_m,
+        position_m: Some(t.position_m),
+        orientation: t.orientation,
+        scattering: Some("physical_optics".into()),
+        materials: vec![MaterialAssignment {
+            slot: "*".into(),
+            material: "metal".into(),
+            ..Default::default()
+        }],
+        ..Default::default()
+    });
+    s.objects = std::iter::once(Object {
         name: Some("room".into()),
         shape: "l_room".into(),
         size_m: Some([20.0, 20.0, 4.0]),
         notch_m: Some([10.0, 10.0]),
         materials: concrete_walls(),
         ..Default::default()
-    }];
+    })
+    .chain(reflectors)
+    .collect();
     s.propagation = Some(Propagation {
         method: Some("image".into()),
         max_bounces: Some(2),
         polarization: Some("vertical".into()),
-        prune_tolerance: None,
-        render: None,
+        ..Default::default()
     });
     s.fidelity = Some(Fidelity {
         out_of_band: Some("skip".into()),
@@ -276,8 +293,7 @@ fn s2_wall_check() -> Option<Scenario> {
         method: Some("image".into()),
         max_bounces: Some(1),
         polarization: Some("vertical".into()),
-        prune_tolerance: None,
-        render: None,
+        ..Default::default()
     });
     s.processing = Some(os_cfar());
     Some(s)

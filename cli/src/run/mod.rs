@@ -24,6 +24,7 @@ mod manifest;
 pub mod memory;
 mod plots;
 mod progress;
+mod po;
 mod prune;
 pub mod report;
 pub mod scene;

@@ -79,6 +79,9 @@ pub fn every_frame(
         };
         for (f, result) in (start..end).zip(results) {
             let (mut p, t) = result?;
+            if let Some(t) = &t {
+                p.extend(t.targets.iter().cloned());
+            }
             truth.extend(self::truth(r, f, &p));
             if let Some(t) = t {
                 p.extend(t.paths);

@@ -16,7 +16,11 @@ use beatsim_trace::{Bvh, ImageOptions, Leg, Material, Mesh, Radar, RadarPath, Ri
 use crate::detections::TracedRow;
 use crate::error::CliError;
 use crate::scenario::Resolved;
-use crate::scenario::model::{Method, PatternModel, RenderSettings, RenderVelocity, SceneObject};
+use super::po::{self, PoBodies};
+use crate::scenario::model::{
+    Method, PatternModel, RenderSettings, RenderVelocity, SbrSettings, SceneObject,
+};
+use beatsim_trace::SbrOptions;
 use beatsim_trace::render::{self, RenderOptions, Rendered, Route, VelocityMode};
 
 /// An element pattern the trace crate can share across threads: the
@@ -38,6 +42,8 @@ pub struct World {
     materials: BTreeMap<String, Material>,
     /// The posed world when every object is still.
     fixed: Option<Posed>,
+    /// The physical-optics objects (not in the mesh).
+    po: PoBodies,
 }
 
 /// The world mesh at one time, its BVH and the motion of each slot.
@@ -49,6 +55,9 @@ struct Posed {
 
 /// The traced paths of one frame: named core paths and their rows.
 pub struct TracedFrame {
+    /// The direct echoes of the physical-optics objects: targets of the
+    /// frame (truth rows).
+    pub targets: Vec<(String, Path)>,
     /// `(name, path)` in the order traced.
     pub paths: Vec<(String, Path)>,
     /// One row per path.
@@ -66,7 +75,7 @@ impl World {
         }
         let mut objects = Vec::with_capacity(r.objects.len());
         let mut materials = BTreeMap::new();
-        for o in &r.objects {
+        for o in r.objects.iter().filter(|o| !o.physical_optics) {
             let names: Vec<String> = o
                 .mesh
                 .material_names()
@@ -92,6 +101,7 @@ impl World {
             objects,
             materials,
             fixed: None,
+            po: PoBodies::build(r)?,
         };
         if world.objects.iter().all(|o| o.trajectory.is_static()) {
             world.fixed = Some(world.posed(0.0)?);
@@ -164,6 +174,7 @@ impl World {
                 position_m: nt.target.position_m + nt.target.velocity_mps * t_s,
                 ..nt.target
             })
+            .chain(self.po.scatterers_at(t_s))
             .collect();
         let posed = match self.fixed {
             Some(_) => None,
@@ -194,8 +205,10 @@ impl World {
             .ok_or_else(|| CliError::Run("the world has neither a fixed nor a posed mesh".into()))?
             .bvh;
         let mut out = Rows::new(r, &scene, frame);
+        out.frame.targets = self.po.direct_paths(r, t, &scene.radar().platform)?;
         match r.propagation.method {
-            Method::Image => image_paths(r, &scene, bvh, frame, &mut out)?,
+            Method::Image => image_paths(r, &scene, bvh, &self.po, t, frame, &mut out)?,
+            Method::Sbr(settings) => sbr_paths(r, &scene, bvh, &settings, frame, &mut out)?,
             Method::Render(settings) => {
                 let previous = match settings.velocity {
                     RenderVelocity::Exact => None,
@@ -232,6 +245,7 @@ impl Rows {
     fn new(r: &Resolved, scene: &Scene, index: u64) -> Self {
         Rows {
             frame: TracedFrame {
+                targets: Vec::new(),
                 paths: Vec::new(),
                 rows: Vec::new(),
             },
@@ -270,11 +284,42 @@ impl Rows {
     }
 }
 
-/// The image method's paths of `scene`.
+/// The specular paths of `scene` by shooting and bouncing rays.
+fn sbr_paths(
+    r: &Resolved,
+    scene: &Scene,
+    bvh: &Bvh,
+    settings: &SbrSettings,
+    frame: u64,
+    out: &mut Rows,
+) -> Result<(), CliError> {
+    let fail = |e| frame_error(frame, e);
+    let options = SbrOptions {
+        max_bounces: r.propagation.max_bounces,
+        max_length_m: settings.max_length_m,
+        resolution_m: settings.resolution_m,
+        rays: settings.rays,
+        ..SbrOptions::default()
+    };
+    let traced = beatsim_trace::trace_specular(scene, bvh, &options).map_err(fail)?;
+    for s in &traced.traced.specular {
+        let rp = beatsim_trace::to_path::specular_to_path(scene, s).map_err(fail)?;
+        let faces = face_names(scene.mesh(), &traced.traced.faces, &s.leg);
+        let name = format!("sbr k={}: {}", s.leg.order(), faces.join(", "));
+        let points_m = s.leg.bounces.iter().map(|b| b.point_m).collect();
+        out.push(name, rp, s.departure, faces, points_m, s.leg.order());
+    }
+    Ok(())
+}
+
+/// The image method's paths of `scene` (its scatterers: the targets, then
+/// the physical-optics objects `po` at frame time `t_s`).
 fn image_paths(
     r: &Resolved,
     scene: &Scene,
     bvh: &Bvh,
+    po: &PoBodies,
+    t_s: f64,
     frame: u64,
     out: &mut Rows,
 ) -> Result<(), CliError> {
@@ -293,10 +338,35 @@ fn image_paths(
     }
     // The direct path of each target is the target's own (frame_paths);
     // its echoes via the faces are added here.
+    let radar = scene.radar();
+    let polarization = radar.platform.orientation.to_parent(radar.tx_polarization);
     for s in traced.scattered.iter().filter(|s| s.order() > 0) {
-        let rp = beatsim_trace::to_path::scatter_to_path(scene, s).map_err(fail)?;
+        let mut rp = beatsim_trace::to_path::scatter_to_path(scene, s).map_err(fail)?;
         let mut faces = face_names(scene.mesh(), &traced.faces, &s.departure_leg);
-        let target = &r.targets[s.scatterer].name;
+        let target = match s.scatterer.checked_sub(r.targets.len()) {
+            None => &r.targets[s.scatterer].name,
+            Some(k) => {
+                // The unit-σ scatterer scaled by the object's amplitude at
+                // the bisector of the path's directions at it.
+                let at = scene.scatterers()[s.scatterer].position_m;
+                let prev = s
+                    .departure_leg
+                    .bounces
+                    .last()
+                    .map_or(s.departure_leg.start_m, |b| b.point_m);
+                let next = s
+                    .arrival_leg
+                    .bounces
+                    .first()
+                    .map_or(s.arrival_leg.end_m, |b| b.point_m);
+                let bisector = ((prev - at).normalize_or_zero() + (next - at).normalize_or_zero())
+                    .try_normalize()
+                    .unwrap_or((next - at).normalize_or_zero());
+                let a = po.amplitude(k, t_s, bisector, polarization, radar.carrier_hz())?;
+                rp.path = po::scaled(rp.path, a);
+                po.name(k)
+            }
+        };
         faces.push(format!("target:{target}"));
         faces.extend(face_names(scene.mesh(), &traced.faces, &s.arrival_leg));
         let name = format!("{target} via k={}: {}", s.order(), faces.join(", "));

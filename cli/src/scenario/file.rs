@@ -665,6 +665,11 @@ pub struct Object {
     /// How `waypoints` are joined: `linear` (default) or `catmull_rom`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub interpolation: Option<String>,
+    /// `faces` (default: its faces reflect and occlude in the propagation
+    /// method) or `physical_optics` (a finite object: one echo from its
+    /// origin with the SBR-PO scattering amplitude of its mesh).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scattering: Option<String>,
     /// Material of each of the shape's material slots.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub materials: Vec<MaterialAssignment>,
@@ -702,8 +707,9 @@ pub struct MaterialAssignment {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Propagation {
-    /// `image` (the image method for planar faces, default) or `render`
-    /// (S1's image rendering, `[propagation.render]`).
+    /// `image` (the image method for planar faces, default), `sbr`
+    /// (shooting and bouncing rays, `[propagation.sbr]`) or `render` (S1's
+    /// image rendering, `[propagation.render]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub method: Option<String>,
     /// Largest number of reflections of a path (default 2, at most 6).
@@ -721,6 +727,30 @@ pub struct Propagation {
     /// `[propagation.render]`: the camera of `method = "render"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub render: Option<Render>,
+    /// `[propagation.sbr]`: the rays of `method = "sbr"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sbr: Option<Sbr>,
+    /// Tube-size tolerance of the physical-optics objects (default 0.2;
+    /// see docs/MODEL.md).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub po_tube_tolerance: Option<f64>,
+}
+
+/// `[propagation.sbr]`: shooting and bouncing rays.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sbr {
+    /// Longest unfolded path traced, m (default: twice the radar's
+    /// maximum range).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_length_m: Option<f64>,
+    /// Spacing of neighbouring rays at `max_length_m`, m (default 0.1):
+    /// the ray-density rule.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resolution_m: Option<f64>,
+    /// An explicit number of rays over the sphere (instead of the rule).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rays: Option<usize>,
 }
 
 /// `[propagation.render]`: S1's image rendering.

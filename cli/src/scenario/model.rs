@@ -61,6 +61,9 @@ pub struct SceneObject {
     pub materials: Vec<beatsim_trace::Material>,
     /// Where the object's frame is when.
     pub trajectory: beatsim_trace::Trajectory,
+    /// A finite object scattering by physical optics from its origin
+    /// (not a set of reflecting faces).
+    pub physical_optics: bool,
 }
 
 impl SceneObject {
@@ -110,6 +113,19 @@ pub enum Method {
     Image,
     /// S1's image rendering.
     Render(RenderSettings),
+    /// Shooting and bouncing rays.
+    Sbr(SbrSettings),
+}
+
+/// `[propagation.sbr]` resolved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SbrSettings {
+    /// Longest unfolded path, m.
+    pub max_length_m: f64,
+    /// Ray spacing at `max_length_m`, m.
+    pub resolution_m: f64,
+    /// Explicit ray count.
+    pub rays: Option<usize>,
 }
 
 /// `[propagation]` resolved.
@@ -123,11 +139,15 @@ pub struct PropagationSettings {
     pub polarization: Vec3,
     /// Pruning tolerance of the traced paths (0: keep every path).
     pub prune_tolerance: f64,
+    /// Tube-size tolerance of the physical-optics objects.
+    pub po_tube_tolerance: f64,
 }
 
 impl PropagationSettings {
-    /// Largest `max_bounces` a scenario may ask for.
+    /// Largest `max_bounces` a scenario may ask for with the image method.
     pub const MAX_BOUNCES: usize = 6;
+    /// Largest `max_bounces` with shooting and bouncing rays.
+    pub const MAX_SBR_BOUNCES: usize = beatsim_trace::sbr::MAX_BOUNCES;
 }
 
 /// The ADC.

@@ -51,7 +51,11 @@ pub fn resolve(ctx: &Ctx<'_>, s: &file::Scenario) -> Result<Resolved, ScenarioEr
     let paths = scene::paths(ctx, &s.paths, radar.config.front_end())?;
     let carrier_hz = radar.config.waveform().centre_frequency_hz();
     let objects = objects::objects(ctx, &s.objects, carrier_hz)?;
-    let (propagation, propagation_file) = objects::propagation(ctx, s.propagation.as_ref())?;
+    let (propagation, propagation_file) = objects::propagation(
+        ctx,
+        s.propagation.as_ref(),
+        2.0 * radar.config.waveform().max_range_m(),
+    )?;
     let traced = !objects.is_empty();
     if targets.is_empty() && paths.is_empty() && !traced {
         return Err(ctx.err(

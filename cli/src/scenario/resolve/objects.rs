@@ -14,7 +14,7 @@ use crate::scenario::error::ScenarioError;
 use crate::scenario::file;
 use crate::scenario::locate::Key;
 use crate::scenario::model::{
-    Method, PropagationSettings, RenderSettings, RenderVelocity, SceneObject,
+    Method, PropagationSettings, RenderSettings, RenderVelocity, SbrSettings, SceneObject,
 };
 use beatsim_trace::render::{
     Camera, MAX_PIXELS, MAX_PIXELS_PER_AXIS, MigrationAction, MigrationFilter, SecondBounce,
@@ -72,11 +72,18 @@ pub(super) fn objects(
             },
         )?;
         let materials = slot_materials(ctx, &base, o, &mesh, carrier_hz)?;
+        let scattering = o.scattering.as_deref().unwrap_or("faces");
+        let physical_optics = ctx.one_of(
+            &join(&base, &[F("scattering")]),
+            scattering,
+            &["faces", "physical_optics"],
+        )? == 1;
         out.push(SceneObject {
             name: o.name.clone().unwrap_or_else(|| format!("object {i}")),
             mesh,
             materials,
             trajectory,
+            physical_optics,
         });
     }
     Ok(out)
@@ -341,26 +348,57 @@ fn material(
 pub(super) fn propagation(
     ctx: &Ctx<'_>,
     p: Option<&file::Propagation>,
+    default_length_m: f64,
 ) -> Result<(PropagationSettings, file::Propagation), ScenarioError> {
     let base: KeyPath = vec![F("propagation")];
     let p = p.cloned().unwrap_or_default();
     let method = p.method.clone().unwrap_or_else(|| "image".into());
     let kind = ctx.one_of(&join(&base, &[F("method")]), &method, &METHODS)?;
-    let (method_settings, max_bounces, render_file) = if kind == 1 {
-        let why = "rendering traces first hits (and `[propagation.render] second_bounce`)";
-        ctx.forbidden(&base, "max_bounces", &p.max_bounces, why)?;
-        let (settings, file) = render(ctx, &join(&base, &[F("render")]), p.render.as_ref())?;
-        (Method::Render(settings), None, Some(file))
-    } else {
+    if kind != 1 {
         ctx.forbidden(&base, "render", &p.render, "it sets up method = \"render\"")?;
-        let max_bounces = ctx.count(
-            &join(&base, &[F("max_bounces")]),
-            p.max_bounces.unwrap_or(2),
-            1,
-            PropagationSettings::MAX_BOUNCES,
-        )?;
-        (Method::Image, Some(max_bounces), None)
+    }
+    if kind != 2 {
+        ctx.forbidden(&base, "sbr", &p.sbr, "it sets up method = \"sbr\"")?;
+    }
+    let (method_settings, max_bounces, render_file, sbr_file) = match kind {
+        1 => {
+            let why = "rendering traces first hits (and `[propagation.render] second_bounce`)";
+            ctx.forbidden(&base, "max_bounces", &p.max_bounces, why)?;
+            let (settings, file) = render(ctx, &join(&base, &[F("render")]), p.render.as_ref())?;
+            (Method::Render(settings), None, Some(file), None)
+        }
+        2 => {
+            let max_bounces = ctx.count(
+                &join(&base, &[F("max_bounces")]),
+                p.max_bounces.unwrap_or(10),
+                1,
+                PropagationSettings::MAX_SBR_BOUNCES,
+            )?;
+            let (settings, file) = sbr(
+                ctx,
+                &join(&base, &[F("sbr")]),
+                p.sbr.as_ref(),
+                default_length_m,
+            )?;
+            (Method::Sbr(settings), Some(max_bounces), None, Some(file))
+        }
+        _ => {
+            let max_bounces = ctx.count(
+                &join(&base, &[F("max_bounces")]),
+                p.max_bounces.unwrap_or(2),
+                1,
+                PropagationSettings::MAX_BOUNCES,
+            )?;
+            (Method::Image, Some(max_bounces), None, None)
+        }
     };
+    let po_tube_tolerance = ctx.within(
+        &join(&base, &[F("po_tube_tolerance")]),
+        p.po_tube_tolerance.unwrap_or(0.2),
+        1e-3,
+        0.9,
+        "",
+    )?;
     let polarization = p.polarization.clone().unwrap_or_else(|| "vertical".into());
     let which = ctx.one_of(
         &join(&base, &[F("polarization")]),
@@ -381,6 +419,7 @@ pub(super) fn propagation(
             max_bounces: max_bounces.unwrap_or(2),
             polarization: polarization_axis,
             prune_tolerance,
+            po_tube_tolerance,
         },
         file::Propagation {
             method: Some(method),
@@ -388,15 +427,61 @@ pub(super) fn propagation(
             polarization: Some(polarization),
             prune_tolerance: Some(prune_tolerance),
             render: render_file,
+            sbr: sbr_file,
+            po_tube_tolerance: Some(po_tube_tolerance),
         },
     ))
 }
 
 /// The propagation methods.
-pub const METHODS: [&str; 2] = ["image", "render"];
+pub const METHODS: [&str; 3] = ["image", "render", "sbr"];
 
 /// The `second_bounce` names, in [`SecondBounce`] order.
 pub const SECOND_BOUNCES: [&str; 3] = ["off", "mirror_both_ways", "mirror_on_return"];
+
+/// `[propagation.sbr]` with its defaults (`default_length_m`: twice the
+/// radar's maximum range).
+fn sbr(
+    ctx: &Ctx<'_>,
+    base: &[Key],
+    s: Option<&file::Sbr>,
+    default_length_m: f64,
+) -> Result<(SbrSettings, file::Sbr), ScenarioError> {
+    let s = s.cloned().unwrap_or_default();
+    let max_length_m = ctx.within(
+        &join(base, &[F("max_length_m")]),
+        s.max_length_m.unwrap_or(default_length_m),
+        1e-3,
+        1e6,
+        " m",
+    )?;
+    let resolution_m = ctx.within(
+        &join(base, &[F("resolution_m")]),
+        s.resolution_m.unwrap_or(0.1),
+        1e-6,
+        1e6,
+        " m",
+    )?;
+    let rays = s
+        .rays
+        .map(|n| ctx.count(&join(base, &[F("rays")]), n, 1, MAX_SBR_RAYS))
+        .transpose()?;
+    Ok((
+        SbrSettings {
+            max_length_m,
+            resolution_m,
+            rays,
+        },
+        file::Sbr {
+            max_length_m: Some(max_length_m),
+            resolution_m: Some(resolution_m),
+            rays,
+        },
+    ))
+}
+
+/// Largest explicit SBR ray count.
+pub const MAX_SBR_RAYS: usize = 100_000_000;
 
 /// `[propagation.render]` with its defaults.
 fn render(
