@@ -9,7 +9,7 @@ use beatsim::waveform::Sweep;
 
 use crate::scenario::file::{
     Adc, Antennas, Cfar, Fidelity, MaterialAssignment, Mimo, Object, Orientation, Platform,
-    Processing, Propagation, Rcs, Receiver, Scenario, Target, Waveform,
+    Processing, Propagation, Rcs, Receiver, Render, Scenario, Target, Waveform,
 };
 
 /// A built-in scene.
@@ -22,14 +22,14 @@ pub struct BuiltIn {
 }
 
 /// The built-in scenes; the first is the default of `beatsim run`.
-pub const BUILT_IN: [BuiltIn; 6] = [
+pub const BUILT_IN: [BuiltIn; 8] = [
     BuiltIn {
         name: "s2-localization",
         summary: "S2 indoor localization: 60 GHz SISO robot radar at (3, -2, 0.5) m moving at (1, 2, 0) m/s, five 0.2 m trihedral reflectors (S2 Tables 2.1, 2.2)",
     },
     BuiltIn {
         name: "s2-room",
-        summary: "S2 section 3.1: s2-localization inside the traced L-shaped room (20 x 20 x 4 m, concrete walls, roughness 0.5): wall echoes and the reflectors' echoes via the walls, up to 2 bounces",
+        summary: "S2 section 3.1: s2-localization inside the traced L-shaped room (20 x 20 x 4 m, concrete walls, roughness 0.5), the five reflectors as metal trihedral meshes by physical optics: wall echoes and the reflectors' echoes via the walls, up to 2 bounces",
     },
     BuiltIn {
         name: "s2-wall-check",
@@ -47,6 +47,14 @@ pub const BUILT_IN: [BuiltIn; 6] = [
         name: "s1-site-d",
         summary: "S1 chamber: as s1-site-a, target at Site d, 3.3 m ahead and 0.8 m to the left (+13.63 deg)",
     },
+    BuiltIn {
+        name: "s1-chamber-render",
+        summary: "S1 chamber rendered (S1 section II): absorber walls, a person-sized skin cylinder at Site d, 200 x 200 pixels over 120 x 60 deg",
+    },
+    BuiltIn {
+        name: "s1-corridor",
+        summary: "S1 Fig. 15: 60 GHz TI 6843 at 1.5 m in a 2 m corridor, a person walking from 4.5 m to 2.5 m at 1 m/s, rendered with two-bounce mirror images on the side walls",
+    },
 ];
 
 /// The default scene's name.
@@ -62,6 +70,8 @@ pub fn scene(name: &str) -> Option<Scenario> {
         "s1-site-a" => Some(s1_site("a", 0.0)),
         "s1-site-c" => Some(s1_site("c", -0.8)),
         "s1-site-d" => Some(s1_site("d", 0.8)),
+        "s1-chamber-render" => Some(s1_chamber_render()),
+        "s1-corridor" => Some(s1_corridor()),
         _ => None,
     }
 }
@@ -386,6 +396,181 @@ fn s1_site(site: &str, lateral_m: f64) -> Scenario {
         }],
         ..Default::default()
     }
+}
+
+/// S1's rendering camera: 200 × 200 pixels (Fig. 3) over 120° × 60°.
+fn s1_render(second_bounce: &str) -> Propagation {
+    Propagation {
+        method: Some("render".into()),
+        render: Some(Render {
+            azimuth_fov_deg: Some(120.0),
+            elevation_fov_deg: Some(60.0),
+            pixels: Some([200, 200]),
+            second_bounce: Some(second_bounce.into()),
+            ..Default::default()
+        }),
+        ..Default::default()
+    }
+}
+
+/// A person-sized target: a cylinder of 0.15 m radius, `height_m` tall,
+/// of skin as a dielectric with S3's 77 GHz values (εr 6.63, σ 38.1 S/m;
+/// used at 77.4 GHz and, for want of 60 GHz values in the seeds, at
+/// 60 GHz too), half of its reflection diffuse.
+fn person(name: &str, position_m: [f64; 3], height_m: f64) -> Object {
+    Object {
+        name: Some(name.into()),
+        shape: "cylinder".into(),
+        radius_m: Some(0.15),
+        height_m: Some(height_m),
+        position_m: Some(position_m),
+        materials: vec![MaterialAssignment {
+            slot: "*".into(),
+            material: "dielectric".into(),
+            relative_permittivity: Some(6.63),
+            conductivity_s_per_m: Some(38.1),
+            roughness: Some(0.5),
+        }],
+        ..Default::default()
+    }
+}
+
+/// S1 section IV-A's chamber rendered: the s1-site radar in a 7 × 5 × 3 m
+/// box of absorber, a person-sized skin cylinder (0.3 m wide, 1 m tall,
+/// centred at the radar's 0.5 m height) standing at Site d (3.3 m ahead,
+/// 0.8 m to the left), S1's 200 × 200 pixel camera.
+fn s1_chamber_render() -> Scenario {
+    let mut s = s1_site("d", 0.8);
+    s.name = Some("s1-chamber-render".into());
+    s.description = Some(
+        "S1 section II/IV-A: the IWR1642 chamber rendered, absorber walls, a person-sized target at Site d".into(),
+    );
+    s.targets = Vec::new();
+    s.objects = vec![
+        Object {
+            name: Some("chamber".into()),
+            shape: "box_room".into(),
+            size_m: Some([7.0, 5.0, 3.0]),
+            position_m: Some([-1.5, -2.5, 0.0]),
+            materials: vec![MaterialAssignment {
+                slot: "*".into(),
+                material: "absorber".into(),
+                ..Default::default()
+            }],
+            ..Default::default()
+        },
+        person("person", [3.3, 0.8, 0.5], 1.0),
+    ];
+    s.propagation = Some(s1_render("off"));
+    s
+}
+
+/// S1 Table II's corridor radar (TI IWR6843ISK: 60 GHz, 60 MHz/µs, 10 MHz
+/// sampling, 256 samples, 2 Tx × 4 Rx TDM, 128 chirps per Tx, at 1.5 m)
+/// in S1 Fig. 15's 2 m wide corridor: reflecting side walls (smooth
+/// plasterboard), a diffusely scattering terminal wall 5.5 m ahead
+/// (concrete, roughness 1) and a floor; a person (a 1.75 m skin cylinder)
+/// 0.4 m right of the centre line walks towards the radar at 1 m/s, from
+/// 4.5 m to 2.5 m in five frames 0.5 s apart, rendered with S1's
+/// two-bounce paths (lit directly, seen in a wall).
+fn s1_corridor() -> Scenario {
+    let mut s = s1_site("a", 0.0);
+    s.name = Some("s1-corridor".into());
+    s.description = Some(
+        "S1 Fig. 15-16: a person walking in a 2 m office corridor, rendered with two-bounce mirror images".into(),
+    );
+    s.frames = Some(5);
+    s.targets = Vec::new();
+    let w = &mut s.radar.waveform;
+    w.start_frequency_hz = 60e9;
+    w.slope_hz_per_s = Some(60e12);
+    w.frame_period_s = Some(0.5);
+    s.platform = Some(Platform {
+        position_m: Some([0.0, 0.0, 1.5]),
+        velocity_mps: Some([0.0; 3]),
+        orientation: None,
+        waypoints: None,
+        interpolation: None,
+    });
+    let wall = |name: &str,
+                position_m: [f64; 3],
+                yaw_deg: f64,
+                pitch_deg: f64,
+                width_m: f64,
+                height_m: f64,
+                material: &str,
+                roughness: f64| Object {
+        name: Some(name.into()),
+        shape: "plate".into(),
+        width_m: Some(width_m),
+        height_m: Some(height_m),
+        position_m: Some(position_m),
+        orientation: Some(Orientation {
+            yaw_deg: Some(yaw_deg),
+            pitch_deg: Some(pitch_deg),
+            ..Default::default()
+        }),
+        materials: vec![MaterialAssignment {
+            slot: "*".into(),
+            material: material.into(),
+            roughness: Some(roughness),
+            ..Default::default()
+        }],
+        ..Default::default()
+    };
+    let mut walker = person("person", [4.5, -0.4, 0.875], 1.75);
+    walker.velocity_mps = Some([-1.0, 0.0, 0.0]);
+    s.objects = vec![
+        wall(
+            "left wall",
+            [2.25, 1.0, 1.5],
+            -90.0,
+            0.0,
+            6.5,
+            3.0,
+            "plasterboard",
+            0.0,
+        ),
+        wall(
+            "right wall",
+            [2.25, -1.0, 1.5],
+            90.0,
+            0.0,
+            6.5,
+            3.0,
+            "plasterboard",
+            0.0,
+        ),
+        wall(
+            "terminal wall",
+            [5.5, 0.0, 1.5],
+            180.0,
+            0.0,
+            2.0,
+            3.0,
+            "concrete",
+            1.0,
+        ),
+        wall(
+            "floor",
+            [2.25, 0.0, 0.0],
+            0.0,
+            -90.0,
+            2.0,
+            6.5,
+            "concrete",
+            0.3,
+        ),
+        walker,
+    ];
+    s.propagation = Some(s1_render("mirror_on_return"));
+    // The walking person's pixels move within the frame: the second-order
+    // model's truncation over the 25.6 ms frame is ~3.5e-4 of the cube.
+    s.fidelity = Some(Fidelity {
+        tolerance: Some(1e-3),
+        ..Default::default()
+    });
+    s
 }
 
 #[cfg(test)]

@@ -30,6 +30,8 @@ pub struct Inputs<'a> {
 
 /// What the manifest says of the traced scene.
 pub struct TraceSummary {
+    /// The propagation method, described.
+    pub method: String,
     /// Triangles in the world mesh.
     pub triangles: usize,
     /// Largest number of reflections asked for.
@@ -223,7 +225,7 @@ pub fn build(i: Inputs<'_>) -> Value {
             o.insert(
                 "trace".into(),
                 json!({
-                    "method": "image method (specular reflections of planar faces, Fresnel coefficients with vector polarization; no diffuse, diffraction or transmission)",
+                    "method": t.method,
                     "triangles": t.triangles,
                     "max_bounces": t.max_bounces,
                     "traced_paths": t.paths,

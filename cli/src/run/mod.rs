@@ -23,8 +23,8 @@ mod frame;
 mod manifest;
 pub mod memory;
 mod plots;
-mod progress;
 mod po;
+mod progress;
 mod prune;
 pub mod report;
 pub mod scene;
@@ -189,6 +189,7 @@ pub fn run(
         ram_written,
         timings: &timings.seconds(start),
         trace: (!r.objects.is_empty()).then(|| manifest::TraceSummary {
+            method: method_description(r),
             triangles: scene.triangles,
             max_bounces: r.propagation.max_bounces,
             paths: scene.traced.len(),
@@ -446,4 +447,43 @@ fn write_detections(
         staging.write("truth.csv", output::csv::truth(truth).as_bytes())?;
     }
     Ok(())
+}
+
+/// The manifest's description of the scenario's propagation method.
+fn method_description(r: &Resolved) -> String {
+    use crate::scenario::model::{Method, RenderVelocity};
+    let po = if r.objects.iter().any(|o| o.physical_optics) {
+        "; objects with scattering = physical_optics: SBR-PO amplitude from their origin (direct echo a target, echoes via faces at the bisector)"
+    } else {
+        ""
+    };
+    let how = match r.propagation.method {
+        Method::Image => "image method (specular reflections of planar faces, Fresnel coefficients with vector polarization; no diffuse, diffraction or transmission)".to_string(),
+        Method::Sbr(s) => format!(
+            "shooting and bouncing rays (specular paths up to {} m unfolded, ray spacing {} m there{}, each refined exactly from its face sequence; Fresnel coefficients with vector polarization; no diffuse, diffraction or transmission)",
+            s.max_length_m,
+            s.resolution_m,
+            s.rays.map_or(String::new(), |n| format!(", {n} rays"))
+        ),
+        Method::Render(s) => format!(
+            "S1 image rendering ({} x {} pixels over {:.1} x {:.1} deg, first hits{}, Lambertian diffuse part and glints; range rates {})",
+            s.camera.pixels_az,
+            s.camera.pixels_el,
+            s.camera.azimuth_fov_rad.to_degrees(),
+            s.camera.elevation_fov_rad.to_degrees(),
+            match s.second_bounce {
+                beatsim_trace::render::SecondBounce::Off => "",
+                beatsim_trace::render::SecondBounce::MirrorBothWays => " and mirror echoes both ways",
+                beatsim_trace::render::SecondBounce::MirrorOnReturn => " and S1's two-bounce echoes (lit directly, seen in a mirror)",
+            },
+            match s.velocity {
+                RenderVelocity::Exact => "exact from the motion".to_string(),
+                RenderVelocity::Differenced { interval_s, filter } => format!(
+                    "by S1 eq 5 frame differencing over {interval_s} s, pixel-migration threshold {} m/s",
+                    filter.threshold_mps
+                ),
+            }
+        ),
+    };
+    format!("{how}{po}")
 }

@@ -64,9 +64,8 @@ impl PoBodies {
                 ..PoOptions::default()
             };
             let mesh: Mesh = o.mesh.clone();
-            let po = PoObject::new(mesh, &materials, Vec3::ZERO, options).map_err(|e| {
-                CliError::Run(format!("object {}: physical optics: {e}", o.name))
-            })?;
+            let po = PoObject::new(mesh, &materials, Vec3::ZERO, options)
+                .map_err(|e| CliError::Run(format!("object {}: physical optics: {e}", o.name)))?;
             bodies.push(Body {
                 name: o.name.clone(),
                 object: o.clone(),
@@ -156,9 +155,8 @@ impl PoBodies {
             let path = r
                 .tx_pattern
                 .with(|tx| {
-                    r.rx_pattern.with(|rx| {
-                        target.path(platform, &r.config, tx, rx, NearField::default())
-                    })
+                    r.rx_pattern
+                        .with(|rx| target.path(platform, &r.config, tx, rx, NearField::default()))
                 })
                 .map_err(|e| CliError::Run(format!("object {name}: {e}")))?;
             out.push((name.clone(), path));

@@ -13,10 +13,10 @@ use beatsim::target::PointTarget;
 use beatsim::{GainPattern, Path, Vec3};
 use beatsim_trace::{Bvh, ImageOptions, Leg, Material, Mesh, Radar, RadarPath, RigidMotion, Scene};
 
+use super::po::{self, PoBodies};
 use crate::detections::TracedRow;
 use crate::error::CliError;
 use crate::scenario::Resolved;
-use super::po::{self, PoBodies};
 use crate::scenario::model::{
     Method, PatternModel, RenderSettings, RenderVelocity, SbrSettings, SceneObject,
 };

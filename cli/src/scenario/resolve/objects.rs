@@ -416,7 +416,11 @@ pub(super) fn propagation(
     Ok((
         PropagationSettings {
             method: method_settings,
-            max_bounces: max_bounces.unwrap_or(2),
+            max_bounces: match method_settings {
+                Method::Render(r) if r.second_bounce == SecondBounce::Off => 1,
+                Method::Render(_) => 2,
+                _ => max_bounces.unwrap_or(2),
+            },
             polarization: polarization_axis,
             prune_tolerance,
             po_tube_tolerance,
