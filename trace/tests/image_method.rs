@@ -455,3 +455,40 @@ fn fdm_carriers_reevaluate_wavelength_and_fresnel() {
     assert!((got - want).abs() < 2e-7, "{got} vs {want}");
     assert!((want - f0 / f1).abs() > 1e-4, "the Fresnel factor matters");
 }
+
+#[test]
+fn a_reflex_edge_returns_nothing_a_concave_one_does() {
+    // S2's L-room: the re-entrant (270°) corner at the origin. The radar
+    // at (3, −2) sees both walls meeting there; their double-bounce image
+    // lies on the line through the edge, but no ray can bounce from one to
+    // the other: no path.
+    let mesh = beatsim_trace::primitives::l_room(
+        glam::DVec2::new(20.0, 20.0),
+        glam::DVec2::new(10.0, 10.0),
+        4.0,
+    )
+    .unwrap();
+    let materials = common::all(&mesh, Material::METAL);
+    let at = DVec3::new(3.0, -2.0, 1.5);
+    let r = common::radar(at, beatsim::AntennaArray::siso(), DVec3::Z, DVec3::Z);
+    let scene = Scene::new(mesh, &materials, vec![], r).unwrap();
+    let traced = common::traced(&scene, 2);
+    let through_corner = 2.0 * DVec3::new(3.0, -2.0, 0.0).length();
+    assert!(
+        traced
+            .specular
+            .iter()
+            .all(|p| (p.leg.length_m - through_corner).abs() > 1e-6),
+        "a path through the reflex edge"
+    );
+    // The room's concave vertical corners still return: e.g. the one at
+    // (10, −10), 2·|(7, −8)| away in the horizontal plane.
+    let concave = 2.0 * DVec3::new(7.0, -8.0, 0.0).length();
+    assert!(
+        traced
+            .specular
+            .iter()
+            .any(|p| p.leg.order() == 2 && (p.leg.length_m - concave).abs() < 1e-9),
+        "no dihedral return from the concave corner"
+    );
+}

@@ -199,10 +199,17 @@ impl Search<'_> {
             }
             let p = if dt > eps {
                 target + (image - target) * (dt / (dt - di))
-            } else if dt >= -eps && i + 1 < k && !self.parallel(i, i + 1) {
+            } else if dt >= -eps
+                && i + 1 < k
+                && !self.parallel(i, i + 1)
+                && self.concave(self.sequence[i], self.sequence[i + 1])
+            {
                 // The next reflection point lies on this face's plane too:
                 // the path runs through the edge where the two faces meet
                 // (a monostatic dihedral's return) and both points coincide.
+                // Only a concave edge (each face on the other's reflecting
+                // side) has such returns: at a reflex edge the path is no
+                // limit of paths of nearby antenna positions.
                 target
             } else {
                 return;
@@ -287,6 +294,27 @@ impl Search<'_> {
     }
 
     /// True when faces `sequence[i]` and `sequence[j]` are (anti)parallel.
+    /// True when faces `a` and `b` form a concave dihedral: each lies on
+    /// the reflecting side of the other (judged at the centroid of its
+    /// first triangle).
+    fn concave(&self, a: usize, b: usize) -> bool {
+        let centroid = |f: usize| {
+            self.faces[f]
+                .triangles
+                .first()
+                .and_then(|&t| self.mesh.triangle(t as usize))
+                .map(|t| t.centroid())
+        };
+        let eps = self.options.epsilon_m;
+        match (centroid(a), centroid(b)) {
+            (Some(ca), Some(cb)) => {
+                self.faces[a].signed_distance_m(cb) > eps
+                    && self.faces[b].signed_distance_m(ca) > eps
+            }
+            _ => false,
+        }
+    }
+
     fn parallel(&self, i: usize, j: usize) -> bool {
         let (a, b) = (
             self.faces[self.sequence[i]].normal,
