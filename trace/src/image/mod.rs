@@ -28,7 +28,11 @@
 //! the paths of nearby antenna positions and is kept, once: sequences of
 //! the same order with the same image and the same composed reflection
 //! (perpendicular mirrors commute) are one path, with the first sequence's
-//! Fresnel factors. Edge diffraction itself is not modelled.
+//! Fresnel factors. Only a concave edge (each face on the other's
+//! reflecting side) has such paths: at a reflex edge (a room's re-entrant
+//! corner) the double-bounce image lies on the line through the edge, but
+//! no nearby antenna position has a path through both faces, so none is
+//! kept. Edge diffraction itself is not modelled.
 //!
 //! The direct coupling (`k = 0`)
 //! between the radar's own transmitter and receiver is not a path of
