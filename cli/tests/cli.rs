@@ -219,6 +219,8 @@ fn check_scene(name: &str, frames: u64) {
     let truth = truth(&out_dir.join("truth.csv"));
     let targets = match name {
         "s2-localization" | "s2-room" => 5,
+        // Rendered scenes: every echo is a pixel (a traced path).
+        "s1-chamber-render" | "s1-corridor" => 0,
         _ => 1,
     };
     assert_eq!(truth.len(), targets * frames as usize);

@@ -1,7 +1,9 @@
 //! The tracing section of docs/PERFORMANCE.md: primary-ray casting through
 //! beatsim-trace's BVH side by side with Embree (the `embreex` wheel, run
 //! by `benches/peers/embree_peer.py` in the same session on the same rays),
-//! single thread.
+//! single thread; shooting and bouncing rays (10⁶ rays × 4 bounces in S2's
+//! room), S1 rendering (200 × 200 pixels) and the image method per frame,
+//! on one thread and on rayon pools of 1 and 2 threads.
 //!
 //! `cargo run --release -p beatsim-trace --example trace_report -- [--write-docs] [--no-peer]`
 //!
@@ -285,6 +287,7 @@ fn main() {
     if let Err(e) = &peers {
         writeln!(md, "\nEmbree: {}", e.lines().last().unwrap_or("failed")).ok();
     }
+    propagation_section(&mut md);
     writeln!(md, "{END}").ok();
     print!("{md}");
     if write_docs {
@@ -300,4 +303,196 @@ fn main() {
         std::fs::write(&tmp, new).expect("write PERFORMANCE.md");
         std::fs::rename(&tmp, &path).expect("rename PERFORMANCE.md");
     }
+}
+
+/// S2's radar (60 GHz, SISO) at `position_m`.
+fn s2_radar(position_m: DVec3) -> beatsim_trace::Radar {
+    use beatsim::{
+        AntennaArray, FrontEnd, FrontEndSpec, Isotropic, MimoScheme, RadarConfig, Waveform,
+        WaveformSpec,
+    };
+    let w = Waveform::new(WaveformSpec::s2_table_2_1()).expect("waveform");
+    let config = RadarConfig::new(
+        w,
+        AntennaArray::siso(),
+        MimoScheme::Tdm,
+        FrontEnd::new(FrontEndSpec::default()).expect("front end"),
+    )
+    .expect("config");
+    beatsim_trace::Radar {
+        platform: beatsim::target::Platform {
+            position_m,
+            ..Default::default()
+        },
+        config,
+        tx_pattern: std::sync::Arc::new(Isotropic),
+        rx_pattern: std::sync::Arc::new(Isotropic),
+        tx_polarization: DVec3::Z,
+        rx_polarization: DVec3::Z,
+    }
+}
+
+/// S2's L-room of concrete (roughness 0.5) with the radar at `position_m`.
+fn s2_room_scene(position_m: DVec3) -> beatsim_trace::Scene {
+    let room = s2_l_room();
+    let concrete = beatsim_trace::Material::dielectric(5.24, 1.2, 0.5).expect("concrete");
+    let materials: std::collections::BTreeMap<String, beatsim_trace::Material> = room
+        .material_names()
+        .iter()
+        .map(|n| (n.clone(), concrete))
+        .collect();
+    beatsim_trace::Scene::new(room, &materials, vec![], s2_radar(position_m)).expect("scene")
+}
+
+/// S1's chamber: a 7 × 5 × 3 m absorber box, a person-sized skin cylinder
+/// 3.3 m ahead and 0.8 m left (Site d), the radar at 0.5 m.
+fn s1_chamber() -> beatsim_trace::Scene {
+    use beatsim_trace::primitives::{ROOM_SLOTS, box_room, cylinder};
+    let mut mesh = box_room(DVec3::new(7.0, 5.0, 3.0))
+        .expect("room")
+        .transformed(Default::default(), DVec3::new(-1.5, -2.5, 0.0));
+    let person = cylinder(0.15, 1.0, 32, "person").expect("cylinder");
+    mesh.append(&person.transformed(Default::default(), DVec3::new(3.3, 0.8, 0.5)))
+        .expect("append");
+    let mut materials: std::collections::BTreeMap<String, beatsim_trace::Material> = ROOM_SLOTS
+        .iter()
+        .map(|s| (s.to_string(), beatsim_trace::Material::ABSORBER))
+        .collect();
+    materials.insert(
+        "person".into(),
+        beatsim_trace::Material::dielectric(6.63, 38.1, 0.5).expect("skin"),
+    );
+    beatsim_trace::Scene::new(
+        mesh,
+        &materials,
+        vec![],
+        s2_radar(DVec3::new(0.0, 0.0, 0.5)),
+    )
+    .expect("scene")
+}
+
+/// Median time of `f` on a rayon pool of `threads` threads, s.
+fn on_pool(threads: usize, repeats: usize, f: &(dyn Fn() + Sync)) -> f64 {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("pool");
+    pool.install(|| median_s(repeats, f))
+}
+
+fn propagation_section(md: &mut String) {
+    use beatsim_trace::render::{Camera, RenderOptions, SecondBounce, render};
+    use beatsim_trace::{ImageOptions, SbrOptions, trace, trace_specular};
+    use rayon::prelude::*;
+
+    writeln!(md, "\n## Propagation per frame (generated)\n").ok();
+    writeln!(md, "Same run, same machine. \"one thread\": the code's serial path; \"pool of n\": rayon's pool of n threads (rendering parallel over pixel rows; the image method over 16 radar positions, as `beatsim run --threads` parallelizes frames). Medians of 5 runs.\n").ok();
+    writeln!(
+        md,
+        "| work | one thread | pool of 1 | pool of 2 | scaling 1 → 2 |"
+    )
+    .ok();
+    writeln!(md, "|---|---|---|---|---|").ok();
+
+    // SBR: 10⁶ rays × 4 bounces in S2's room.
+    let scene = s2_room_scene(DVec3::new(3.0, -2.0, 0.5));
+    let bvh = Bvh::new(scene.mesh());
+    let options = SbrOptions {
+        max_bounces: 4,
+        rays: Some(1_000_000),
+        max_length_m: 60.0,
+        ..SbrOptions::default()
+    };
+    let mut found = 0;
+    let sbr_s = median_s(3, || {
+        found = trace_specular(&scene, &bvh, &options)
+            .expect("sbr")
+            .traced
+            .specular
+            .len();
+    });
+    writeln!(
+        md,
+        "| SBR, S2 room, 10⁶ rays × 4 bounces ({found} specular paths) | {:.0} ms | — | — | — (serial) |",
+        1e3 * sbr_s
+    )
+    .ok();
+
+    // Rendering: 200 × 200 pixels.
+    let chamber = s1_chamber();
+    let cbvh = Bvh::new(chamber.mesh());
+    let camera = Camera::new(120f64.to_radians(), 60f64.to_radians(), 200, 200).expect("camera");
+    let still = |_: usize, _: DVec3| DVec3::ZERO;
+    for (label, second) in [
+        ("render S1 chamber 200 × 200, first hits", SecondBounce::Off),
+        (
+            "render S1 chamber 200 × 200, with mirror echoes",
+            SecondBounce::MirrorOnReturn,
+        ),
+    ] {
+        let serial = RenderOptions {
+            second_bounce: second,
+            ..RenderOptions::new(camera)
+        };
+        let parallel = RenderOptions {
+            parallel: true,
+            ..serial.clone()
+        };
+        let one = median_s(5, || {
+            std::hint::black_box(render(&chamber, &cbvh, &serial, &still).expect("render"));
+        });
+        let p1 = on_pool(1, 5, &|| {
+            std::hint::black_box(render(&chamber, &cbvh, &parallel, &still).expect("render"));
+        });
+        let p2 = on_pool(2, 5, &|| {
+            std::hint::black_box(render(&chamber, &cbvh, &parallel, &still).expect("render"));
+        });
+        writeln!(
+            md,
+            "| {label} | {:.2} ms | {:.2} ms | {:.2} ms | {:.2}× |",
+            1e3 * one,
+            1e3 * p1,
+            1e3 * p2,
+            p1 / p2
+        )
+        .ok();
+    }
+
+    // The image method, 16 frames (radar positions) of S2's room, K = 2.
+    let frames: Vec<beatsim_trace::Scene> = (0..16)
+        .map(|i| {
+            s2_room_scene(DVec3::new(
+                3.0 + 0.05 * i as f64,
+                -2.0 + 0.1 * i as f64,
+                0.5,
+            ))
+        })
+        .collect();
+    let room_bvh = Bvh::new(frames[0].mesh());
+    let image = ImageOptions {
+        max_order: 2,
+        ..ImageOptions::default()
+    };
+    let one = median_s(5, || {
+        for f in &frames {
+            std::hint::black_box(trace(f, &room_bvh, &image).expect("trace"));
+        }
+    });
+    let batch = || {
+        frames.par_iter().for_each(|f| {
+            std::hint::black_box(trace(f, &room_bvh, &image).expect("trace"));
+        })
+    };
+    let (p1, p2) = (on_pool(1, 5, &batch), on_pool(2, 5, &batch));
+    writeln!(
+        md,
+        "| image method, S2 room, K = 2, 16 frames | {:.2} ms | {:.2} ms | {:.2} ms | {:.2}× |",
+        1e3 * one,
+        1e3 * p1,
+        1e3 * p2,
+        p1 / p2
+    )
+    .ok();
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    writeln!(md, "\n{cores} hardware threads available to this run.").ok();
 }
