@@ -209,22 +209,30 @@ pub fn render(
         velocity_of,
     };
     let camera = options.camera;
-    let row = |n_el: usize| -> Result<Vec<Pixel>, Error> {
-        (0..camera.pixels_az)
-            .map(|n_az| context.pixel(n_az, n_el))
-            .collect()
+    // The directions of S1 eq 4 from each column's and row's sine and
+    // cosine (the products `DVec3::from_az_el` forms, so the same values
+    // as `Camera::direction`).
+    let columns: Vec<(f64, f64)> = (0..camera.pixels_az)
+        .map(|n| libm::sincos(camera.azimuth_rad(n)))
+        .collect();
+    let rows: Vec<(f64, f64)> = (0..camera.pixels_el)
+        .map(|n| libm::sincos(camera.elevation_rad(n)))
+        .collect();
+    // Rows written in place (each row is one chunk of the image).
+    let mut pixels = vec![Pixel::default(); camera.len()];
+    let row = |(n_el, out): (usize, &mut [Pixel])| -> Result<(), Error> {
+        let (se, ce) = rows[n_el];
+        for (n_az, p) in out.iter_mut().enumerate() {
+            let (sa, ca) = columns[n_az];
+            context.pixel_into(n_az, n_el, DVec3::new(ce * ca, ce * sa, se), p)?;
+        }
+        Ok(())
     };
-    let rows: Vec<Vec<Pixel>> = if options.parallel {
-        (0..camera.pixels_el)
-            .into_par_iter()
-            .map(row)
-            .collect::<Result<_, _>>()?
+    let width = camera.pixels_az.max(1);
+    if options.parallel {
+        pixels.par_chunks_mut(width).enumerate().try_for_each(row)?;
     } else {
-        (0..camera.pixels_el).map(row).collect::<Result<_, _>>()?
-    };
-    let mut pixels = Vec::with_capacity(camera.len());
-    for r in rows {
-        pixels.extend(r);
+        pixels.chunks_mut(width).enumerate().try_for_each(row)?;
     }
     Ok(Rendered { camera, pixels })
 }

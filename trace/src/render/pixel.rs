@@ -149,15 +149,19 @@ impl Context<'_> {
         let (l_tx, l_rx) = (to_tx.length(), to_rx.length());
         let (departure, arrival) = (o.to_body(u_tx), o.to_body(u_rx));
         let v_radar = self.platform().velocity_mps;
-        let power_w = bistatic_power_w(
-            self.scene.radar(),
-            departure,
-            arrival,
-            self.wavelength_m,
-            sigma_m2,
-            l_tx,
-            l_rx,
-        ) * polarization.norm_sqr();
+        let power_w = if sigma_m2 == 0.0 {
+            0.0
+        } else {
+            bistatic_power_w(
+                self.scene.radar(),
+                departure,
+                arrival,
+                self.wavelength_m,
+                sigma_m2,
+                l_tx,
+                l_rx,
+            ) * polarization.norm_sqr()
+        };
         Some(Echo {
             route,
             triangle: at.triangle,
@@ -185,36 +189,49 @@ impl Context<'_> {
     /// The echoes of pixel `(n_az, n_el)`: the first hit and the second
     /// bounce (see the [module docs](self)).
     pub fn pixel(&self, n_az: usize, n_el: usize) -> Result<super::Pixel, Error> {
-        let o = self.platform().orientation;
-        let d = o.to_parent(self.camera.direction(n_az, n_el));
         let mut out = super::Pixel::default();
+        self.pixel_into(n_az, n_el, self.camera.direction(n_az, n_el), &mut out)?;
+        Ok(out)
+    }
+
+    /// [`Context::pixel`] written into `out` (cleared first), the pixel's
+    /// radar-frame direction `direction` given.
+    pub fn pixel_into(
+        &self,
+        n_az: usize,
+        n_el: usize,
+        direction: DVec3,
+        out: &mut super::Pixel,
+    ) -> Result<(), Error> {
+        out.first = None;
+        out.second = None;
+        let o = self.platform().orientation;
+        let d = o.to_parent(direction);
         let Some(s) = self.cast(self.rx0, d, 0.0) else {
-            return Ok(out);
+            return Ok(());
         };
         let r = (s.point - self.rx0).length();
         let omega = self.camera.solid_angle_sr(n_el);
         let v = self.velocity(s.triangle, s.point)?;
-        if self.lit(s.point) {
-            let cos_alpha = 2.0 * s.cos * s.cos - 1.0;
-            let mut sigma = s.shading.pixel_sigma_m2(
-                &s.material,
-                s.cos,
-                cos_alpha,
-                omega,
-                r,
-                self.frequency_hz,
-            );
-            if self.glint && s.shading == Shading::Material {
-                let normal_cell = self.camera.cell_of(o.to_body(-s.normal));
-                if normal_cell == Some((n_az, n_el)) {
-                    let plane = Isometry::mirror(s.normal, s.normal.dot(s.point));
-                    let specular = (plane.point(self.tx0) - self.rx0).length();
-                    let l_tx = (s.point - self.tx0).length();
-                    if specular > 0.0 {
-                        sigma += glint_sigma_m2(&s.material, l_tx, r, specular, self.frequency_hz);
-                    }
+        let cos_alpha = 2.0 * s.cos * s.cos - 1.0;
+        let mut sigma =
+            s.shading
+                .pixel_sigma_m2(&s.material, s.cos, cos_alpha, omega, r, self.frequency_hz);
+        if self.glint && s.shading == Shading::Material {
+            let normal_cell = self.camera.cell_of(o.to_body(-s.normal));
+            if normal_cell == Some((n_az, n_el)) {
+                let plane = Isometry::mirror(s.normal, s.normal.dot(s.point));
+                let specular = (plane.point(self.tx0) - self.rx0).length();
+                let l_tx = (s.point - self.tx0).length();
+                if specular > 0.0 {
+                    sigma += glint_sigma_m2(&s.material, l_tx, r, specular, self.frequency_hz);
                 }
             }
+        }
+        // An echo even where nothing scatters back (an absorber, a smooth
+        // face off its glint): its range is the pixel's (S1's distance
+        // matrix), for the differencing.
+        if self.lit(s.point) {
             let one = Complex64::new(1.0, 0.0);
             let points = [s.point, s.point];
             out.first = self.echo(Route::Direct, &s, r, points, [v, v], v, sigma, one, None);
@@ -222,7 +239,7 @@ impl Context<'_> {
         if self.second_bounce != SecondBounce::Off && s.material.specular_amplitude() > 0.0 {
             out.second = self.second_echo(&s, d, r, v, omega)?;
         }
-        Ok(out)
+        Ok(())
     }
 
     /// True when Tx 0 sees `point` (always when it is at Rx 0).
