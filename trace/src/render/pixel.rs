@@ -186,16 +186,9 @@ impl Context<'_> {
         })
     }
 
-    /// The echoes of pixel `(n_az, n_el)`: the first hit and the second
-    /// bounce (see the [module docs](self)).
-    pub fn pixel(&self, n_az: usize, n_el: usize) -> Result<super::Pixel, Error> {
-        let mut out = super::Pixel::default();
-        self.pixel_into(n_az, n_el, self.camera.direction(n_az, n_el), &mut out)?;
-        Ok(out)
-    }
-
-    /// [`Context::pixel`] written into `out` (cleared first), the pixel's
-    /// radar-frame direction `direction` given.
+    /// The echoes of pixel `(n_az, n_el)`, whose radar-frame direction is
+    /// `direction`: the first hit and the second bounce (see the [module
+    /// docs](self)), written into `out` (cleared first).
     pub fn pixel_into(
         &self,
         n_az: usize,
