@@ -163,7 +163,7 @@ impl BeatsimRadarSpec {
     }
 
     /// Validates the specification through the core's constructors.
-    pub(crate) fn to_config(&self) -> Result<RadarConfig, FfiError> {
+    pub(crate) fn to_config(self) -> Result<RadarConfig, FfiError> {
         let (slope, bandwidth) = (self.slope_hz_per_s, self.ramp_bandwidth_hz);
         if !slope.is_finite() {
             return Err(beatsim::Error::NotFinite {
@@ -395,7 +395,8 @@ mod tests {
     #[test]
     fn bad_specs_get_their_codes_and_a_null_handle() {
         let base = BeatsimRadarSpec::s2_table_2_1();
-        let cases: [(fn(&mut BeatsimRadarSpec), i32); 6] = [
+        type Edit = fn(&mut BeatsimRadarSpec);
+        let cases: [(Edit, i32); 6] = [
             (|s| s.sample_rate_hz = f64::NAN, BEATSIM_ERR_NOT_FINITE),
             (|s| s.slope_hz_per_s = f64::INFINITY, BEATSIM_ERR_NOT_FINITE),
             (|s| s.samples_per_chirp = 0, BEATSIM_ERR_ZERO_SIZE),
