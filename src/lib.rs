@@ -9,6 +9,9 @@
 //!
 //! The crate is `#![no_std]`; the `alloc` feature adds owning cube types and
 //! `std` (default) adds `std::error::Error` interop through `core::error::Error`.
+//! The `proptest` feature (implies `std`) adds `strategies`: proptest
+//! strategies for valid radars, in-band paths, point targets and CFAR
+//! settings, for users' own property tests.
 //!
 //! # Units
 //! SI everywhere: metres, seconds, hertz, watts, volts, ohms, kelvin,
@@ -62,6 +65,8 @@ pub mod rcs;
 pub mod reference;
 pub mod scenes;
 mod screen;
+#[cfg(feature = "proptest")]
+pub mod strategies;
 pub mod synth;
 pub mod target;
 mod turns;

@@ -8,6 +8,7 @@ use beatsim::RadarVec3;
 use beatsim::reference::{
     GeometricPoint, SynthesisOptions, synthesize_geometric_raw, synthesize_raw,
 };
+use beatsim::strategies::arb_vec3;
 use beatsim::synth::plan::{self, Method, Plan};
 use beatsim::synth::stream::ChirpStream;
 use beatsim::synth::synthesize_raw_f32;
@@ -379,10 +380,6 @@ fn add_linear_paths(
     paths
 }
 
-fn vec3(range: f64) -> impl Strategy<Value = Vec3> {
-    (-range..range, -range..range, -range..range).prop_map(|(x, y, z)| Vec3::new(x, y, z))
-}
-
 proptest! {
     #![proptest_config(ProptestConfig { cases: 48, .. ProptestConfig::default() })]
 
@@ -397,10 +394,10 @@ proptest! {
         range in 0.4f64..8.0,
         az in -1.0f64..1.0,
         el in -0.3f64..0.3,
-        velocity in vec3(6.0),
-        acceleration in vec3(15.0),
-        platform_velocity in vec3(3.0),
-        platform_acceleration in vec3(5.0),
+        velocity in arb_vec3(6.0),
+        acceleration in arb_vec3(15.0),
+        platform_velocity in arb_vec3(3.0),
+        platform_acceleration in arb_vec3(5.0),
         near in any::<bool>(),
         fdm in any::<bool>(),
         others in any::<bool>(),

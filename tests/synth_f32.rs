@@ -4,6 +4,7 @@ mod common;
 
 use beatsim::RadarVec3;
 use beatsim::reference::{SynthesisOptions, synthesize_raw};
+use beatsim::strategies::each_mimo_scheme;
 use beatsim::synth::synthesize_raw_f32;
 use beatsim::{
     AntennaArray, Complex, Effects, Fidelity, FrontEnd, FrontEndSpec, MimoScheme, OutOfBand, Path,
@@ -55,10 +56,9 @@ proptest! {
         ranges in prop::collection::vec(0.5f64..45.0, 1..6),
         rates in prop::collection::vec(-20.0f64..20.0, 6),
         azs in prop::collection::vec(-1.2f64..1.2, 6),
-        scheme_index in 0usize..4,
+        scheme in each_mimo_scheme(1e9),
         exact in any::<bool>(),
     ) {
-        let scheme = [MimoScheme::Tdm, MimoScheme::Ddm, MimoScheme::Bpm, MimoScheme::Fdm { carrier_step_hz: 1e9 }][scheme_index];
         let cfg = small_radar(64, 16, 2, 4, scheme);
         let paths: Vec<Path> = ranges.iter().enumerate().map(|(i, &r)| {
             Path::far_field(r, rates[i], Complex::from_polar(1e-3 * (i + 1) as f64, azs[i]), Vec3::from_az_el(azs[i], 0.1)).unwrap()
@@ -135,11 +135,10 @@ mod factored_method {
             ranges in prop::collection::vec(0.5f64..45.0, 1..8),
             rates in prop::collection::vec(-30.0f64..30.0, 8),
             azs in prop::collection::vec(-1.2f64..1.2, 8),
-            scheme_index in 0usize..4,
+            scheme in each_mimo_scheme(1e9),
             exact in any::<bool>(),
             tol_exp in -6.0f64..-3.0,
         ) {
-            let scheme = [MimoScheme::Tdm, MimoScheme::Ddm, MimoScheme::Bpm, MimoScheme::Fdm { carrier_step_hz: 1e9 }][scheme_index];
             let cfg = small_radar(64, 32, 2, 4, scheme);
             let paths: Vec<Path> = ranges.iter().enumerate().map(|(i, &r)| {
                 Path::far_field(r, rates[i], Complex::from_polar(1e-3, azs[i] * 3.0), Vec3::from_az_el(azs[i], -0.2)).unwrap()
@@ -241,11 +240,10 @@ mod oscillator_method {
             rates in prop::collection::vec(-30.0f64..30.0, 8),
             still in prop::collection::vec(any::<bool>(), 8),
             azs in prop::collection::vec(-1.2f64..1.2, 8),
-            scheme_index in 0usize..4,
+            scheme in each_mimo_scheme(1e9),
             exact in any::<bool>(),
             tol_exp in -6.0f64..-3.0,
         ) {
-            let scheme = [MimoScheme::Tdm, MimoScheme::Ddm, MimoScheme::Bpm, MimoScheme::Fdm { carrier_step_hz: 1e9 }][scheme_index];
             let cfg = small_radar(64, 32, 2, 4, scheme);
             let paths: Vec<Path> = ranges.iter().enumerate().map(|(i, &r)| {
                 let v = if still[i] { 0.0 } else { rates[i] };
@@ -600,11 +598,10 @@ mod nufft_method {
         fn nufft_meets_its_error_estimate(
             n_paths in 1usize..60,
             seed in 0u64..1000,
-            scheme_index in 0usize..4,
+            scheme in each_mimo_scheme(1e9),
             model in 0usize..3,
             tol_exp in -6.0f64..-2.0,
         ) {
-            let scheme = [MimoScheme::Tdm, MimoScheme::Ddm, MimoScheme::Bpm, MimoScheme::Fdm { carrier_step_hz: 1e9 }][scheme_index];
             let cfg = small_radar(64, 32, 2, 4, scheme);
             let mut s = seed.wrapping_mul(2654435761) | 1;
             let mut uniform = || { s ^= s << 13; s ^= s >> 7; s ^= s << 17; (s >> 11) as f64 / (1u64 << 53) as f64 };
