@@ -126,6 +126,7 @@ const CORE_LAYERS: &[&[&str]] = &[
     &["reference"],
     &["synth"],
     &["scenes"],
+    &["strategies"],
 ];
 
 #[test]
