@@ -85,7 +85,10 @@ fn run_2d(u: &mut Unstructured) -> Result<()> {
     }
     let mut table = Vec::new();
     let cfar = if use_table && cfar.edge_table_len() <= MAX_SCRATCH {
-        table.resize(cfar.edge_table_len() + usize::from(u.arbitrary::<bool>()?), 0.0);
+        table.resize(
+            cfar.edge_table_len() + usize::from(u.arbitrary::<bool>()?),
+            0.0,
+        );
         match cfar.with_edge_factors(&mut table) {
             Ok(c) => c,
             Err(_) => return Ok(()),

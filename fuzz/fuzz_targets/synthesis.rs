@@ -72,7 +72,11 @@ fn run(u: &mut Unstructured) -> Result<()> {
     let cfg = config();
     let n = u.int_in_range(1..=3)?;
     let paths: Vec<Path> = (0..n).map(|_| path(u)).collect::<Result<_>>()?;
-    let valid: Vec<Path> = paths.iter().filter(|p| p.validate().is_ok()).copied().collect();
+    let valid: Vec<Path> = paths
+        .iter()
+        .filter(|p| p.validate().is_ok())
+        .copied()
+        .collect();
     if valid.is_empty() {
         return Ok(());
     }
@@ -89,7 +93,10 @@ fn run(u: &mut Unstructured) -> Result<()> {
 
     let mut exact = vec![Complex::new(0.0, 0.0); len];
     if synthesize_raw(cfg, &valid, options, &mut exact).is_ok() && check {
-        assert!(exact.iter().all(|v| v.re.is_finite() && v.im.is_finite()), "exact: {valid:?}");
+        assert!(
+            exact.iter().all(|v| v.re.is_finite() && v.im.is_finite()),
+            "exact: {valid:?}"
+        );
     }
     let mut direct = vec![Complex32::new(0.0, 0.0); len];
     if synthesize_raw_f32(cfg, &valid, options, &mut direct).is_ok() && check {
