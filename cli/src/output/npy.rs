@@ -145,11 +145,14 @@ pub fn decode(bytes: &[u8]) -> Result<NpyArray, String> {
         "<i2" => 2,
         _ => 1,
     };
-    if data.len() != shape.iter().product::<usize>() * item {
+    let needed = shape
+        .iter()
+        .try_fold(item, |bytes: usize, &d| bytes.checked_mul(d))
+        .ok_or_else(|| format!("shape {shape:?} overflows the address space"))?;
+    if data.len() != needed {
         return Err(format!(
-            "data holds {} bytes, shape {shape:?} needs {}",
-            data.len(),
-            shape.iter().product::<usize>() * item
+            "data holds {} bytes, shape {shape:?} needs {needed}",
+            data.len()
         ));
     }
     Ok(NpyArray {
@@ -163,6 +166,14 @@ pub fn decode(bytes: &[u8]) -> Result<NpyArray, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_shape_whose_byte_count_overflows_is_refused() {
+        // Found by fuzz/ (target npy_dca1000): the product used to overflow.
+        let bytes = header_c64(&[usize::MAX, 2]);
+        let message = decode(&bytes).unwrap_err();
+        assert!(message.contains("overflows"), "{message}");
+    }
 
     #[test]
     fn header_is_padded_to_64_bytes_and_round_trips() {
