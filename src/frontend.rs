@@ -61,23 +61,37 @@ pub struct FrontEnd {
     spec: FrontEndSpec,
 }
 
+/// Largest magnitude of a gain or noise figure, dB (10³⁰ as a power
+/// ratio; f64 holds it and its square root with room to spare).
+pub const MAX_DB: f64 = 300.0;
+
 impl FrontEnd {
     /// Validates a specification.
     ///
     /// # Errors
     /// [`Error::NotFinite`] for any non-finite field; [`Error::Negative`] for a
-    /// negative transmit power; [`Error::OutOfRange`] for a negative noise
-    /// figure; [`Error::NotPositive`] for a non-positive temperature or load.
+    /// negative transmit power; [`Error::OutOfRange`] for a noise figure
+    /// outside 0 … [`MAX_DB`] or a receiver gain beyond ±[`MAX_DB`];
+    /// [`Error::NotPositive`] for a non-positive temperature or load.
     pub fn new(spec: FrontEndSpec) -> Result<Self, Error> {
         crate::error::non_negative("tx_power_w", spec.tx_power_w)?;
         finite("rx_gain_db", spec.rx_gain_db)?;
         finite("noise_figure_db", spec.noise_figure_db)?;
-        if spec.noise_figure_db < 0.0 {
+        // Beyond ±300 dB the linear gains overflow or underflow f64.
+        if spec.rx_gain_db.abs() > MAX_DB {
+            return Err(Error::OutOfRange {
+                parameter: "rx_gain_db",
+                value: spec.rx_gain_db,
+                min: -MAX_DB,
+                max: MAX_DB,
+            });
+        }
+        if !(0.0..=MAX_DB).contains(&spec.noise_figure_db) {
             return Err(Error::OutOfRange {
                 parameter: "noise_figure_db",
                 value: spec.noise_figure_db,
                 min: 0.0,
-                max: f64::INFINITY,
+                max: MAX_DB,
             });
         }
         positive("noise_temperature_k", spec.noise_temperature_k)?;
@@ -195,5 +209,40 @@ mod tests {
             rejects(|s| s.noise_temperature_k = -1.0),
             Error::NotPositive { .. }
         ));
+    }
+}
+
+#[cfg(test)]
+mod extreme_figures {
+    use super::*;
+
+    #[test]
+    fn gains_whose_linear_value_overflows_are_refused() {
+        // The fuzzer's reproducers (fuzz/crashes/radar_config/rx_power_gain,
+        // noise_factor): 10^(G/10) overflowed to infinity.
+        let ok = FrontEndSpec::default();
+        assert!(FrontEnd::new(ok).is_ok());
+        for (gain, nf) in [
+            (4.5e157, ok.noise_figure_db),
+            (ok.rx_gain_db, 2.6e151),
+            (-301.0, 10.0),
+        ] {
+            let spec = FrontEndSpec {
+                rx_gain_db: gain,
+                noise_figure_db: nf,
+                ..ok
+            };
+            assert!(
+                matches!(FrontEnd::new(spec), Err(Error::OutOfRange { .. })),
+                "{gain} {nf}"
+            );
+        }
+        let edge = FrontEndSpec {
+            rx_gain_db: MAX_DB,
+            noise_figure_db: MAX_DB,
+            ..ok
+        };
+        let fe = FrontEnd::new(edge).unwrap();
+        assert!(fe.rx_voltage_gain().is_finite());
     }
 }

@@ -104,7 +104,11 @@ impl Waveform {
     /// - [`Error::ZeroCount`] for zero samples or chirps;
     /// - [`Error::ChirpIntervalTooShort`] when Tp < Tc;
     /// - [`Error::AdcWindowBeyondRamp`] when the last sample falls after the ramp;
-    /// - [`Error::FramePeriodTooShort`] when the frame cannot hold L·Tp.
+    /// - [`Error::FramePeriodTooShort`] when the frame cannot hold L·Tp;
+    /// - [`Error::NotFinite`] / [`Error::NotPositive`] (`derived …`) when
+    ///   extreme parameters overflow or underflow a derived figure
+    ///   (wavelength, bandwidths, range resolution, maximum range, range
+    ///   migration limit, velocity resolution and Nyquist speed).
     pub fn new(spec: WaveformSpec) -> Result<Self, Error> {
         positive("start_frequency_hz", spec.start_frequency_hz)?;
         let chirp_duration_s = positive("chirp_duration_s", spec.chirp_duration_s)?;
@@ -142,10 +146,38 @@ impl Waveform {
         }
         positive("wave_speed_mps", spec.wave_speed_mps)?;
         finite("slope_hz_per_s", slope_hz_per_s)?;
-        Ok(Waveform {
+        let w = Waveform {
             spec,
             slope_hz_per_s,
-        })
+        };
+        w.check_derived()?;
+        Ok(w)
+    }
+
+    /// Checks that the figures derived from a valid specification are
+    /// finite and positive (extreme but finite parameters can overflow or
+    /// underflow them: a sample rate of 10³⁰² Hz gives an infinite maximum
+    /// range).
+    fn check_derived(&self) -> Result<(), Error> {
+        let v = self.velocity();
+        for (parameter, value) in [
+            ("derived wavelength_m", self.wavelength_m()),
+            ("derived centre_frequency_hz", self.centre_frequency_hz()),
+            ("derived ramp_bandwidth_hz", self.ramp_bandwidth_hz()),
+            ("derived sampled_bandwidth_hz", self.sampled_bandwidth_hz()),
+            ("derived range_resolution_m", self.range_resolution_m()),
+            ("derived max_range_m", self.max_range_m()),
+            (
+                "derived range_migration_speed_limit_mps",
+                self.range_migration_speed_limit_mps(),
+            ),
+            ("derived velocity resolution_mps", v.resolution_mps()),
+            ("derived velocity nyquist_speed_mps", v.nyquist_speed_mps()),
+        ] {
+            positive(parameter, value)?;
+        }
+        finite("derived max_range_last_bin_m", self.max_range_last_bin_m())?;
+        Ok(())
     }
 
     /// The specification this waveform was built from.
@@ -489,5 +521,33 @@ mod tests {
             rejects(|s| s.wave_speed_mps = 0.0),
             Error::NotPositive { .. }
         ));
+    }
+}
+
+#[cfg(test)]
+mod extreme_figures {
+    use super::*;
+
+    #[test]
+    fn specifications_whose_derived_figures_overflow_are_refused() {
+        // The fuzzer's reproducers (fuzz/crashes/radar_config/max_range,
+        // wavelength): finite parameters, infinite figures.
+        let ok = WaveformSpec::s2_table_2_1();
+        assert!(Waveform::new(ok).is_ok());
+        let huge_rate = WaveformSpec {
+            sample_rate_hz: 3.3e302,
+            ..ok
+        };
+        let tiny_carrier = WaveformSpec {
+            start_frequency_hz: 7e-304,
+            ..ok
+        };
+        for spec in [huge_rate, tiny_carrier] {
+            let e = Waveform::new(spec).unwrap_err();
+            assert!(
+                matches!(e, Error::NotFinite { .. } | Error::NotPositive { .. }),
+                "{e:?}"
+            );
+        }
     }
 }

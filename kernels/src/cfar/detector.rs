@@ -250,7 +250,8 @@ impl<'t> Cfar2d<'t> {
     /// of envelopes are a different statistic and not modelled.
     ///
     /// # Errors
-    /// [`KernelError::OutOfRange`] (`looks`) for 0 looks.
+    /// [`KernelError::OutOfRange`] (`looks`) for 0 looks or more than
+    /// [`MAX_LOOKS`](super::MAX_LOOKS).
     ///
     /// # Examples
     /// ```

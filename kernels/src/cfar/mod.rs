@@ -133,7 +133,7 @@ pub use detections::{AxisScale, Detection, Detections};
 pub use detector::Cfar2d;
 pub use profile::Cfar1d;
 pub use threshold::{
-    TrainingStatistic, false_alarm_probability, false_alarm_probability_with_looks,
+    MAX_LOOKS, TrainingStatistic, false_alarm_probability, false_alarm_probability_with_looks,
     mean_noise_ratio, mean_noise_ratio_with_looks, threshold_factor, threshold_factor_with_looks,
 };
 

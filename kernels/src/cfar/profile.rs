@@ -92,7 +92,8 @@ impl<'t> Cfar1d<'t> {
     /// [`Cfar2d::with_looks`]). Drops an edge-factor table.
     ///
     /// # Errors
-    /// [`KernelError::OutOfRange`] (`looks`) for 0 looks.
+    /// [`KernelError::OutOfRange`] (`looks`) for 0 looks or more than
+    /// [`MAX_LOOKS`](super::MAX_LOOKS).
     pub fn with_looks(self, looks: usize) -> Result<Self, KernelError> {
         Ok(Self {
             inner: self.inner.with_looks(looks)?,

@@ -233,9 +233,15 @@ pub fn threshold_factor_with_looks(
     ))
 }
 
-/// Checks a number of looks: at least 1.
+/// Largest number of looks a detector integrates (the core's largest
+/// virtual array, 16 × 16 channels): the threshold solve's quadrature
+/// grows with the looks, and a count beyond this is refused rather than
+/// solved for minutes.
+pub const MAX_LOOKS: usize = 256;
+
+/// Checks a number of looks: 1 to [`MAX_LOOKS`].
 pub(crate) fn check_looks(looks: usize) -> Result<(), KernelError> {
-    if looks == 0 {
+    if looks == 0 || looks > MAX_LOOKS {
         return Err(KernelError::OutOfRange { parameter: "looks" });
     }
     Ok(())
@@ -820,5 +826,21 @@ mod tests {
         assert_eq!(threshold_factor(os_min, 1e-320), Ok(f64::MAX));
         let ca = TrainingStatistic::Mean { cells: 1 };
         assert_eq!(threshold_factor(ca, 1e-320), Ok(f64::MAX));
+    }
+}
+
+#[cfg(test)]
+mod look_limits {
+    use super::*;
+
+    #[test]
+    fn looks_beyond_the_largest_virtual_array_are_refused() {
+        assert!(check_looks(0).is_err());
+        assert!(check_looks(1).is_ok());
+        assert!(check_looks(MAX_LOOKS).is_ok());
+        // The fuzzer's reproducer (fuzz/crashes/cfar/timeout_huge_looks)
+        // asked for a count that took minutes to solve.
+        assert!(check_looks(MAX_LOOKS + 1).is_err());
+        assert!(check_looks(usize::MAX).is_err());
     }
 }
