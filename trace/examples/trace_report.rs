@@ -389,10 +389,10 @@ fn propagation_section(md: &mut String) {
     writeln!(md, "Same run, same machine. \"one thread\": the code's serial path; \"pool of n\": rayon's pool of n threads (rendering parallel over pixel rows; the image method over 16 radar positions, as `beatsim run --threads` parallelizes frames). Medians of 5 runs.\n").ok();
     writeln!(
         md,
-        "| work | one thread | pool of 1 | pool of 2 | scaling 1 → 2 |"
+        "| work | one thread | pool of 1 | pool of 2 | pool 1 → 2 | one thread → pool of 2 |"
     )
     .ok();
-    writeln!(md, "|---|---|---|---|---|").ok();
+    writeln!(md, "|---|---|---|---|---|---|").ok();
 
     // SBR: 10⁶ rays × 4 bounces in S2's room.
     let scene = s2_room_scene(DVec3::new(3.0, -2.0, 0.5));
@@ -413,7 +413,7 @@ fn propagation_section(md: &mut String) {
     });
     writeln!(
         md,
-        "| SBR, S2 room, 10⁶ rays × 4 bounces ({found} specular paths) | {:.0} ms | — | — | — (serial) |",
+        "| SBR, S2 room, 10⁶ rays × 4 bounces ({found} specular paths) | {:.0} ms | — | — | — (serial) | — |",
         1e3 * sbr_s
     )
     .ok();
@@ -449,11 +449,12 @@ fn propagation_section(md: &mut String) {
         });
         writeln!(
             md,
-            "| {label} | {:.2} ms | {:.2} ms | {:.2} ms | {:.2}× |",
+            "| {label} | {:.2} ms | {:.2} ms | {:.2} ms | {:.2}× | {:.2}× |",
             1e3 * one,
             1e3 * p1,
             1e3 * p2,
-            p1 / p2
+            p1 / p2,
+            one / p2
         )
         .ok();
     }
@@ -486,11 +487,12 @@ fn propagation_section(md: &mut String) {
     let (p1, p2) = (on_pool(1, 5, &batch), on_pool(2, 5, &batch));
     writeln!(
         md,
-        "| image method, S2 room, K = 2, 16 frames | {:.2} ms | {:.2} ms | {:.2} ms | {:.2}× |",
+        "| image method, S2 room, K = 2, 16 frames | {:.2} ms | {:.2} ms | {:.2} ms | {:.2}× | {:.2}× |",
         1e3 * one,
         1e3 * p1,
         1e3 * p2,
-        p1 / p2
+        p1 / p2,
+        one / p2
     )
     .ok();
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
