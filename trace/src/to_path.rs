@@ -343,16 +343,7 @@ pub fn scatter_to_path(scene: &Scene, traced: &ScatterPath) -> Result<RadarPath,
     // σ for the incidence along the bisector of the directions from the
     // scatterer to its two neighbours on the path, in its body frame.
     let towards = |p: DVec3| (p - s).try_normalize();
-    let prev = traced
-        .departure_leg
-        .bounces
-        .last()
-        .map_or(traced.departure_leg.start_m, |b| b.point_m);
-    let next = traced
-        .arrival_leg
-        .bounces
-        .first()
-        .map_or(traced.arrival_leg.end_m, |b| b.point_m);
+    let (prev, next) = traced.neighbours_m();
     let degenerate = Error::Core(beatsim::Error::Inconsistent {
         what: "scatterer coincides with a neighbouring interaction point",
     });

@@ -349,16 +349,7 @@ fn image_paths(
                 // The unit-σ scatterer scaled by the object's amplitude at
                 // the bisector of the path's directions at it.
                 let at = scene.scatterers()[s.scatterer].position_m;
-                let prev = s
-                    .departure_leg
-                    .bounces
-                    .last()
-                    .map_or(s.departure_leg.start_m, |b| b.point_m);
-                let next = s
-                    .arrival_leg
-                    .bounces
-                    .first()
-                    .map_or(s.arrival_leg.end_m, |b| b.point_m);
+                let (prev, next) = s.neighbours_m();
                 let bisector = ((prev - at).normalize_or_zero() + (next - at).normalize_or_zero())
                     .try_normalize()
                     .unwrap_or((next - at).normalize_or_zero());

@@ -266,6 +266,23 @@ impl ScatterPath {
     pub fn length_m(&self) -> f64 {
         self.departure_leg.length_m + self.arrival_leg.length_m
     }
+
+    /// The scatterer's neighbours on the path, scene frame, m: the last
+    /// interaction before it (the departure leg's last reflection point,
+    /// or Tx 0) and the first after it (the arrival leg's first, or Rx 0).
+    pub fn neighbours_m(&self) -> (DVec3, DVec3) {
+        let before = self
+            .departure_leg
+            .bounces
+            .last()
+            .map_or(self.departure_leg.start_m, |b| b.point_m);
+        let after = self
+            .arrival_leg
+            .bounces
+            .first()
+            .map_or(self.arrival_leg.end_m, |b| b.point_m);
+        (before, after)
+    }
 }
 
 /// Everything the image method found in a scene.
