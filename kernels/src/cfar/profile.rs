@@ -62,8 +62,19 @@ impl Cfar1d<'static> {
 }
 
 impl<'t> Cfar1d<'t> {
-    /// Entries of the edge-factor table: `2(2(guard + train) + 1)` for a
-    /// truncated window, else 0.
+    /// Entries of the edge-factor table: `4(2(guard + train) + 1)` for a
+    /// truncated window (four factors per clipped window shape), else 0.
+    ///
+    /// ```
+    /// use beatsim_kernels::cfar::{AxisWindow, Cfar1d, CfarKind, EdgePolicy};
+    ///
+    /// let w = AxisWindow::new(2, 8, EdgePolicy::Truncated);
+    /// let cfar = Cfar1d::new(CfarKind::CellAveraging, w, 1e-4)?;
+    /// assert_eq!(cfar.edge_table_len(), 4 * (2 * (2 + 8) + 1));
+    /// let cyclic = Cfar1d::new(CfarKind::CellAveraging, AxisWindow::new(2, 8, EdgePolicy::Cyclic), 1e-4)?;
+    /// assert_eq!(cyclic.edge_table_len(), 0);
+    /// # Ok::<(), beatsim_kernels::KernelError>(())
+    /// ```
     pub fn edge_table_len(&self) -> usize {
         self.inner.edge_table_len()
     }
