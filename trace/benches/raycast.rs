@@ -4,30 +4,13 @@
 use std::hint::black_box;
 
 use beatsim_trace::primitives::{s2_l_room, sphere};
-use beatsim_trace::{Bvh, Ray, RayCaster};
+use beatsim_trace::{Bvh, RayCaster};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::DVec3;
 
-/// `n × n` rays from `eye` towards `target` over a square field of view
-/// of `fov_rad`.
-fn camera(eye: DVec3, target: DVec3, fov_rad: f64, n: usize) -> Vec<Ray> {
-    let forward = (target - eye).normalize();
-    let right = forward.cross(DVec3::Z).normalize();
-    let up = right.cross(forward);
-    let half = (0.5 * fov_rad).tan();
-    let mut rays = Vec::with_capacity(n * n);
-    for i in 0..n {
-        for j in 0..n {
-            let x = (2.0 * (i as f64 + 0.5) / n as f64 - 1.0) * half;
-            let y = (2.0 * (j as f64 + 0.5) / n as f64 - 1.0) * half;
-            rays.push(Ray {
-                origin: eye,
-                direction: (forward + x * right + y * up).normalize(),
-            });
-        }
-    }
-    rays
-}
+#[path = "support/camera.rs"]
+mod camera;
+use camera::camera;
 
 fn primary_rays(c: &mut Criterion) {
     let n = 128;

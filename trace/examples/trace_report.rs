@@ -24,26 +24,9 @@ use glam::DVec3;
 const START: &str = "<!-- trace-report:start -->";
 const END: &str = "<!-- trace-report:end -->";
 
-/// `n × n` pinhole-camera rays from `eye` towards `target` over a square
-/// field of view of `fov_rad` (as `benches/raycast.rs`).
-fn camera(eye: DVec3, target: DVec3, fov_rad: f64, n: usize) -> Vec<Ray> {
-    let forward = (target - eye).normalize();
-    let right = forward.cross(DVec3::Z).normalize();
-    let up = right.cross(forward);
-    let half = (0.5 * fov_rad).tan();
-    let mut rays = Vec::with_capacity(n * n);
-    for i in 0..n {
-        for j in 0..n {
-            let x = (2.0 * (i as f64 + 0.5) / n as f64 - 1.0) * half;
-            let y = (2.0 * (j as f64 + 0.5) / n as f64 - 1.0) * half;
-            rays.push(Ray {
-                origin: eye,
-                direction: (forward + x * right + y * up).normalize(),
-            });
-        }
-    }
-    rays
-}
+#[path = "../benches/support/camera.rs"]
+mod camera;
+use camera::camera;
 
 /// Median of `repeats` timings of `f`, s.
 fn median_s(repeats: usize, mut f: impl FnMut()) -> f64 {

@@ -94,6 +94,24 @@ impl Radar {
         Some(self.platform.position_m + self.platform.orientation.to_parent(*e))
     }
 
+    /// Scene positions of the reference elements Tx 0 and Rx 0 at the
+    /// reference time, m.
+    ///
+    /// # Errors
+    /// [`Error::OutOfRange`] for an array without a transmitter or a
+    /// receiver.
+    pub fn reference_elements_m(&self) -> Result<(DVec3, DVec3), Error> {
+        let tx0 = self.tx_position_m(0).ok_or(Error::OutOfRange {
+            what: "radar array",
+            allowed: "at least one transmitter",
+        })?;
+        let rx0 = self.rx_position_m(0).ok_or(Error::OutOfRange {
+            what: "radar array",
+            allowed: "at least one receiver",
+        })?;
+        Ok((tx0, rx0))
+    }
+
     /// The carrier, Hz: the waveform's ADC-window centre frequency.
     pub fn carrier_hz(&self) -> f64 {
         self.config.waveform().centre_frequency_hz()

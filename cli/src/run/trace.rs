@@ -5,6 +5,7 @@
 //! point targets via the faces, turned into core paths with their
 //! separability error.
 
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -47,6 +48,7 @@ pub struct World {
 }
 
 /// The world mesh at one time, its BVH and the motion of each slot.
+#[derive(Clone)]
 struct Posed {
     mesh: Mesh,
     bvh: Bvh,
@@ -158,7 +160,7 @@ impl World {
         r: &Resolved,
         t_s: f64,
         frame: u64,
-    ) -> Result<(Scene, Option<Posed>), CliError> {
+    ) -> Result<(Scene, Cow<'_, Posed>), CliError> {
         let radar = Radar {
             platform: r.platform_at(t_s),
             config: r.config.clone(),
@@ -176,17 +178,14 @@ impl World {
             })
             .chain(self.po.scatterers_at(t_s))
             .collect();
-        let posed = match self.fixed {
-            Some(_) => None,
-            None => Some(self.posed(t_s)?),
+        let world = match &self.fixed {
+            Some(fixed) => Cow::Borrowed(fixed),
+            None => Cow::Owned(self.posed(t_s)?),
         };
-        let world = posed.as_ref().or(self.fixed.as_ref()).ok_or_else(|| {
-            CliError::Run("the world has neither a fixed nor a posed mesh".into())
-        })?;
         let scene = Scene::new(world.mesh.clone(), &self.materials, scatterers, radar)
             .and_then(|s| s.with_slot_motions(&world.motions))
             .map_err(|e| frame_error(frame, e))?;
-        Ok((scene, posed))
+        Ok((scene, world))
     }
 
     /// The traced paths of frame `frame`: the image method's (named
@@ -198,12 +197,8 @@ impl World {
     /// search past its candidate limit).
     pub fn trace_frame(&self, r: &Resolved, frame: u64) -> Result<TracedFrame, CliError> {
         let t = r.frame_time_s(frame);
-        let (scene, posed) = self.scene_at(r, t, frame)?;
-        let bvh = &posed
-            .as_ref()
-            .or(self.fixed.as_ref())
-            .ok_or_else(|| CliError::Run("the world has neither a fixed nor a posed mesh".into()))?
-            .bvh;
+        let (scene, world) = self.scene_at(r, t, frame)?;
+        let bvh = &world.bvh;
         let mut out = Rows::new(r, &scene, frame);
         out.frame.targets = self.po.direct_paths(r, t, &scene.radar().platform)?;
         match r.propagation.method {
@@ -213,17 +208,8 @@ impl World {
                 let previous = match settings.velocity {
                     RenderVelocity::Exact => None,
                     RenderVelocity::Differenced { interval_s, .. } => {
-                        let (before, posed) = self.scene_at(r, t - interval_s, frame)?;
-                        let bvh_before = &posed
-                            .as_ref()
-                            .or(self.fixed.as_ref())
-                            .ok_or_else(|| {
-                                CliError::Run(
-                                    "the world has neither a fixed nor a posed mesh".into(),
-                                )
-                            })?
-                            .bvh;
-                        Some(render_frame(&before, bvh_before, &settings, frame)?)
+                        let (before, world) = self.scene_at(r, t - interval_s, frame)?;
+                        Some(render_frame(&before, &world.bvh, &settings, frame)?)
                     }
                 };
                 rendered_paths(&scene, bvh, &settings, previous.as_ref(), frame, &mut out)?;

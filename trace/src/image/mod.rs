@@ -312,14 +312,7 @@ pub fn trace(
     let faces = planar_faces(scene, options.epsilon_m);
     let mesh = scene.mesh();
     let frequency = radar.carrier_hz();
-    let tx0 = radar.tx_position_m(0).ok_or(Error::OutOfRange {
-        what: "radar array",
-        allowed: "at least one transmitter",
-    })?;
-    let rx0 = radar.rx_position_m(0).ok_or(Error::OutOfRange {
-        what: "radar array",
-        allowed: "at least one receiver",
-    })?;
+    let (tx0, rx0) = radar.reference_elements_m()?;
     let o = radar.platform.orientation;
     let p_tx = o.to_parent(radar.tx_polarization);
     let p_rx = o.to_parent(radar.rx_polarization);

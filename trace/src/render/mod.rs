@@ -175,14 +175,7 @@ pub fn render(
 ) -> Result<Rendered, Error> {
     options.validate()?;
     let radar = scene.radar();
-    let tx0 = radar.tx_position_m(0).ok_or(Error::OutOfRange {
-        what: "radar array",
-        allowed: "at least one transmitter",
-    })?;
-    let rx0 = radar.rx_position_m(0).ok_or(Error::OutOfRange {
-        what: "radar array",
-        allowed: "at least one receiver",
-    })?;
+    let (tx0, rx0) = radar.reference_elements_m()?;
     let o = radar.platform.orientation;
     let shading = scene
         .mesh()

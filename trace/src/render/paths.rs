@@ -89,14 +89,7 @@ pub fn to_pixel_paths(
     mode: VelocityMode<'_>,
 ) -> Result<Vec<PixelPath>, Error> {
     let radar = scene.radar();
-    let tx0 = radar.tx_position_m(0).ok_or(Error::OutOfRange {
-        what: "radar array",
-        allowed: "at least one transmitter",
-    })?;
-    let rx0 = radar.rx_position_m(0).ok_or(Error::OutOfRange {
-        what: "radar array",
-        allowed: "at least one receiver",
-    })?;
+    let (tx0, rx0) = radar.reference_elements_m()?;
     let rates = match mode {
         VelocityMode::Exact => None,
         VelocityMode::Differenced {

@@ -70,14 +70,7 @@ pub fn trace_specular(
     options: &SbrOptions,
 ) -> Result<SbrTraced, Error> {
     let radar = scene.radar();
-    let tx0 = radar.tx_position_m(0).ok_or(Error::OutOfRange {
-        what: "radar array",
-        allowed: "at least one transmitter",
-    })?;
-    let rx0 = radar.rx_position_m(0).ok_or(Error::OutOfRange {
-        what: "radar array",
-        allowed: "at least one receiver",
-    })?;
+    let (tx0, rx0) = radar.reference_elements_m()?;
     let faces = planar_faces(scene, options.epsilon_m);
     let found = legs_between(scene, &faces, caster, tx0, rx0, options)?;
     let o = radar.platform.orientation;
